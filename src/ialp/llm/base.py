@@ -139,7 +139,9 @@ def check_prompt(prompt: Prompt) -> Prompt:
     )
 
 
-def check_continuations(continuations: Sequence[str], *, what: str = "continuations") -> tuple[str, ...]:
+def check_continuations(
+    continuations: Sequence[str], *, what: str = "continuations"
+) -> tuple[str, ...]:
     if isinstance(continuations, str):
         raise ConfigError(f"{what} must be a sequence of strings, not one string")
     out = tuple(continuations)

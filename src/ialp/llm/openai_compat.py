@@ -38,7 +38,6 @@ import math
 import os
 import time
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass
 from typing import Any
 from urllib.parse import urlparse
 
@@ -51,57 +50,13 @@ from ialp.llm.base import (
     choices_to_completions,
     derive_seed,
 )
-from ialp.llm.retry import RetryPolicy, Retryable, call_with_retries
+from ialp.llm.options import OpenAIOptions
+from ialp.llm.retry import Retryable, call_with_retries
 from ialp.llm.types import BackendStats, Completion, Message, Prompt, Scored, TokenLogprob
 
 __all__ = ["OpenAIBackend", "OpenAIOptions"]
 
 log = logging.getLogger(__name__)
-
-OPENAI_URL = "https://api.openai.com/v1"
-
-
-@dataclass(frozen=True)
-class OpenAIOptions:
-    """Options of the ``openai`` backend (all settable by flag, file or ``IALP_LLM_*``)."""
-
-    model: str = "gpt-4o"
-    base_url: str = OPENAI_URL
-    api_key_env: str = "OPENAI_API_KEY"
-    timeout_s: float = 60.0
-    max_retries: int = 3
-    retry_base_s: float = 0.5
-    retry_max_s: float = 8.0
-    top_logprobs: int = 0
-    seed: int = 0
-    require_logprobs: bool = True
-    grammar_field: str = ""
-
-    def __post_init__(self) -> None:
-        if not self.model:
-            raise ConfigError("openai backend: model must be a non-empty name")
-        parsed = urlparse(self.base_url)
-        if parsed.scheme not in ("http", "https") or not parsed.netloc:
-            raise ConfigError(
-                f"openai backend: base_url must be an http(s) URL such as "
-                f"http://127.0.0.1:8000/v1, got {self.base_url!r}"
-            )
-        if not self.api_key_env or not self.api_key_env.replace("_", "").isalnum():
-            raise ConfigError(
-                f"openai backend: api_key_env names an environment variable, "
-                f"got {self.api_key_env!r}"
-            )
-        if self.timeout_s <= 0:
-            raise ConfigError(f"openai backend: timeout_s must be > 0, got {self.timeout_s!r}")
-        if not 0 <= self.top_logprobs <= 20:
-            raise ConfigError(
-                f"openai backend: top_logprobs must be in 0..20, got {self.top_logprobs!r}"
-            )
-        RetryPolicy(self.max_retries, self.retry_base_s, 2.0, self.retry_max_s)
-
-    @property
-    def retry(self) -> RetryPolicy:
-        return RetryPolicy(self.max_retries, self.retry_base_s, 2.0, self.retry_max_s)
 
 
 def _message_payload(m: Message) -> dict[str, Any]:
@@ -228,7 +183,9 @@ class OpenAIBackend:
                     "server: 'grammar', vLLM: 'guided_grammar'); OpenAI has none"
                 )
             extra[self.options.grammar_field] = args.grammar
-        base_seed = args.seed if args.seed is not None else derive_seed(self.options.seed, self._calls)
+        base_seed = (
+            args.seed if args.seed is not None else derive_seed(self.options.seed, self._calls)
+        )
         out: list[Completion] = []
         request = 0
         while len(out) < args.n:

@@ -88,6 +88,4 @@ def call_with_retries(
             )
             sleep(wait)
     seen = "; ".join(dict.fromkeys(failures))
-    raise BackendError(
-        f"LLM endpoint {endpoint} failed after {len(failures)} tries: {seen}"
-    )
+    raise BackendError(f"LLM endpoint {endpoint} failed after {len(failures)} tries: {seen}")

@@ -48,9 +48,7 @@ class Message:
         if self.role not in ROLES:
             raise ConfigError(f"unknown message role {self.role!r}; accepted: {', '.join(ROLES)}")
         if not isinstance(self.content, str):
-            raise ConfigError(
-                f"message content must be a str, got {type(self.content).__name__}"
-            )
+            raise ConfigError(f"message content must be a str, got {type(self.content).__name__}")
         if self.image is not None and not isinstance(self.image, bytes | bytearray):
             raise ConfigError(f"message image must be PNG bytes, got {type(self.image).__name__}")
 

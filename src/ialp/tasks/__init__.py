@@ -55,6 +55,14 @@ class Task:
     def object_names(self) -> list[str]:
         return [o.name for o in self.objects]
 
+    def relevant_objects(self) -> tuple[TypedObject, ...]:
+        """The objects the gold goal and the reference plan mention (the task's own objects)."""
+        from ialp.pddl.logic import atoms_of
+
+        names = {arg for atom in atoms_of(self.goal) for arg in atom.args}
+        names |= {arg for action in self.reference_plan for arg in action.args}
+        return tuple(o for o in self.objects if o.name in names)
+
 
 def _fail(path: str, field: str, msg: str) -> TaskError:
     return TaskError(f"{path}: field '{field}': {msg}")

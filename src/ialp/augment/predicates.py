@@ -1,0 +1,91 @@
+"""The predicate library: every predicate of the problem is answered by a plugin.
+
+Promptable and grounding predicates share one contract, :class:`Predicate`:
+``evaluate(observation, args, context) -> Fact``. ialp registers one plugin per predicate of
+the room domain in :data:`PREDICATES`; a user adds a predicate (a new perception mechanism, a
+new prompt) by registering a plugin under the predicate's name. The augmenter looks plugins up
+by predicate name, so a domain with new predicates only needs new plugins, not a new core.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from typing import Any, Literal, Protocol, runtime_checkable
+
+from ialp.augment.facts import Fact
+from ialp.pddl.logic import Atom
+from ialp.registry import Registry
+from ialp.world.base import Observation
+
+__all__ = [
+    "PREDICATES",
+    "Predicate",
+    "PredicateContext",
+    "PerceptPredicate",
+]
+
+Kind = Literal["promptable", "grounding"]
+
+
+@dataclass
+class PredicateContext:
+    """What a predicate plugin may use beyond the observation (shared within one step)."""
+
+    instruction: str = ""
+    history: list[str] = field(default_factory=list)
+    backend: Any = None  # ialp.llm Backend for promptable predicates
+    vlm: Any = None  # a vision-capable Backend, when configured
+    belief: Mapping[Atom, Fact] = field(default_factory=dict)
+    options: dict[str, Any] = field(default_factory=dict)
+
+
+@runtime_checkable
+class Predicate(Protocol):
+    """One predicate of the library."""
+
+    name: str
+    kind: Kind
+
+    def evaluate(
+        self, observation: Observation, args: tuple[str, ...], context: PredicateContext
+    ) -> Fact: ...
+
+
+@dataclass(frozen=True)
+class PerceptPredicate:
+    """A predicate read from the robot's perception outputs (:class:`~ialp.world.Percept`).
+
+    The world's perception stack computes these (a voxel map and A* for ``find``, a segmenter
+    for ``detected``, a grasp sampler for ``graspable``...); this plugin turns the latest
+    percept into a fact with its evidence. With no percept the value is False (closed world)
+    and the evidence says that nothing was perceived.
+    """
+
+    name: str
+    kind: Kind = "grounding"
+    source_prefix: str = "perception"
+
+    def evaluate(
+        self, observation: Observation, args: tuple[str, ...], context: PredicateContext
+    ) -> Fact:
+        p = observation.percept(self.name, args)
+        atom = Atom(self.name, args)
+        if p is None:
+            return Fact(atom, False, f"{self.source_prefix}:none", {"note": "no percept"})
+        evidence = {"mechanism": p.mechanism, **dict(p.evidence)}
+        if p.confidence != 1.0:
+            evidence["confidence"] = p.confidence
+        return Fact(atom, p.value, f"{self.source_prefix}:{p.mechanism}", evidence)
+
+
+PREDICATES: Registry[Predicate] = Registry("predicate")
+
+for _name in ("at", "find", "detected", "graspable", "reachable", "placeable"):
+    PREDICATES.register(
+        _name,
+        PerceptPredicate,
+        summary=f"grounding predicate {_name}, read from the robot's perception outputs",
+        defaults={"name": _name},
+        tags=("grounding",),
+    )

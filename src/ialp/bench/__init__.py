@@ -1,0 +1,1 @@
+"""Benchmarks: figures printed by `ialp bench ...`."""

@@ -1,0 +1,720 @@
+"""The embedded backend: a GGUF model from a PyPI package, run in-process by llama.cpp.
+
+How it evaluates (the reasons are speed and memory on a small CPU machine):
+
+* **one prompt evaluation, logits of the last token only.** ``logits_all`` is never used
+  (it costs gigabytes for a 262k vocabulary). Log-probabilities are computed from the logits
+  of the positions that need them.
+* **prefix cache.** The tokens held in the KV cache are remembered. A new prompt reuses the
+  longest common token prefix and only the rest is evaluated; a planner prompt whose stable
+  part (system text, domain, examples) comes first pays only for what changed. Every result
+  reports ``prompt_tokens`` and ``cached_tokens``.
+* **n samples in parallel.** ``generate(n=k)`` shares the prompt's cache cells among ``k``
+  sequences and decodes one token of every live sequence per step in one batch. Sample ``i``
+  draws from its own random stream seeded with ``(seed, i)``, so it does not depend on ``n``.
+* **scoring as a token tree.** ``score(prefix, continuations)`` puts the continuations' tokens
+  into a trie (a shared first token is evaluated once) and evaluates the trie on top of the
+  cached prefix in one batch, one sequence per continuation, logits only where a next token's
+  probability is needed. The cache is rolled back to the prefix afterwards.
+
+What the numbers mean:
+
+* A token's log-probability is the model's own log-softmax at temperature 1 of the raw logits,
+  also under ``temperature``, ``top_p`` and ``grammar``; these change which token is drawn,
+  never the reported value. So a constrained answer's ``logprob`` is what ``score()`` gives the
+  same text, and candidates from different constraints compare fairly.
+* ``score()`` tokenises each continuation on its own (no BOS, special tokens not parsed) and
+  appends it to the prefix tokens. For a chat prefix the reply starts right after the opened
+  assistant turn (SmolLM2: after ``<|im_start|>assistant\\n``; plain template: after
+  ``Assistant:\\n``). With ``include_end=True`` the end-of-turn tokens follow (``<|im_end|>``;
+  plain template: ``\\n\\n``; raw prompts: the model's end-of-sequence token).
+* A generated answer stops at an end-of-generation token (its log-probability goes to
+  ``end_logprob``), at a stop string (text cut before it; a token that straddles the cut stays
+  in ``tokens``), or at ``max_tokens`` (``finish_reason="length"``).
+* ``choices=[...]``: every choice is scored with ``score()`` (``include_end=False``) and the
+  ``n`` best are returned, highest summed log-probability first; nothing is sampled.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import ctypes
+import itertools
+import logging
+import threading
+import time
+from collections.abc import Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from ialp.errors import BackendError, BackendUnavailable, ConfigError
+from ialp.llm.base import (
+    GenerateArgs,
+    StatsCounter,
+    check_continuations,
+    check_prompt,
+    choices_to_completions,
+    derive_seed,
+)
+from ialp.llm.chat import ChatTemplate, JinjaChatTemplate, PlainChatTemplate
+from ialp.llm.models import locate_model
+from ialp.llm.options import LlamaCppOptions
+from ialp.llm.sampling import choose_token, logsumexp
+from ialp.llm.types import BackendStats, Completion, Prompt, Scored, TokenLogprob
+
+__all__ = ["LlamaCppBackend", "LlamaCppOptions"]
+
+log = logging.getLogger(__name__)
+
+_INSTALL = "pip install 'llama-cpp-python>=0.3.16'"
+
+
+class _Grammar:
+    """One GBNF grammar state (a llama.cpp grammar sampler) for one sequence."""
+
+    def __init__(self, lib: Any, vocab: Any, text: str, n_vocab: int) -> None:
+        self._lib = lib
+        ptr = lib.llama_sampler_init_grammar(vocab, text.encode("utf-8"), b"root")
+        if not ptr:
+            raise ConfigError(
+                "the GBNF grammar does not parse (llama.cpp printed the reason on stderr); "
+                'it needs a \'root\' rule, e.g. root ::= "(" [a-z ]+ ")"'
+            )
+        self._ptr = ptr
+        self._n_vocab = n_vocab
+        self._one = (lib.llama_token_data * 1)()
+        self._one_arr = lib.llama_token_data_array(
+            data=ctypes.cast(self._one, lib.llama_token_data_p), size=1, selected=-1, sorted=False
+        )
+
+    def accepts(self, token: int) -> bool:
+        self._one[0].id = token
+        self._one[0].logit = 0.0
+        self._one[0].p = 0.0
+        self._one_arr.size = 1
+        self._one_arr.selected = -1
+        self._lib.llama_sampler_apply(self._ptr, ctypes.byref(self._one_arr))
+        return bool(np.isfinite(self._one[0].logit))
+
+    def mask(self) -> np.ndarray:
+        data = np.zeros(
+            self._n_vocab,
+            dtype=np.dtype([("id", np.intc), ("logit", np.single), ("p", np.single)], align=True),
+        )
+        data["id"] = np.arange(self._n_vocab, dtype=np.intc)
+        arr = self._lib.llama_token_data_array(
+            data=data.ctypes.data_as(self._lib.llama_token_data_p),
+            size=self._n_vocab,
+            selected=-1,
+            sorted=False,
+        )
+        self._lib.llama_sampler_apply(self._ptr, ctypes.byref(arr))
+        if arr.size != self._n_vocab:  # the sampler must only mask, never drop entries
+            raise BackendError("the grammar sampler changed the candidate list")
+        return np.isfinite(data["logit"])
+
+    def accept(self, token: int) -> None:
+        self._lib.llama_sampler_accept(self._ptr, token)
+
+    def close(self) -> None:
+        if self._ptr:
+            self._lib.llama_sampler_free(self._ptr)
+            self._ptr = None
+
+
+@dataclass
+class _Sample:
+    rng: np.random.Generator
+    grammar: _Grammar | None
+    ids: list[int]
+    logprobs: list[float]
+    pieces: list[bytes]
+    logits: np.ndarray
+    finish: str = ""
+    end_logprob: float | None = None
+    cut: int | None = None  # byte length of the text when a stop string cut it
+
+
+class LlamaCppBackend:
+    """Embedded llama.cpp backend (see the module documentation)."""
+
+    name = "llama-cpp"
+
+    def __init__(self, options: LlamaCppOptions | None = None, **kwargs: Any) -> None:
+        if options is None:
+            options = LlamaCppOptions(**kwargs)
+        elif kwargs:
+            raise ConfigError("pass either options= or keyword options, not both")
+        self.options = options
+        try:
+            import llama_cpp
+        except ImportError:
+            raise BackendUnavailable(
+                f"the llama-cpp backend needs llama-cpp-python: {_INSTALL}"
+            ) from None
+        self._lib = llama_cpp
+        t0 = time.perf_counter()
+        cache_dir = Path(options.cache_dir) if options.cache_dir else None
+        if options.model_path:
+            path = Path(options.model_path).expanduser()
+            if not path.is_file():
+                raise ConfigError(f"llama-cpp backend: model_path {str(path)!r} is not a file")
+            self.model = path.stem
+            template_kind = "auto"
+        else:
+            source, path = locate_model(options.model, cache_dir)
+            self.model = source.name
+            template_kind = source.chat_template
+        self.model_path = path
+        try:
+            # The Llama object loads weights, tokenizer and metadata. Its own context is kept
+            # tiny: decoding runs in a context made below with several sequences.
+            self._llm = llama_cpp.Llama(
+                model_path=str(path),
+                n_ctx=64,
+                n_batch=64,
+                n_threads=options.n_threads,
+                verbose=options.verbose,
+            )
+        except (ValueError, RuntimeError, OSError) as e:
+            raise BackendError(f"llama.cpp could not load {path}: {e}") from None
+        self._n_vocab = self._llm.n_vocab()
+        self._vocab = llama_cpp.llama_model_get_vocab(self._llm.model)
+        self._n_seq = options.parallel + 1
+        params = llama_cpp.llama_context_default_params()
+        params.n_ctx = options.n_ctx
+        params.n_batch = options.n_batch
+        params.n_ubatch = options.n_batch
+        params.n_seq_max = self._n_seq
+        params.n_threads = options.n_threads
+        params.n_threads_batch = options.n_threads
+        params.kv_unified = True  # sequences share the prompt's cells
+        params.swa_full = True  # sliding-window layers keep every cell, so rollback is exact
+        params.no_perf = True
+        ctx = llama_cpp.llama_init_from_model(self._llm.model, params)
+        if not ctx:
+            self._llm.close()
+            raise BackendError(
+                f"llama.cpp could not make a context of {options.n_ctx} tokens for {path}"
+            )
+        self._ctx = ctx
+        self._n_ctx = llama_cpp.llama_n_ctx(ctx)
+        self._mem = llama_cpp.llama_get_memory(ctx)
+        self._batch = llama_cpp.llama_batch_init(options.n_batch, 0, self._n_seq)
+        self._template = self._make_template(template_kind)
+        self._eos = self._llm.token_eos()
+        self._pieces: dict[int, bytes] = {}
+        self._cached: list[int] = []  # tokens of sequence 0 in the KV cache
+        self._last_logits: tuple[int, np.ndarray] | None = None
+        self._lock = threading.RLock()
+        self._stats = StatsCounter()
+        self._calls = 0
+        self.load_s = time.perf_counter() - t0
+        log.info("loaded %s (%s) in %.2f s", self.model, path, self.load_s)
+
+    def __repr__(self) -> str:
+        return f"LlamaCppBackend(model={self.model!r}, n_ctx={self._n_ctx})"
+
+    # -- text <-> tokens ---------------------------------------------------------------------
+
+    def _make_template(self, kind: str) -> ChatTemplate:
+        wanted = self.options.chat_template if self.options.chat_template != "auto" else kind
+        source = self._llm.metadata.get("tokenizer.chat_template")
+        if wanted == "plain" or (wanted == "auto" and not source):
+            return PlainChatTemplate()
+        if not source:
+            raise ConfigError(
+                f"model {self.model!r} has no chat template in its GGUF file; "
+                "use chat_template='plain'"
+            )
+        bos = self._llm.token_bos()
+        eos = self._llm.token_eos()
+        return JinjaChatTemplate(
+            source,
+            bos_token=self._token_text(bos) if bos >= 0 else "",
+            eos_token=self._token_text(eos) if eos >= 0 else "",
+        )
+
+    def _token_text(self, token: int) -> str:
+        return self._llm.detokenize([token], special=True).decode("utf-8", errors="replace")
+
+    def _piece(self, token: int) -> bytes:
+        piece = self._pieces.get(token)
+        if piece is None:
+            piece = self._llm.detokenize([token], special=False)
+            self._pieces[token] = piece
+        return piece
+
+    @property
+    def chat_template(self) -> ChatTemplate:
+        return self._template
+
+    def render(self, prompt: Prompt) -> str:
+        """The text the model reads for ``prompt`` (a chat rendered with its turn opened)."""
+        if isinstance(prompt, str):
+            return prompt
+        for m in prompt:
+            if m.image is not None:
+                raise BackendError(
+                    f"the llama-cpp backend ({self.model}) cannot read images; "
+                    "use a vision model through the openai backend"
+                )
+        return self._template.render(prompt)
+
+    def tokenize(self, text: str, *, prompt: bool = True) -> list[int]:
+        """Token ids of ``text``: a prompt gets BOS (where the model wants it) and special
+        tokens parsed; a continuation gets neither."""
+        return self._llm.tokenize(text.encode("utf-8"), add_bos=prompt, special=prompt)
+
+    def prompt_tokens(self, prompt: Prompt) -> list[int]:
+        tokens = self.tokenize(self.render(prompt))
+        if not tokens:
+            raise ConfigError("the prompt has no tokens")
+        return tokens
+
+    def _end_tokens(self, prompt: Prompt) -> list[int]:
+        if isinstance(prompt, str):
+            return [self._eos]
+        return self._llm.tokenize(
+            self._template.end_text.encode("utf-8"), add_bos=False, special=True
+        )
+
+    # -- KV cache ----------------------------------------------------------------------------
+
+    def _decode(self, entries: Sequence[tuple[int, int, Sequence[int], bool]]) -> list[int]:
+        """Decode one batch of ``(token, pos, seq_ids, want_logits)``; return the batch rows
+        that carry logits (read them with :meth:`_logits` before the next decode)."""
+        b = self._batch
+        rows = []
+        for i, (tok, pos, seqs, want) in enumerate(entries):
+            b.token[i] = tok
+            b.pos[i] = pos
+            b.n_seq_id[i] = len(seqs)
+            for j, s in enumerate(seqs):
+                b.seq_id[i][j] = s
+            b.logits[i] = 1 if want else 0
+            if want:
+                rows.append(i)
+        b.n_tokens = len(entries)
+        rc = self._lib.llama_decode(self._ctx, b)
+        if rc != 0:
+            self._reset_cache()
+            raise BackendError(
+                f"llama.cpp could not decode a batch of {len(entries)} tokens (code {rc}); "
+                f"the context holds {self._n_ctx} tokens"
+            )
+        return rows
+
+    def _logits(self, row: int) -> np.ndarray:
+        ptr = self._lib.llama_get_logits_ith(self._ctx, row)
+        if not ptr:
+            raise BackendError(f"llama.cpp has no logits for batch row {row}")
+        return np.ctypeslib.as_array(ptr, shape=(self._n_vocab,))
+
+    def _reset_cache(self) -> None:
+        self._lib.llama_memory_clear(self._mem, True)
+        self._cached = []
+        self._last_logits = None
+
+    def _drop_sequences(self, seqs: Sequence[int]) -> None:
+        for s in seqs:
+            self._lib.llama_memory_seq_rm(self._mem, s, -1, -1)
+
+    def _prefill(self, tokens: list[int]) -> tuple[np.ndarray, int]:
+        """Bring sequence 0 to ``tokens`` reusing the common prefix; return the logits after
+        the last token and how many tokens were reused."""
+        n = len(tokens)
+        if n >= self._n_ctx:
+            raise ConfigError(
+                f"the prompt has {n} tokens, more than the context of {self._n_ctx} (raise n_ctx)"
+            )
+        common = 0
+        for a, b in zip(self._cached, tokens, strict=False):
+            if a != b:
+                break
+            common += 1
+        saved = self._last_logits
+        if common == n == len(self._cached) and saved is not None and saved[0] == n:
+            return saved[1], n
+        if common == n:
+            common = n - 1  # the last token must run again to give its logits
+        if not self._lib.llama_memory_seq_rm(self._mem, -1, common, -1):
+            self._reset_cache()
+            common = 0
+        self._cached = tokens[:common]
+        self._last_logits = None
+        step = self.options.n_batch
+        pos = common
+        row = -1
+        while pos < n:
+            chunk = tokens[pos : pos + step]
+            last = pos + len(chunk) == n
+            entries = [
+                (t, pos + i, (0,), last and i == len(chunk) - 1) for i, t in enumerate(chunk)
+            ]
+            rows = self._decode(entries)
+            self._cached.extend(chunk)
+            pos += len(chunk)
+            if last:
+                row = rows[-1]
+        logits = self._logits(row).copy()
+        self._last_logits = (n, logits)
+        return logits, common
+
+    # -- generation --------------------------------------------------------------------------
+
+    def generate(
+        self,
+        prompt: Prompt,
+        *,
+        n: int = 1,
+        max_tokens: int = 48,
+        temperature: float = 1.0,
+        top_p: float = 1.0,
+        stop: Sequence[str] = (),
+        grammar: str | None = None,
+        choices: Sequence[str] | None = None,
+        seed: int | None = None,
+    ) -> list[Completion]:
+        prompt = check_prompt(prompt)
+        args = GenerateArgs.check(
+            n=n,
+            max_tokens=max_tokens,
+            temperature=temperature,
+            top_p=top_p,
+            stop=stop,
+            grammar=grammar,
+            choices=choices,
+            seed=seed,
+        )
+        with self._lock:
+            self._check_open()
+            self._calls += 1
+            t0 = time.perf_counter()
+            if args.choices is not None:
+                scored = self._score(prompt, args.choices, include_end=False)
+                return choices_to_completions(
+                    scored,
+                    args.n,
+                    backend=self.name,
+                    model=self.model,
+                    latency_s=time.perf_counter() - t0,
+                )
+            tokens = self.prompt_tokens(prompt)
+            P = len(tokens)
+            if P + args.max_tokens > self._n_ctx:
+                raise ConfigError(
+                    f"prompt ({P} tokens) + max_tokens ({args.max_tokens}) exceed the context "
+                    f"of {self._n_ctx} tokens (raise n_ctx or lower max_tokens)"
+                )
+            if P + args.n * args.max_tokens >= self._n_ctx:
+                group = max(1, (self._n_ctx - P - 1) // args.max_tokens)
+            else:
+                group = args.n
+            group = min(group, self.options.parallel)
+            stops = tuple(args.stop) + (self._template.stops if not isinstance(prompt, str) else ())
+            base_seed = (
+                args.seed if args.seed is not None else derive_seed(self.options.seed, self._calls)
+            )
+            logits, cached = self._prefill(tokens)
+            prefill_s = time.perf_counter() - t0
+            out: list[Completion] = []
+            for start in range(0, args.n, group):
+                idx = list(range(start, min(args.n, start + group)))
+                samples = self._sample_group(P, logits, idx, args, stops, base_seed)
+                for smp in samples:
+                    # only the first answer paid for the prompt; the others reused all of it
+                    out.append(self._completion(smp, P, cached if not out else P, prefill_s))
+            elapsed = time.perf_counter() - t0
+            out = [_with_latency(c, elapsed) for c in out]
+            self._stats.add(
+                calls=1,
+                prompt_tokens=P,
+                cached_tokens=cached,
+                generated_tokens=sum(c.completion_tokens for c in out),
+                seconds=elapsed,
+            )
+            return out
+
+    def _sample_group(
+        self,
+        P: int,
+        logits: np.ndarray,
+        idx: list[int],
+        args: GenerateArgs,
+        stops: tuple[str, ...],
+        base_seed: int,
+    ) -> list[_Sample]:
+        samples: list[_Sample] = []
+        seqs = [k + 1 for k in range(len(idx))]
+        try:
+            for i in idx:
+                grammar = (
+                    _Grammar(self._lib, self._vocab, args.grammar, self._n_vocab)
+                    if args.grammar is not None
+                    else None
+                )
+                samples.append(
+                    _Sample(
+                        rng=np.random.default_rng(derive_seed(base_seed, i)),
+                        grammar=grammar,
+                        ids=[],
+                        logprobs=[],
+                        pieces=[],
+                        logits=logits,
+                    )
+                )
+            for s in seqs:
+                self._lib.llama_memory_seq_cp(self._mem, 0, s, 0, P)
+            stop_bytes = [s.encode("utf-8") for s in stops]
+            for step in range(args.max_tokens):
+                entries = []
+                live = []
+                for seq, smp in zip(seqs, samples, strict=True):
+                    if smp.finish:
+                        continue
+                    self._advance(smp, args, stop_bytes)
+                    if smp.finish:
+                        continue
+                    if step == args.max_tokens - 1:
+                        smp.finish = "length"
+                        continue
+                    entries.append((smp.ids[-1], P + step, (seq,), True))
+                    live.append(smp)
+                if not entries:
+                    break
+                rows = self._decode(entries)
+                for smp, row in zip(live, rows, strict=True):
+                    smp.logits = self._logits(row).copy()
+        finally:
+            for smp in samples:
+                if smp.grammar is not None:
+                    smp.grammar.close()
+            self._drop_sequences(seqs)
+        return samples
+
+    def _advance(self, smp: _Sample, args: GenerateArgs, stop_bytes: list[bytes]) -> None:
+        """Draw one token for ``smp`` and update its state."""
+        logits = smp.logits
+        g = smp.grammar
+        token = choose_token(
+            logits,
+            temperature=args.temperature,
+            top_p=args.top_p,
+            rng=smp.rng,
+            accepts=g.accepts if g is not None else None,
+            accepted_mask=g.mask if g is not None else None,
+        )
+        lp = float(logits[token]) - logsumexp(logits)
+        if self._lib.llama_vocab_is_eog(self._vocab, token):
+            smp.finish = "stop"
+            smp.end_logprob = lp
+            return
+        if g is not None:
+            g.accept(token)
+        smp.ids.append(token)
+        smp.logprobs.append(lp)
+        smp.pieces.append(self._piece(token))
+        if stop_bytes:
+            text = b"".join(smp.pieces)
+            tail_from = max(0, len(text) - len(smp.pieces[-1]) - max(map(len, stop_bytes)))
+            cuts = [c for c in (text.find(s, tail_from) for s in stop_bytes) if c >= 0]
+            if cuts:
+                smp.cut = min(cuts)
+                smp.finish = "stop"
+
+    def _completion(self, smp: _Sample, P: int, cached: int, prefill_s: float) -> Completion:
+        ids, lps, pieces = smp.ids, smp.logprobs, smp.pieces
+        if smp.cut is not None:
+            keep, offset = 0, 0
+            for piece in pieces:
+                if offset >= smp.cut:
+                    break
+                offset += len(piece)
+                keep += 1
+            ids, lps, pieces = ids[:keep], lps[:keep], pieces[:keep]
+            text = b"".join(pieces)[: smp.cut].decode("utf-8", errors="replace")
+        else:
+            text = b"".join(pieces).decode("utf-8", errors="replace")
+        tokens = tuple(
+            TokenLogprob(p.decode("utf-8", errors="replace"), lp)
+            for p, lp in zip(pieces, lps, strict=True)
+        )
+        return Completion(
+            text=text,
+            tokens=tokens,
+            logprob=float(sum(lps)),
+            finish_reason=smp.finish or "length",
+            prompt_tokens=P,
+            cached_tokens=cached,
+            completion_tokens=len(smp.ids),
+            latency_s=prefill_s,
+            end_logprob=smp.end_logprob,
+            backend=self.name,
+            model=self.model,
+        )
+
+    # -- scoring -----------------------------------------------------------------------------
+
+    def score(
+        self, prefix: Prompt, continuations: Sequence[str], *, include_end: bool = False
+    ) -> list[Scored]:
+        prefix = check_prompt(prefix)
+        conts = check_continuations(continuations)
+        with self._lock:
+            self._check_open()
+            return self._score(prefix, conts, include_end=include_end)
+
+    def _score(self, prefix: Prompt, conts: Sequence[str], *, include_end: bool) -> list[Scored]:
+        t0 = time.perf_counter()
+        tokens = self.prompt_tokens(prefix)
+        P = len(tokens)
+        end = self._end_tokens(prefix) if include_end else []
+        cont_ids = []
+        for c in conts:
+            ids = self._llm.tokenize(c.encode("utf-8"), add_bos=False, special=False) + end
+            if not ids:
+                raise ConfigError(f"the continuation {c!r} has no tokens")
+            if P + len(ids) >= self._n_ctx:
+                raise ConfigError(
+                    f"prefix ({P} tokens) + continuation ({len(ids)} tokens) exceed the "
+                    f"context of {self._n_ctx} tokens"
+                )
+            cont_ids.append(ids)
+        prefix_logits, cached = self._prefill(tokens)
+        logprobs: list[list[float]] = [[] for _ in conts]
+        group = self.options.parallel
+        for start in range(0, len(conts), group):
+            members = list(range(start, min(len(conts), start + group)))
+            self._score_group(
+                P, prefix_logits, [cont_ids[i] for i in members], [logprobs[i] for i in members]
+            )
+        elapsed = time.perf_counter() - t0
+        out = []
+        for c, ids, lps in zip(conts, cont_ids, logprobs, strict=True):
+            toks = tuple(
+                TokenLogprob(self._piece(t).decode("utf-8", errors="replace"), lp)
+                for t, lp in zip(ids, lps, strict=True)
+            )
+            out.append(
+                Scored(
+                    text=c,
+                    logprob=float(sum(lps)),
+                    tokens=toks,
+                    prefix_tokens=P,
+                    cached_tokens=cached,
+                    latency_s=elapsed,
+                )
+            )
+        self._stats.add(
+            calls=1,
+            prompt_tokens=P,
+            cached_tokens=cached,
+            scored_tokens=sum(len(i) for i in cont_ids),
+            seconds=elapsed,
+        )
+        return out
+
+    def _score_group(
+        self,
+        P: int,
+        prefix_logits: np.ndarray,
+        conts: list[list[int]],
+        out: list[list[float]],
+    ) -> None:
+        """Score up to ``parallel`` token lists as one trie on top of the prefix."""
+        # trie nodes: token, depth, parent (-1: the prefix), sequences through it
+        node_of: dict[tuple[int, int], int] = {}
+        tokens: list[int] = []
+        depth: list[int] = []
+        seqs: list[list[int]] = []
+        paths: list[list[int]] = []
+        for k, ids in enumerate(conts):
+            parent = -1
+            path = []
+            for d, t in enumerate(ids):
+                key = (parent, t)
+                node = node_of.get(key)
+                if node is None:
+                    node = len(tokens)
+                    node_of[key] = node
+                    tokens.append(t)
+                    depth.append(d)
+                    seqs.append([])
+                seqs[node].append(k + 1)
+                path.append(node)
+                parent = node
+            paths.append(path)
+        # a node needs logits when some path continues after it
+        needs = [False] * len(tokens)
+        for path in paths:
+            for node in path[:-1]:
+                needs[node] = True
+        if P + len(tokens) > self._n_ctx:
+            raise ConfigError(
+                f"prefix ({P} tokens) + {len(tokens)} continuation tokens exceed the context "
+                f"of {self._n_ctx} tokens (raise n_ctx or lower parallel)"
+            )
+        used = list(range(1, len(conts) + 1))
+        wanted: dict[int, list[int]] = {}  # node -> child tokens whose logprob we need
+        for path in paths:
+            for a, b in itertools.pairwise(path):
+                wanted.setdefault(a, []).append(tokens[b])
+        child_lp: dict[tuple[int, int], float] = {}
+        prefix_lse = logsumexp(prefix_logits)
+        try:
+            for s in used:
+                self._lib.llama_memory_seq_cp(self._mem, 0, s, 0, P)
+            step = self.options.n_batch
+            for begin in range(0, len(tokens), step):
+                nodes = range(begin, min(len(tokens), begin + step))
+                entries = [(tokens[i], P + depth[i], seqs[i], needs[i]) for i in nodes]
+                rows = self._decode(entries)
+                with_logits = [i for i in nodes if needs[i]]
+                for node, row in zip(with_logits, rows, strict=True):
+                    logits = self._logits(row)
+                    lse = logsumexp(logits)
+                    for t in wanted.get(node, ()):
+                        child_lp[(node, t)] = float(logits[t]) - lse
+        finally:
+            self._drop_sequences(used)
+        for ids, path, lps in zip(conts, paths, out, strict=True):
+            lps.append(float(prefix_logits[ids[0]]) - prefix_lse)
+            for a, t in zip(path[:-1], ids[1:], strict=True):
+                lps.append(child_lp[(a, t)])
+
+    # -- bookkeeping -------------------------------------------------------------------------
+
+    def _check_open(self) -> None:
+        if self._ctx is None:
+            raise BackendError(f"the llama-cpp backend ({self.model}) was closed")
+
+    @property
+    def cached_tokens(self) -> int:
+        """How many prompt tokens the KV cache holds now."""
+        return len(self._cached)
+
+    def stats(self) -> BackendStats:
+        return self._stats.snapshot()
+
+    def close(self) -> None:
+        with self._lock:
+            if self._ctx is None:
+                return
+            self._lib.llama_batch_free(self._batch)
+            self._lib.llama_free(self._ctx)
+            self._ctx = None
+            self._llm.close()
+
+    def __del__(self) -> None:
+        with contextlib.suppress(Exception):  # at interpreter exit the library may be gone
+            self.close()
+
+
+def _with_latency(c: Completion, seconds: float) -> Completion:
+    data = c.to_dict()
+    data["latency_s"] = seconds
+    return Completion.from_dict(data)

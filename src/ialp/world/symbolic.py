@@ -1,0 +1,199 @@
+"""A symbolic world: the domain's own semantics as physics, with seeded faults.
+
+It is the world the closed loop runs in before a 3D simulator exists, and the reference that
+other worlds are compared with. Its "perception" reports each grounding predicate from the
+true state, flipped with probability ``percept_noise``; its gripper and joint sensors report
+``holding`` and ``opened``. A skill runs only when its preconditions truly hold, and then still
+fails with probability ``skill_failure``. Durations are modelled (a fixed number of seconds per
+skill, see :data:`NOMINAL_SECONDS`), and every result says so.
+"""
+
+from __future__ import annotations
+
+import random
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+
+from ialp.errors import ConfigError
+from ialp.pddl.logic import Atom
+from ialp.pddl.model import GroundAction, State
+from ialp.pddl.semantics import Semantics, describe_unmet
+from ialp.tasks import Task
+from ialp.world.base import WORLDS, Observation, Percept, SkillResult
+
+__all__ = ["GROUNDING", "NOMINAL_SECONDS", "SENSED", "SymbolicWorld", "SymbolicWorldConfig"]
+
+#: Grounding predicates and the perception mechanism that computes each (as in the paper).
+GROUNDING: Mapping[str, str] = {
+    "at": "visit-record",
+    "find": "voxel-map+a*",
+    "detected": "segmentation",
+    "graspable": "grasp-sampler",
+    "reachable": "reachability-map",
+    "placeable": "placement",
+}
+#: Predicates the robot's own sensors report (the fallback for holding/opened without a VLM).
+SENSED: Mapping[str, str] = {"holding": "gripper", "opened": "joint-encoder"}
+
+#: Modelled duration of each skill, seconds, by phase.
+NOMINAL_SECONDS: Mapping[str, tuple[str, float]] = {
+    "move": ("navigation", 8.0),
+    "scan": ("perception", 2.0),
+    "grasp": ("manipulation", 25.0),
+    "place": ("manipulation", 20.0),
+    "insert": ("manipulation", 35.0),
+    "lift": ("manipulation", 45.0),
+    "pull": ("manipulation", 20.0),
+    "push": ("manipulation", 15.0),
+    "rotate": ("manipulation", 20.0),
+    "reach": ("manipulation", 10.0),
+    "adjust": ("navigation", 6.0),
+}
+
+
+@dataclass(frozen=True)
+class SymbolicWorldConfig:
+    skill_failure: float = 0.0
+    percept_noise: float = 0.0
+    noisy_predicates: tuple[str, ...] = tuple(GROUNDING)
+
+    def __post_init__(self) -> None:
+        for name in ("skill_failure", "percept_noise"):
+            v = getattr(self, name)
+            if not 0.0 <= v <= 1.0:
+                raise ConfigError(f"{name} must be a probability in [0, 1], got {v}")
+        for p in self.noisy_predicates:
+            if p not in GROUNDING and p not in SENSED:
+                raise ConfigError(
+                    f"noisy_predicates: {p!r} is not a perceived predicate; accepted: "
+                    + ", ".join([*GROUNDING, *SENSED])
+                )
+
+
+@dataclass
+class SymbolicWorld:
+    """The symbolic world (see the module docstring)."""
+
+    config: SymbolicWorldConfig = field(default_factory=SymbolicWorldConfig)
+    name: str = "symbolic"
+
+    def __post_init__(self) -> None:
+        self._task: Task | None = None
+        self._state = State()
+        self._sem: Semantics | None = None
+        self._rng = random.Random(0)
+        self._step = 0
+        self._visited: list[str] = []
+        self._last: SkillResult | None = None
+
+    # --- World protocol ---
+    def reset(self, task: Task, *, seed: int | None = None) -> Observation:
+        self._task = task
+        self._state = task.init
+        self._sem = Semantics(task.domain, task.objects)
+        self._rng = random.Random(seed if seed is not None else 0)
+        self._step = 0
+        self._visited = []
+        self._last = None
+        return self.observe()
+
+    def observe(self) -> Observation:
+        task = self._require()
+        percepts = []
+        noisy = set(self.config.noisy_predicates)
+        for atom in self._perceivable(task):
+            truth = atom in self._state
+            value = truth
+            flipped = False
+            if atom.predicate in noisy and self.config.percept_noise > 0:
+                if self._rng.random() < self.config.percept_noise:
+                    value, flipped = not truth, True
+            mech = GROUNDING.get(atom.predicate) or SENSED[atom.predicate]
+            evidence: dict[str, object] = {"simulated": True}
+            if flipped:
+                evidence["noise"] = "flipped"
+            if atom.predicate == "at":
+                evidence["visited"] = list(self._visited[-3:])
+            percepts.append(Percept(atom.predicate, atom.args, value, mech, evidence))
+        return Observation(
+            step=self._step,
+            objects=task.objects,
+            percepts=tuple(percepts),
+            visited=tuple(self._visited),
+            last_result=self._last,
+            world=self.name,
+        )
+
+    def execute(self, action: GroundAction) -> SkillResult:
+        self._require()
+        sem = self._sem
+        if sem is None:  # pragma: no cover - set together with the task
+            raise ConfigError("the symbolic world has no task: call reset(task) first")
+        self._step += 1
+        if action.name in ("stop", "alert"):
+            res = SkillResult(action, True, f"{action.name} requested", ends_episode=True)
+            self._last = res
+            return res
+        phase, seconds = NOMINAL_SECONDS.get(action.name, ("manipulation", 10.0))
+        try:
+            check = sem.check(self._state, action)
+        except Exception as e:  # an action the world cannot even ground
+            res = SkillResult(action, False, f"not an action of this world: {e}", modelled=True)
+            self._last = res
+            return res
+        if not check.ok:
+            why = "; ".join(describe_unmet(u) for u in check.unmet)
+            res = SkillResult(
+                action, False, f"skill refused: {why}", {phase: seconds * 0.1}, modelled=True
+            )
+        elif self.config.skill_failure and self._rng.random() < self.config.skill_failure:
+            res = SkillResult(
+                action,
+                False,
+                f"skill failed (injected failure, p={self.config.skill_failure})",
+                {phase: seconds},
+                modelled=True,
+            )
+        else:
+            self._state = sem.apply(self._state, action)
+            if action.name == "move":
+                self._visited.append(action.args[0])
+            res = SkillResult(action, True, "done", {phase: seconds}, modelled=True)
+        self._last = res
+        return res
+
+    def true_state(self) -> State:
+        return self._state
+
+    def close(self) -> None:
+        self._task = None
+
+    # --- helpers ---
+    def _require(self) -> Task:
+        if self._task is None:
+            raise ConfigError("the symbolic world has no task: call reset(task) first")
+        return self._task
+
+    def _perceivable(self, task: Task) -> list[Atom]:
+        domain = task.domain
+        pools = domain.objects_by_type(task.objects)
+        out = []
+        for pred in (*GROUNDING, *SENSED):
+            params = domain.predicates.get(pred)
+            if params is None or len(params) != 1:
+                continue
+            for name in pools.get(params[0].type, ()):
+                out.append(Atom(pred, (name,)))
+        return out
+
+
+def _make_symbolic(**kwargs: object) -> SymbolicWorld:
+    return SymbolicWorld(SymbolicWorldConfig(**kwargs))  # type: ignore[arg-type]
+
+
+WORLDS.register(
+    "symbolic",
+    _make_symbolic,
+    summary="the domain's semantics as physics, with seeded skill failures and percept noise",
+)
+
