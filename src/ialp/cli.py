@@ -68,7 +68,7 @@ def _check_independently(text: str, source: str) -> None:
         return
     try:
         PDDLReader().parse_problem_string(text)
-    except Exception as e:  # noqa: BLE001 - report whatever the other parser says
+    except Exception as e:
         raise IalpError(f"{source}: unified-planning's PDDL reader rejects it: {e}") from None
 
 

@@ -3,7 +3,288 @@
 from __future__ import annotations
 
 import argparse
+import time
+from pathlib import Path
+from typing import Any
+
+from rich.console import Console
+from rich.live import Live
+from rich.table import Table
+
+from ialp.errors import ConfigError
+
+# --- shared options ------------------------------------------------------------------------
+
+
+def add_llm_options(p: argparse.ArgumentParser) -> None:
+    g = p.add_argument_group("LLM")
+    g.add_argument("--llm", metavar="BACKEND", help="llama-cpp (default), openai, ...")
+    g.add_argument("--model", help="model name (llama-cpp: smollm2-135m, gemma3-270m)")
+    g.add_argument("--base-url", help="OpenAI-compatible endpoint (with --llm openai)")
+    g.add_argument("--llm-config", metavar="FILE", help="TOML file with backend options")
+    g.add_argument(
+        "--llm-option",
+        metavar="KEY=VALUE",
+        action="append",
+        default=[],
+        help="any backend option (repeatable), e.g. n_threads=2",
+    )
+
+
+def _parse_value(v: str) -> Any:
+    low = v.lower()
+    if low in ("true", "false"):
+        return low == "true"
+    for cast in (int, float):
+        try:
+            return cast(v)
+        except ValueError:
+            pass
+    return v
+
+
+def make_llm(args: argparse.Namespace) -> Any:
+    from ialp.llm import make_backend
+
+    overrides: dict[str, Any] = {}
+    for item in args.llm_option:
+        if "=" not in item:
+            raise ConfigError(f"--llm-option expects KEY=VALUE, got {item!r}")
+        k, v = item.split("=", 1)
+        overrides[k.strip()] = _parse_value(v.strip())
+    if args.model:
+        overrides["model"] = args.model
+    if args.base_url:
+        overrides["base_url"] = args.base_url
+    return make_backend(args.llm, config_file=args.llm_config, **overrides)
+
+
+def add_planner_options(p: argparse.ArgumentParser) -> None:
+    from ialp.planner.core import PRESETS, SCORES, SELECTIONS, VARIANTS
+
+    g = p.add_argument_group("planner")
+    g.add_argument(
+        "--planner",
+        choices=sorted(PRESETS),
+        default="default",
+        help="preset: default (best measured) or paper (the published method)",
+    )
+    g.add_argument("--paper", action="store_true", help="same as --planner paper")
+    g.add_argument("--variant", choices=VARIANTS, help="ialp, no-feasibility, ... (ablations)")
+    g.add_argument("--k", type=int, help="candidates sampled per step (paper: 4)")
+    g.add_argument("--selection", choices=SELECTIONS)
+    g.add_argument("--constrained", action=argparse.BooleanOptionalAction, default=None)
+    g.add_argument("--examples", type=int, help="in-context worked examples")
+    g.add_argument("--score", choices=SCORES)
+    g.add_argument("--faithful", action="store_true", help="every paper prompt every step")
+
+
+def planner_from(args: argparse.Namespace) -> Any:
+    from ialp.planner.core import planner_config
+
+    overrides = {
+        k: getattr(args, k)
+        for k in ("variant", "k", "selection", "constrained", "examples", "score")
+        if getattr(args, k, None) is not None
+    }
+    overrides["seed"] = getattr(args, "seed", 0)
+    return planner_config("paper" if args.paper else args.planner, **overrides)
+
+
+# --- ialp run ------------------------------------------------------------------------------
+
+
+def cmd_run(args: argparse.Namespace, out: Console) -> int:
+    from ialp.augment.augmenter import AugmentConfig
+    from ialp.loop import run_episode
+    from ialp.planner.agent import IALPPlanner
+    from ialp.tasks import get_task
+    from ialp.world import WORLDS
+
+    task = get_task(args.task)
+    cfg = planner_from(args)
+    world = WORLDS.make(
+        args.world, skill_failure=args.skill_failure, percept_noise=args.percept_noise
+    )
+    trace = Path(args.trace) if args.trace else _default_trace(task.name)
+    with out.status("loading the LLM..."):
+        # the classical variant still uses the LLM to augment the instruction (LLM+P style)
+        backend = make_llm(args)
+    name = "-" if backend is None else f"{backend.name}:{backend.model}"
+    out.print(f"[bold]{task.title}[/bold]: {task.instruction}")
+    out.print(f"planner: {cfg.label()}    LLM: {name}    world: {world.name}")
+    planner = IALPPlanner(
+        backend,
+        task.domain,
+        cfg,
+        AugmentConfig(faithful=args.faithful, seed=args.seed),
+        task_name=task.name,
+    )
+    table = Table(expand=False)
+    for col in ("step", "action", "candidates (probability, gate)", "outcome", "calls", "s"):
+        table.add_column(col, overflow="fold")
+    t_start = time.perf_counter()
+
+    def on_step(step: int, d: Any, r: Any) -> None:
+        top = sorted(d.candidates, key=lambda c: c.score if c.passed else -1e9, reverse=True)[:3]
+        cands = ", ".join(
+            f"{c.action or c.text.strip()[:24]} {c.prob:.2f} {'ok' if c.passed else c.verdict}"
+            for c in top
+        )
+        outcome = "[green]ok[/green]" if r.ok else f"[red]{r.reason}[/red]"
+        if d.action.name in ("stop", "alert"):
+            outcome = d.reason
+        table.add_row(
+            str(step), str(d.action), cands or "-", outcome, str(d.llm_calls), f"{d.seconds:.1f}"
+        )
+
+    try:
+        with Live(table, console=out, refresh_per_second=4, transient=False):
+            res = run_episode(
+                world,
+                planner,
+                task,
+                max_steps=args.max_steps,
+                seed=args.seed,
+                trace_path=trace,
+                on_step=on_step,
+                header={"planner": cfg.label(), "llm": name},
+            )
+    finally:
+        if backend is not None:
+            backend.close()
+    verdict = "[green]SUCCESS[/green]" if res.success else "[red]FAILURE[/red]"
+    out.print(
+        f"{verdict}: ended by {res.ended_by} after {res.steps} steps; goal reached: "
+        f"{res.goal_reached}; {res.llm_calls} LLM calls; planning {res.planning_s:.1f} s; "
+        f"wall {time.perf_counter() - t_start:.1f} s"
+    )
+    out.print(f"trace: {trace}")
+    return 0 if res.success else 1
+
+
+def _default_trace(task: str) -> Path:
+    stamp = time.strftime("%Y%m%d-%H%M%S")
+    return Path("runs") / f"{task}-{stamp}.jsonl"
+
+
+# --- ialp bench ablation / episodes / llm --------------------------------------------------
+
+
+def cmd_bench_ablation(args: argparse.Namespace, out: Console) -> int:
+    from rich.progress import Progress
+
+    from ialp.bench.ablation import ABLATION_CONFIGS, markdown_table, run_ablation, write_ablation
+
+    configs = args.configs or list(ABLATION_CONFIGS)
+    needs_llm = any(
+        ABLATION_CONFIGS[c].variant != "classical" for c in configs if c in ABLATION_CONFIGS
+    )
+    backend = make_llm(args) if needs_llm else None
+    model = "-" if backend is None else f"{backend.name}:{backend.model}"
+    n_tasks = len(args.tasks) if args.tasks else 5
+    total = len(configs) * n_tasks * args.obs
+    try:
+        with Progress(console=out) as progress:
+            bar = progress.add_task("ablation", total=total)
+            rows, outcomes = run_ablation(
+                backend,
+                configs=configs,
+                tasks=args.tasks or None,
+                n_obs=args.obs,
+                seed=args.seed,
+                progress=lambda desc, k: progress.update(bar, advance=k, description=desc),
+            )
+    finally:
+        if backend is not None:
+            backend.close()
+    out_dir = Path(args.out) / model.replace(":", "_").replace("/", "_")
+    paths = write_ablation(rows, outcomes, out_dir, model=model)
+    out.print(markdown_table([r for r in rows if r.task == "all" or args.per_task], model=model))
+    for k, p in paths.items():
+        out.print(f"{k}: {p}")
+    return 0
+
+
+def cmd_bench_episodes(args: argparse.Namespace, out: Console) -> int:
+    from ialp.bench.episodes import run_episodes, write_episodes
+
+    cfg = planner_from(args)
+    backend = make_llm(args)  # augmentation needs it for every variant
+    model = f"{backend.name}:{backend.model}"
+    try:
+        report = run_episodes(
+            backend,
+            cfg,
+            tasks=args.tasks or None,
+            episodes=args.episodes,
+            skill_failure=args.skill_failure,
+            percept_noise=args.percept_noise,
+            seed=args.seed,
+            max_steps=args.max_steps,
+            faithful=args.faithful,
+            compare_faithful=args.compare_faithful,
+            console=out,
+        )
+    finally:
+        if backend is not None:
+            backend.close()
+    out_dir = Path(args.out) / model.replace(":", "_").replace("/", "_")
+    paths = write_episodes(report, out_dir, model=model)
+    out.print(report.markdown(model=model))
+    for k, p in paths.items():
+        out.print(f"{k}: {p}")
+    return 0
+
+
+def cmd_bench_llm(args: argparse.Namespace, out: Console) -> int:
+    from ialp.bench.llm import bench_llm_command
+
+    return bench_llm_command(args.backends or None, args.k, out)
 
 
 def register(sub: argparse._SubParsersAction, bsub: argparse._SubParsersAction) -> None:
     """Add ``ialp run`` and the LLM/loop benchmarks to the parser."""
+    s = sub.add_parser("run", help="run a whole task in a world with the LLM planner")
+    s.add_argument("task", help="task name (see `ialp tasks`) or a task .toml file")
+    s.add_argument("--world", default="symbolic", help="world to run in (default: symbolic)")
+    s.add_argument("--skill-failure", type=float, default=0.0, help="skill failure probability")
+    s.add_argument("--percept-noise", type=float, default=0.0, help="percept flip probability")
+    s.add_argument("--max-steps", type=int, default=25)
+    s.add_argument("--seed", type=int, default=0)
+    s.add_argument("--trace", help="trace file (default: runs/TASK-TIME.jsonl)")
+    add_llm_options(s)
+    add_planner_options(s)
+    s.set_defaults(func=cmd_run)
+
+    b = bsub.add_parser("ablation", help="the paper's ablation over random observation sets")
+    b.add_argument("--configs", nargs="*", help="configurations (default: all)")
+    b.add_argument("--tasks", nargs="*", help="tasks (default: all five)")
+    b.add_argument("--obs", type=int, default=20, help="observation sets per task (paper: 20)")
+    b.add_argument("--seed", type=int, default=0)
+    b.add_argument("--out", default="runs/bench", help="output folder")
+    b.add_argument("--per-task", action="store_true", help="print per-task rows too")
+    add_llm_options(b)
+    b.set_defaults(func=cmd_bench_ablation)
+
+    b = bsub.add_parser("episodes", help="seeded whole episodes in the symbolic world")
+    b.add_argument("--tasks", nargs="*", help="tasks (default: all five)")
+    b.add_argument("--episodes", type=int, default=5, help="episodes per task")
+    b.add_argument("--skill-failure", type=float, default=0.1)
+    b.add_argument("--percept-noise", type=float, default=0.0)
+    b.add_argument("--max-steps", type=int, default=25)
+    b.add_argument("--seed", type=int, default=0)
+    b.add_argument("--out", default="runs/bench", help="output folder")
+    b.add_argument(
+        "--compare-faithful",
+        action="store_true",
+        help="also run --faithful on one episode per task and print the time/token ratio",
+    )
+    add_llm_options(b)
+    add_planner_options(b)
+    b.set_defaults(func=cmd_bench_episodes)
+
+    b = bsub.add_parser("llm", help="LLM backend speed, memory and cache figures")
+    b.add_argument("--backends", nargs="*", help="e.g. llama-cpp:smollm2-135m")
+    b.add_argument("--k", type=int, default=4)
+    b.set_defaults(func=cmd_bench_llm)

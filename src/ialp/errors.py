@@ -10,16 +10,16 @@ import difflib
 from collections.abc import Iterable
 
 __all__ = [
-    "IalpError",
-    "ConfigError",
-    "DomainError",
-    "ParseError",
     "ActionError",
-    "TaskError",
-    "UnknownNameError",
     "BackendError",
     "BackendUnavailable",
+    "ConfigError",
+    "DomainError",
+    "IalpError",
+    "ParseError",
     "PlannerError",
+    "TaskError",
+    "UnknownNameError",
     "did_you_mean",
 ]
 

@@ -15,7 +15,7 @@ from typing import Any, Generic, TypeVar
 
 from ialp.errors import ConfigError, UnknownNameError
 
-__all__ = ["Spec", "Registry"]
+__all__ = ["Registry", "Spec"]
 
 T = TypeVar("T")
 

@@ -2,26 +2,21 @@
 
 from __future__ import annotations
 
+import random
+import re
+
 import pytest
 from hypothesis import assume, example, given, settings
 from hypothesis import strategies as st
 
 from ialp.errors import ActionError, IalpError, ParseError
-from ialp.pddl import GroundAction, parse_action, room_domain
+from ialp.pddl import GroundAction, parse_action, room_domain, semantics_for
+from ialp.pddl.text import strip_wrappers
 from ialp.tasks import get_task
 
 ROOM = room_domain()
 OBJECTS = get_task("place_box").objects
-SEM_GROUND = None  # filled lazily (grounding is cheap but not free)
-
-
-def ground_actions() -> list[GroundAction]:
-    from ialp.pddl import semantics_for
-
-    return semantics_for(ROOM, tuple(sorted(OBJECTS))).ground_actions
-
-
-GROUND = ground_actions()
+GROUND = semantics_for(ROOM, tuple(sorted(OBJECTS))).ground_actions
 GROUND_SET = frozenset(GROUND)
 NAMES = sorted(ROOM.actions)
 OBJECT_NAMES = sorted(o.name for o in OBJECTS)
@@ -151,44 +146,48 @@ def test_empty_parentheses_and_bare_commas_raise_action_error(text):
 
 # --- properties -----------------------------------------------------------------------------------
 
-SPACE = st.text(alphabet=" \t\n", min_size=1, max_size=3)
-OPT_SPACE = st.text(alphabet=" \t\n", max_size=3)
+SPACES = [" ", "  ", "\t", "\n", " \n  ", "\u00a0"]
+OPT_SPACES = ["", "", "", " ", "  ", "\t", "\n", " \n "]
+WRAPS = ["", "", "", "`", "``", "'", '"', "```\n", "```pddl\n"]
+SEEDS = st.integers(min_value=0, max_value=2**64)
+# Strategies draw one ground action and one seed; the rendering itself is plain Python
+# (random.Random(seed)), which keeps 3000 examples fast. derandomize=True makes it all fixed.
 
 
-@st.composite
-def random_case(draw, word: str) -> str:
-    flips = draw(st.lists(st.booleans(), min_size=len(word), max_size=len(word)))
-    return "".join(c.upper() if f else c for c, f in zip(word, flips, strict=True))
+def random_case(rng: random.Random, word: str) -> str:
+    return "".join(c.upper() if rng.random() < 0.5 else c for c in word)
 
 
-@st.composite
-def renderings(draw) -> tuple[GroundAction, str]:
-    """A ground action of the room and one way an LLM might write it."""
-    action = draw(st.sampled_from(GROUND))
-    name = draw(random_case(action.name))
-    args = [draw(random_case(a)) for a in action.args]
-    form = draw(st.sampled_from(["paren", "call", "bare"]))
+def render(action: GroundAction, rng: random.Random) -> str:
+    """One way an LLM might write ``action``: any form, case, spacing, period and wrapper."""
+    name = random_case(rng, action.name)
+    args = [random_case(rng, a) for a in action.args]
+    opt = lambda: rng.choice(OPT_SPACES)  # noqa: E731
+    form = rng.choice(["paren", "call", "bare"])
     if form == "paren":
-        sep = [draw(st.one_of(SPACE, st.builds(lambda a, b: a + "," + b, OPT_SPACE, OPT_SPACE)))
-               for _ in args]
-        body = name + "".join(s + a for s, a in zip(sep, args, strict=True))
-        text = f"({draw(OPT_SPACE)}{body}{draw(OPT_SPACE)})"
+        seps = [rng.choice(SPACES) if rng.random() < 0.7 else opt() + "," + opt() for _ in args]
+        body = name + "".join(sep + a for sep, a in zip(seps, args, strict=True))
+        text = f"({opt()}{body}{opt()})"
     elif form == "call":
-        inner = ",".join(draw(OPT_SPACE) + a + draw(OPT_SPACE) for a in args)
-        if not args:
-            inner = draw(OPT_SPACE)
-        text = f"{name}{draw(OPT_SPACE)}({inner})"
+        inner = ",".join(opt() + a + opt() for a in args) if args else opt()
+        text = f"{name}{opt()}({inner})"
     else:
-        seps = [draw(st.sampled_from([" ", "  ", "\t", ", ", " , "])) for _ in args]
-        text = name + "".join(s + a for s, a in zip(seps, args, strict=True))
-    if draw(st.booleans()):
+        seps = [rng.choice([" ", "  ", "\t", ", ", " , ", "\u00a0"]) for _ in args]
+        text = name + "".join(sep + a for sep, a in zip(seps, args, strict=True))
+    if rng.random() < 0.3:
         text += "."
-    wrap = draw(st.sampled_from(["", "`", "``", "'", '"', "```\n", "```pddl\n"]))
+    wrap = rng.choice(WRAPS)
     if wrap.startswith("```"):
         text = f"{wrap}{text}\n```"
     elif wrap:
         text = f"{wrap}{text}{wrap}"
-    return action, draw(OPT_SPACE) + text + draw(OPT_SPACE)
+    return opt() + text + opt()
+
+
+@st.composite
+def renderings(draw) -> tuple[GroundAction, str]:
+    action = draw(st.sampled_from(GROUND))
+    return action, render(action, random.Random(draw(SEEDS)))
 
 
 @settings(max_examples=3000)
@@ -199,35 +198,37 @@ def test_valid_structured_inputs_parse_to_the_right_ground_action(case):
     assert parse(text) == action
 
 
-def mutate(draw, text: str) -> str:
-    ops = draw(st.lists(st.integers(0, 5), min_size=1, max_size=3))
-    for op in ops:
-        i = draw(st.integers(0, max(len(text) - 1, 0)))
-        c = draw(st.sampled_from(list("()`,.;:'\" _-?!\n\t") + ["xx", "```", "(and", "))"]))
+PUNCTUATION = [*"()`,.;:'\" _-?!\n\t", "xx", "```", "(and", "))", "\u00a0", "\u200b"]
+
+
+def mutate(rng: random.Random, text: str) -> str:
+    """A near miss: a few typos, stray punctuation, extra or swapped real names."""
+    for _ in range(rng.randint(1, 3)):
+        op = rng.randrange(6)
+        i = rng.randrange(max(len(text), 1))
         if op == 0 and text:
             text = text[:i] + text[i + 1 :]  # drop a character
         elif op == 1:
-            text = text[:i] + c + text[i:]  # insert punctuation
+            text = text[:i] + rng.choice(PUNCTUATION) + text[i:]  # insert punctuation
         elif op == 2 and text:
             text = text[:i] + text[i] * 2 + text[i + 1 :]  # double a character
         elif op == 3 and len(text) > 1:
             j = min(i + 1, len(text) - 1)
             text = text[:i] + text[j] + text[i] + text[j + 1 :]  # swap neighbours
         elif op == 4:
-            text = text + " " + draw(st.sampled_from(OBJECT_NAMES + NAMES))  # extra word
+            text = text + " " + rng.choice(OBJECT_NAMES + NAMES)  # an extra word
         else:
             words = text.split()
-            if words:  # replace a word by another real name (maybe of the wrong type)
-                k = draw(st.integers(0, len(words) - 1))
-                words[k] = draw(st.sampled_from(OBJECT_NAMES + NAMES))
+            if words:  # a word replaced by another real name (maybe of the wrong type)
+                words[rng.randrange(len(words))] = rng.choice(OBJECT_NAMES + NAMES)
                 text = " ".join(words)
     return text
 
 
 @st.composite
 def near_misses(draw) -> str:
-    _, text = draw(renderings())
-    return mutate(draw, text)
+    action, text = draw(renderings())
+    return mutate(random.Random(draw(SEEDS)), text)
 
 
 def only_action_errors(text: str) -> None:
@@ -243,29 +244,33 @@ def only_action_errors(text: str) -> None:
 @settings(max_examples=3000)
 @given(near_misses())
 def test_near_misses_raise_only_action_error_or_parse_to_a_valid_action(text):
-    assume("()" not in text.replace(" ", "") and text.strip(" \t\n`'\".,") not in ("", "(,)"))
+    assume(_has_a_word(text))
     only_action_errors(text)
 
 
 @settings(max_examples=3000)
 @given(st.text(max_size=60))
 def test_arbitrary_text_raises_only_action_error(text):
-    assume(_split_is_nonempty(text))
+    assume(_has_a_word(text))
     only_action_errors(text)
 
 
 @settings(max_examples=3000)
 @given(st.text(alphabet="()`'\",.;: \n\tgraspmoveplacebox_-", max_size=40))
 def test_arbitrary_action_like_text_raises_only_action_error(text):
-    assume(_split_is_nonempty(text))
+    assume(_has_a_word(text))
     only_action_errors(text)
 
 
-def _split_is_nonempty(text: str) -> bool:
-    """False for the inputs of the known IndexError bug (see the xfail test above)."""
-    from ialp.pddl.text import _split
+def _has_a_word(text: str) -> bool:
+    """False exactly for the inputs of the known IndexError bug: after the wrappers and a
+    trailing period are removed, only whitespace, parentheses and commas are left."""
+    t = strip_wrappers(text).rstrip(".").strip()
+    return re.search(r"[^\s(),]", t) is not None
 
-    try:
-        return bool(_split(text))
-    except ActionError:
-        return True
+
+@pytest.mark.xfail(strict=True, reason="IndexError escapes parse_action (see above)")
+@settings(max_examples=300)
+@given(st.text(alphabet=" (),`.\n", min_size=1, max_size=12))
+def test_punctuation_only_text_raises_only_action_error(text):
+    only_action_errors(text)

@@ -20,9 +20,9 @@ from ialp.world.base import Observation
 
 __all__ = [
     "PREDICATES",
+    "PerceptPredicate",
     "Predicate",
     "PredicateContext",
-    "PerceptPredicate",
 ]
 
 Kind = Literal["promptable", "grounding"]

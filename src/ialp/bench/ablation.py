@@ -143,7 +143,9 @@ def run_ablation(
         cfg = ABLATION_CONFIGS[name]
         for t in task_list:
             examples = worked_examples(t.name, cfg.examples)
-            sel = ActionSelector(backend if cfg.variant != "classical" else None, cfg, examples=examples)
+            sel = ActionSelector(
+                backend if cfg.variant != "classical" else None, cfg, examples=examples
+            )
             for i, state in enumerate(sets[t.name]):
                 ctx = PlanningContext(
                     t.instruction, t.domain, t.relevant_objects(), state, t.goal, "none yet"
@@ -275,5 +277,3 @@ def plot_ablation(rows: Sequence[AblationRow], path: Path, *, model: str = "") -
     fig.tight_layout(rect=(0, 0.12 + 0.03 * (len(labels) // 4), 1, 0.95))
     fig.savefig(path, dpi=120)
     plt.close(fig)
-
-

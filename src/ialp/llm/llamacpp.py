@@ -692,6 +692,12 @@ class LlamaCppBackend:
         if self._ctx is None:
             raise BackendError(f"the llama-cpp backend ({self.model}) was closed")
 
+    def clear_cache(self) -> None:
+        """Forget the cached prompt: the next call evaluates its whole prompt."""
+        with self._lock:
+            self._check_open()
+            self._reset_cache()
+
     @property
     def cached_tokens(self) -> int:
         """How many prompt tokens the KV cache holds now."""

@@ -13,33 +13,33 @@ from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
 
 __all__ = [
-    "Param",
-    "Formula",
-    "Atom",
-    "Equals",
-    "Not",
-    "And",
-    "Or",
-    "Imply",
-    "Forall",
-    "Exists",
-    "TRUE",
     "FALSE",
-    "Literal",
-    "When",
-    "ForallEffect",
-    "EffectItem",
+    "TRUE",
+    "And",
+    "Atom",
     "CondLiteral",
-    "is_variable",
-    "substitute",
+    "EffectItem",
+    "Equals",
+    "Exists",
+    "Forall",
+    "ForallEffect",
+    "Formula",
+    "Imply",
+    "Literal",
+    "Not",
+    "Or",
+    "Param",
+    "When",
+    "atoms_of",
+    "compile_formula",
+    "conjuncts",
     "ground",
     "ground_effects",
     "holds",
-    "unmet",
-    "conjuncts",
-    "atoms_of",
+    "is_variable",
+    "substitute",
     "to_pddl",
-    "compile_formula",
+    "unmet",
 ]
 
 
@@ -354,7 +354,7 @@ def compile_formula(f: Formula) -> Callable[[frozenset[Atom]], bool]:
 
     body = expr(f)
     namespace: dict[str, object] = {v: k for k, v in names.items()}
-    exec(f"def _holds(S):\n    return {body}\n", namespace)  # noqa: S102 - generated from atoms
+    exec(f"def _holds(S):\n    return {body}\n", namespace)
     return namespace["_holds"]  # type: ignore[return-value]
 
 

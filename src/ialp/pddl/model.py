@@ -19,13 +19,13 @@ from ialp.pddl.logic import (
 )
 
 __all__ = [
-    "TypedObject",
-    "State",
-    "GroundAction",
+    "ROOT_TYPE",
     "ActionSchema",
     "Domain",
+    "GroundAction",
     "Problem",
-    "ROOT_TYPE",
+    "State",
+    "TypedObject",
 ]
 
 ROOT_TYPE = "object"

@@ -105,7 +105,7 @@ class Oracle:
         return None if p is None else len(p)
 
     def optimal_next_actions(self, state: State, goal: Formula) -> NextActions:
-        """All first actions of optimal plans (``{stop}`` at the goal, ``{alert}`` if unsolvable)."""
+        """All first actions of optimal plans ({stop} at the goal, {alert} if unsolvable)."""
         key = (state, goal)
         if key in self._cache:
             return self._cache[key]
@@ -174,7 +174,7 @@ class Oracle:
                         "or use engine='fast-downward')"
                     )
             if goals:
-                return self._extract(start, goals, parents, depth, all_first) + (len(depth),)
+                return (*self._extract(start, goals, parents, depth, all_first), len(depth))
             frontier = nxt_frontier
         return None
 
@@ -218,7 +218,10 @@ def _fast_downward(
         from unified_planning.engines import PlanGenerationResultStatus as S
         from unified_planning.io import PDDLReader
     except ImportError as e:  # pragma: no cover - a dependency of ialp
-        raise PlannerError(f"unified-planning is not installed ({e}); pip install unified-planning up-fast-downward") from None
+        raise PlannerError(
+            f"unified-planning is not installed ({e}); "
+            "pip install unified-planning up-fast-downward"
+        ) from None
     domain_text = _domain_text(domain)
     problem_text = write_problem(domain, objects, state, goal, name="oracle")
     problem = PDDLReader().parse_problem_string(domain_text, problem_text)
@@ -236,7 +239,11 @@ def _fast_downward(
         raise PlannerError(f"Fast Downward returned no plan (status {result.status.name})")
     out = []
     for ai in result.plan.actions:
-        out.append(GroundAction(ai.action.name.lower(), tuple(str(p).lower() for p in ai.actual_parameters)))
+        out.append(
+            GroundAction(
+                ai.action.name.lower(), tuple(str(p).lower() for p in ai.actual_parameters)
+            )
+        )
     return tuple(out)
 
 

@@ -13,7 +13,7 @@ import logging
 from collections.abc import Iterator, Sequence
 from pathlib import Path
 
-from ialp.errors import DomainError, ParseError, UnknownNameError
+from ialp.errors import DomainError, ParseError
 from ialp.pddl.logic import (
     TRUE,
     And,
@@ -35,14 +35,14 @@ from ialp.pddl.logic import (
 from ialp.pddl.model import ROOT_TYPE, ActionSchema, Domain, Problem, State, TypedObject
 
 __all__ = [
-    "parse_domain",
-    "parse_problem",
+    "SList",
+    "Sym",
     "load_domain",
     "load_problem",
-    "parse_sexpr",
+    "parse_domain",
     "parse_formula",
-    "Sym",
-    "SList",
+    "parse_problem",
+    "parse_sexpr",
 ]
 
 log = logging.getLogger(__name__)
@@ -204,7 +204,7 @@ class _DomainBuilder:
             if name in self.types and self.types[name] != parent:
                 raise self.err(f"type {name} is declared twice with different parents", name)
             self.types[str(name)] = parent
-        for name, parent in list(self.types.items()):
+        for parent in list(self.types.values()):
             if parent != ROOT_TYPE and parent not in self.types:
                 self.types[parent] = ROOT_TYPE  # parents may be declared implicitly
         # cycles
@@ -415,11 +415,15 @@ class _Ctx:
             return Imply(self.formula(node[1]), self.formula(node[2]))
         if head in ("forall", "exists"):
             if len(node) != 3:
-                raise self.err(f"({head} (?x - type) FORMULA) takes a variable list and a formula", node)
+                raise self.err(
+                    f"({head} (?x - type) FORMULA) takes a variable list and a formula", node
+                )
             req = ":universal-preconditions" if head == "forall" else ":existential-preconditions"
             self.b.used.add(req)
             params = self.b.params(node[1], f"{self.what} {head}")
-            inner = _Ctx(self.b, {**self.scope, **{p.name: p.type for p in params}}, self.what, self.objects)
+            inner = _Ctx(
+                self.b, {**self.scope, **{p.name: p.type for p in params}}, self.what, self.objects
+            )
             body = inner.formula(node[2])
             return (Forall if head == "forall" else Exists)(params, body)
         if head == "=":
@@ -455,10 +459,14 @@ class _Ctx:
             return (When(self.formula(node[1]), self.effects(node[2])),)
         if head == "forall":
             if len(node) != 3:
-                raise self.err("(forall (?x - type) EFFECT) takes a variable list and an effect", node)
+                raise self.err(
+                    "(forall (?x - type) EFFECT) takes a variable list and an effect", node
+                )
             self.b.used.add(":conditional-effects")
             params = self.b.params(node[1], f"{self.what} forall")
-            inner = _Ctx(self.b, {**self.scope, **{p.name: p.type for p in params}}, self.what, self.objects)
+            inner = _Ctx(
+                self.b, {**self.scope, **{p.name: p.type for p in params}}, self.what, self.objects
+            )
             return (ForallEffect(params, inner.effects(node[2])),)
         if head in ("increase", "decrease", "assign", "scale-up", "scale-down"):
             if head == "increase" and len(node) == 3 and _show(node[1]) == "(total-cost)":
@@ -484,7 +492,8 @@ def _is_sub(b: _DomainBuilder, t: str, of: str) -> bool:
 def _expect_define(forms: list, kind: str, source: str) -> SList:
     if len(forms) != 1 or not isinstance(forms[0], SList):
         raise ParseError(
-            f"expected exactly one (define ({kind} NAME) ...) form, found {len(forms)} top-level items",
+            f"expected exactly one (define ({kind} NAME) ...) form, "
+            f"found {len(forms)} top-level items",
             source=source,
             line=_line(forms[1]) if len(forms) > 1 else 1,
         )
@@ -628,7 +637,3 @@ def load_problem(path: str | Path, domain: Domain) -> Problem:
     except OSError as e:
         raise DomainError(f"cannot read problem file {p}: {e.strerror or e}") from None
     return parse_problem(text, domain, source=str(p))
-
-
-
-

@@ -19,8 +19,8 @@ from ialp.pddl.logic import (
     CondLiteral,
     Formula,
     Not,
-    ground,
     compile_formula,
+    ground,
     ground_effects,
     to_pddl,
     unmet,
@@ -45,7 +45,9 @@ class GroundInfo:
     )
 
     @classmethod
-    def build(cls, action: GroundAction, pre: Formula, effects: tuple[CondLiteral, ...]) -> GroundInfo:
+    def build(
+        cls, action: GroundAction, pre: Formula, effects: tuple[CondLiteral, ...]
+    ) -> GroundInfo:
         adds = frozenset(c.literal.atom for c in effects if c.cond == TRUE and c.literal.positive)
         dels = frozenset(
             c.literal.atom for c in effects if c.cond == TRUE and not c.literal.positive
@@ -86,7 +88,9 @@ class Check:
     def reason(self) -> str:
         if self.ok:
             return f"{self.action} is executable"
-        return f"{self.action} is not executable: " + "; ".join(describe_unmet(u) for u in self.unmet)
+        return f"{self.action} is not executable: " + "; ".join(
+            describe_unmet(u) for u in self.unmet
+        )
 
 
 class Semantics:

@@ -41,7 +41,9 @@ def _split(text: str) -> list[str]:
         raise ActionError("empty action text; expected e.g. (grasp paper_box)")
     if t.startswith("("):
         if not t.endswith(")"):
-            raise ActionError(f"unbalanced parentheses in {text!r}; expected e.g. (grasp paper_box)")
+            raise ActionError(
+                f"unbalanced parentheses in {text!r}; expected e.g. (grasp paper_box)"
+            )
         inner = t[1:-1]
         if "(" in inner or ")" in inner:
             raise ActionError(f"nested parentheses in {text!r}; expected e.g. (grasp paper_box)")

@@ -7,7 +7,7 @@ from collections.abc import Iterable, Sequence
 from ialp.pddl.logic import TRUE, Formula, to_pddl
 from ialp.pddl.model import Domain, State, TypedObject
 
-__all__ = ["write_problem", "write_objects"]
+__all__ = ["write_objects", "write_problem"]
 
 
 def write_objects(objects: Iterable[TypedObject], indent: str = "        ") -> list[str]:

@@ -45,9 +45,7 @@ __all__ = [
 log = logging.getLogger(__name__)
 
 #: The paper's feasibility (grounding) predicates, hidden from the LLM by ``no-feasibility``.
-GROUNDING_PREDICATES = frozenset(
-    {"at", "find", "detected", "graspable", "reachable", "placeable"}
-)
+GROUNDING_PREDICATES = frozenset({"at", "find", "detected", "graspable", "reachable", "placeable"})
 VARIANTS = ("ialp", "no-feasibility", "no-optimal-selection", "classical")
 SELECTIONS = ("sample", "exhaustive")
 SCORES = ("logprob", "mean-logprob", "saycan")
@@ -206,6 +204,8 @@ class Decision:
     completion_tokens: int = 0
     seconds: float = 0.0
     config: str = ""
+    facts: tuple[Any, ...] = ()  # ialp.augment.Fact values the problem was built from
+    augment: dict[str, Any] = field(default_factory=dict)  # what augmentation did this step
 
     @property
     def alert(self) -> bool:
@@ -429,7 +429,7 @@ class ActionSelector:
         else:
             best = max(passed, key=lambda c: c.score)
             why = f"highest {cfg.score} among {len(passed)} candidate(s) that passed the gate"
-        assert best.action is not None  # passed candidates are parsed  # noqa: S101
+        assert best.action is not None  # passed candidates are parsed
         return self._finish(best.action, why, scored, rounds, problem, usage, t0)
 
     def _score(self, ctx: PlanningContext, c: Candidate, gate: FeasibilityGate) -> Candidate:
@@ -439,7 +439,7 @@ class ActionSelector:
         if cfg.score == "mean-logprob":
             return replace(c, score=c.logprob / max(1, c.n_tokens))
         # SayCan's product form, in logs: log p_llm + log feasibility + log progress
-        assert c.action is not None  # noqa: S101
+        assert c.action is not None
         sem = gate.semantics
         feas = 1.0  # the gate passed it; perception confidences would multiply in here
         if c.action.name in ("stop", "alert"):
@@ -510,5 +510,3 @@ def _dedupe(items: list[tuple[str, str]]) -> list[tuple[str, str]]:
             seen.add(it)
             out.append(it)
     return out
-
-

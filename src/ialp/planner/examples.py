@@ -21,10 +21,11 @@ __all__ = ["worked_examples"]
 def worked_examples(
     exclude: str, n: int, *, tasks: Sequence[Task] | None = None
 ) -> tuple[WorkedExample, ...]:
-    """``n`` examples from tasks other than ``exclude``, at varied steps of their plans."""
+    """``n`` examples from tasks other than ``exclude`` (a task name or an instruction), at
+    varied steps of their plans."""
     if n <= 0:
         return ()
-    pool = [t for t in (tasks or iter_tasks()) if t.name != exclude]
+    pool = [t for t in (tasks or iter_tasks()) if exclude not in (t.name, t.instruction)]
     out: list[WorkedExample] = []
     for i, task in enumerate(pool):
         if len(out) >= n:

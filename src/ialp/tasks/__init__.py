@@ -26,11 +26,20 @@ from ialp.pddl import (
     parse_goal,
     room_domain,
 )
-from ialp.pddl.parser import parse_formula
 from ialp.pddl.logic import Atom
+from ialp.pddl.parser import parse_formula
 from ialp.registry import Registry
 
-__all__ = ["TASKS", "Task", "get_task", "iter_tasks", "load_task", "parse_task", "register_task_dir", "task_names"]
+__all__ = [
+    "TASKS",
+    "Task",
+    "get_task",
+    "iter_tasks",
+    "load_task",
+    "parse_task",
+    "register_task_dir",
+    "task_names",
+]
 
 _TOP = {"name", "title", "instruction", "domain", "summary", "objects", "state", "judge"}
 _STATE = {"init"}
@@ -56,11 +65,15 @@ class Task:
         return [o.name for o in self.objects]
 
     def relevant_objects(self) -> tuple[TypedObject, ...]:
-        """The objects the gold goal and the reference plan mention (the task's own objects)."""
+        """The task's own objects: those the gold goal and the reference plan mention, and what
+        they initially stand on or in (the paper box's wooden table)."""
         from ialp.pddl.logic import atoms_of
 
         names = {arg for atom in atoms_of(self.goal) for arg in atom.args}
         names |= {arg for action in self.reference_plan for arg in action.args}
+        names |= {
+            a.args[1] for a in self.init.atoms if a.predicate in ("on", "in") and a.args[0] in names
+        }
         return tuple(o for o in self.objects if o.name in names)
 
 
@@ -105,14 +118,16 @@ def parse_task(data: dict[str, Any], *, source: str, base: Path | None = None) -
     _unknown_keys(data, _TOP, path, "")
     name = _str(data, "name", path)
     if not name.replace("_", "").replace("-", "").isalnum() or not name[0].isalpha():
-        raise _fail(path, "name", f"{name!r} must be letters, digits, '_' or '-', starting with a letter")
+        raise _fail(
+            path, "name", f"{name!r} must be letters, digits, '_' or '-', starting with a letter"
+        )
     instruction = _str(data, "instruction", path)
     title = _str(data, "title", path, required=False) or name.replace("_", " ").capitalize()
     domain = _domain(_str(data, "domain", path, required=False) or "room", base, path)
 
     objs = data.get("objects")
     if not isinstance(objs, dict) or not objs:
-        raise _fail(path, "objects", "must be a table of name = \"type\" entries")
+        raise _fail(path, "objects", 'must be a table of name = "type" entries')
     objects = []
     for oname, otype in objs.items():
         if not isinstance(otype, str):
@@ -134,7 +149,7 @@ def parse_task(data: dict[str, Any], *, source: str, base: Path | None = None) -
     _unknown_keys(state, _STATE, path, "state.")
     init_list = state.get("init", [])
     if not isinstance(init_list, list):
-        raise _fail(path, "state.init", "must be a list of atoms like \"(on a b)\"")
+        raise _fail(path, "state.init", 'must be a list of atoms like "(on a b)"')
     atoms = []
     for i, text in enumerate(init_list):
         if not isinstance(text, str):
@@ -158,7 +173,7 @@ def parse_task(data: dict[str, Any], *, source: str, base: Path | None = None) -
         raise _fail(path, "judge.goal", str(e)) from None
     plan_list = judge.get("reference_plan", [])
     if not isinstance(plan_list, list):
-        raise _fail(path, "judge.reference_plan", "must be a list of actions like \"(move box)\"")
+        raise _fail(path, "judge.reference_plan", 'must be a list of actions like "(move box)"')
     plan = []
     for i, text in enumerate(plan_list):
         if not isinstance(text, str):

@@ -105,9 +105,9 @@ class SymbolicWorld:
             truth = atom in self._state
             value = truth
             flipped = False
-            if atom.predicate in noisy and self.config.percept_noise > 0:
-                if self._rng.random() < self.config.percept_noise:
-                    value, flipped = not truth, True
+            noise = self.config.percept_noise
+            if atom.predicate in noisy and noise > 0 and self._rng.random() < noise:
+                value, flipped = not truth, True
             mech = GROUNDING.get(atom.predicate) or SENSED[atom.predicate]
             evidence: dict[str, object] = {"simulated": True}
             if flipped:
@@ -196,4 +196,3 @@ WORLDS.register(
     _make_symbolic,
     summary="the domain's semantics as physics, with seeded skill failures and percept noise",
 )
-

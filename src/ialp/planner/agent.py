@@ -1,0 +1,86 @@
+"""The IALP planner for people who run their own loop: ``reset``, ``get_action``, ``update``.
+
+>>> planner = IALPPlanner(backend, room_domain())          # doctest: +SKIP
+>>> planner.reset(instruction, world.reset(task))           # doctest: +SKIP
+>>> decision = planner.get_action(world.observe())          # doctest: +SKIP
+>>> planner.update(world.execute(decision.action))          # doctest: +SKIP
+"""
+
+from __future__ import annotations
+
+from dataclasses import replace
+
+from ialp.augment.augmenter import AugmentConfig, Augmenter
+from ialp.llm import Backend
+from ialp.pddl.model import Domain, GroundAction
+from ialp.planner.core import ActionSelector, Decision, PlannerConfig, PlanningContext
+from ialp.planner.examples import worked_examples
+from ialp.world.base import Observation, SkillResult
+
+__all__ = ["IALPPlanner"]
+
+
+class IALPPlanner:
+    """Instruction augmentation + the action selector, step by step."""
+
+    def __init__(
+        self,
+        backend: Backend | None,
+        domain: Domain,
+        config: PlannerConfig,
+        augment: AugmentConfig | None = None,
+        *,
+        vlm: Backend | None = None,
+        matcher: object = None,
+        task_name: str = "",
+    ):
+        self.backend = backend
+        self.domain = domain
+        self.config = config
+        self.task_name = task_name
+        self.augmenter = Augmenter(backend, domain, augment, vlm=vlm, matcher=matcher)  # type: ignore[arg-type]
+        self.selector = ActionSelector(backend, config)
+        self._last_ctx: PlanningContext | None = None
+        self._last_action: GroundAction | None = None
+
+    def reset(self, instruction: str, observation: Observation) -> None:
+        self.augmenter.reset(instruction, observation)
+        examples = worked_examples(self.task_name or instruction, self.config.examples)
+        examples = tuple(e for e in examples if e.instruction != instruction)
+        self.selector = ActionSelector(self.backend, self.config, examples=examples)
+        self._last_ctx = None
+        self._last_action = None
+
+    def get_action(self, observation: Observation) -> Decision:
+        aug = self.augmenter.build(observation)
+        if aug.context is None:
+            return Decision(
+                action=GroundAction("alert"),
+                reason=f"alert: no valid goal could be generated ({aug.goal_error})",
+                candidates=(),
+                rounds=0,
+                problem="",
+                llm_calls=aug.llm_calls,
+                prompt_tokens=aug.prompt_tokens,
+                cached_tokens=aug.cached_tokens,
+                completion_tokens=aug.completion_tokens,
+                seconds=aug.seconds,
+                config=self.config.label(),
+                augment=aug.record,
+            )
+        d = self.selector.decide(aug.context)
+        self._last_ctx = aug.context
+        self._last_action = d.action
+        return replace(
+            d,
+            llm_calls=d.llm_calls + aug.llm_calls,
+            prompt_tokens=d.prompt_tokens + aug.prompt_tokens,
+            cached_tokens=d.cached_tokens + aug.cached_tokens,
+            completion_tokens=d.completion_tokens + aug.completion_tokens,
+            facts=aug.facts,
+            augment=aug.record,
+        )
+
+    def update(self, result: SkillResult) -> None:
+        before = self._last_ctx.state if self._last_ctx else None
+        self.augmenter.update(result.action, result, before)

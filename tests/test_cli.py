@@ -1,0 +1,45 @@
+from __future__ import annotations
+
+import pytest
+
+from ialp.cli import main
+
+
+def test_tasks_lists_the_five(capsys):
+    assert main(["tasks"]) == 0
+    out = capsys.readouterr().out
+    for name in ("place_box", "take_jacket", "take_pillbox", "insert_book", "lift_bucket"):
+        assert name in out
+
+
+@pytest.mark.parametrize(
+    "task", ["place_box", "take_jacket", "take_pillbox", "insert_book", "lift_bucket"]
+)
+def test_plan_prints_a_valid_plan(task, capsys):
+    assert main(["plan", task]) == 0
+    out = capsys.readouterr().out
+    assert "goal holds" in out and "not executable" not in out
+
+
+def test_unknown_task_is_one_clear_line(capsys):
+    assert main(["plan", "place_bx"]) == 2
+    err = capsys.readouterr().err
+    assert "did you mean 'place_box'" in err and "Traceback" not in err
+
+
+def test_domain_check_accepts_the_room_domain_and_rejects_a_broken_one(tmp_path, capsys):
+    from ialp.pddl import domain_text
+
+    good = tmp_path / "room.pddl"
+    good.write_text(domain_text())
+    assert main(["domain", "--check", str(good)]) == 0
+    bad = tmp_path / "bad.pddl"
+    bad.write_text("(define (domain d) (:predicates (p ?x)) (:action a :parameters (?x)")
+    assert main(["domain", "--check", str(bad)]) == 2
+    assert "unclosed" in capsys.readouterr().err
+    assert main(["domain", "--check", str(tmp_path / "missing.pddl")]) == 2
+
+
+def test_no_command_prints_help(capsys):
+    assert main([]) == 2
+    assert "usage" in capsys.readouterr().out
