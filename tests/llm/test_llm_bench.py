@@ -1,0 +1,74 @@
+"""The LLM benchmark (ialp.bench.llm): figures, table, command."""
+
+from __future__ import annotations
+
+import io
+
+import pytest
+from conftest import needs_llama
+from rich.console import Console
+
+from ialp.bench.llm import (
+    KNOWN_ACTIONS,
+    bench_llm_command,
+    bench_table,
+    bench_text,
+    default_targets,
+    planner_prompt,
+    run_llm_bench,
+)
+from ialp.errors import BackendUnavailable
+from ialp.llm.scripted import ScriptedBackend
+
+
+def _scripted_make(name, **kw):
+    if name == "broken":
+        raise BackendUnavailable("broken backend: pip install nothing")
+    return ScriptedBackend(lambda prompt, n: [KNOWN_ACTIONS[i % 5] for i in range(n)], model="s")
+
+
+def test_planner_prompt_is_realistic():
+    system, user = planner_prompt(0)
+    for word in ("(:action move", "(:action scan", "(:action grasp", "(:action place"):
+        assert word in system.content
+    assert user.content.count(" - ") >= 4 and "pillbox" in user.content
+    assert planner_prompt(1)[0] == system  # the stable prefix does not change between steps
+    assert planner_prompt(1)[1] != user
+    assert len(KNOWN_ACTIONS) == len(set(KNOWN_ACTIONS)) == 20
+
+
+def test_bench_figures_and_errors_with_a_double():
+    results = run_llm_bench(["scripted", "broken"], k=4, make=_scripted_make)
+    ok, broken = results
+    assert ok.error is None and ok.k == 4 and len(ok.candidates) == 4
+    assert ok.candidates == tuple(sorted(ok.candidates, key=lambda t: -t[1]))
+    assert ok.k_cold_s is not None and ok.score_s is not None and ok.load_s is not None
+    assert "no cache control" in ok.notes[0]
+    assert broken.error and "pip install nothing" in broken.error
+    text = bench_text(results)
+    assert "score 20 known actions" in text and "4 candidates, cold" in text
+    assert bench_table(results).columns[1].header == "scripted"
+
+
+def test_command_return_codes():
+    console = Console(file=io.StringIO(), width=140)
+    assert bench_llm_command(["scripted"], 2, console, make=_scripted_make) == 0
+    assert bench_llm_command(["scripted", "broken"], 2, console, make=_scripted_make) == 1
+    assert "2 candidates" in console.file.getvalue()
+
+
+def test_default_targets():
+    targets = default_targets({})
+    assert "scripted" not in " ".join(targets) and "openai" not in targets
+    assert "openai" in default_targets({"IALP_LLM_BASE_URL": "http://127.0.0.1:1/v1"})
+
+
+@pytest.mark.integration
+@needs_llama
+def test_bench_runs_on_the_embedded_model():
+    (r,) = run_llm_bench(["llama-cpp:smollm2-135m"], k=4)
+    assert r.error is None, r.error
+    assert 1200 <= r.prompt_tokens <= 1800
+    assert r.cached_share > 0.8 and r.k_cached_s < r.k_cold_s
+    assert len(r.candidates) == 4 and all(c[0].startswith("(") for c in r.candidates)
+    assert r.rss_mib < 1024
