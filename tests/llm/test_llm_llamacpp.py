@@ -48,7 +48,7 @@ def _consistent(backend, prompt, completions, tol=0.05):
     for c in completions:
         assert c.logprob == pytest.approx(sum(t.logprob for t in c.tokens), abs=1e-9)
         assert all(t.logprob <= 0 for t in c.tokens)
-        if c.finish_reason != "stop" or "".join(t.token for t in c.tokens) != c.text:
+        if "".join(t.token for t in c.tokens) != c.text:
             continue  # cut by a stop string inside a token
         (s,) = backend.score(prompt, [c.text])
         if [t.token for t in s.tokens] != [t.token for t in c.tokens]:

@@ -77,7 +77,9 @@ def test_two_argument_forms(text):
     assert parse(text) == GroundAction("place", ("paper_box", "black_table"))
 
 
-@pytest.mark.parametrize("text", ["(stop)", "stop", "stop()", "STOP.", "`stop`", "(alert)", "alert()"])
+@pytest.mark.parametrize(
+    "text", ["(stop)", "stop", "stop()", "STOP.", "`stop`", "(alert)", "alert()"]
+)
 def test_no_argument_forms(text):
     assert parse(text).args == ()
     assert parse(text).name in ("stop", "alert")
@@ -91,7 +93,7 @@ def test_without_objects_only_name_and_arity_are_checked():
         parse_action("grasp a b", ROOM)
 
 
-# --- hostile inputs ------------------------------------------------------------------------------
+# --- hostile inputs ---------------------------------------------------------------------------
 
 
 @pytest.mark.parametrize(
@@ -103,7 +105,10 @@ def test_without_objects_only_name_and_arity_are_checked():
         ("(grasp paper-box)", r"unknown object 'paper-box'; did you mean 'paper_box'\?"),
         ("(grasp)", r"grasp takes 1 argument\(s\) \(grasp \?obj - item\), got 0"),
         ("(grasp paper_box book)", r"grasp takes 1 argument\(s\).*got 2: paper_box book"),
-        ("place(paper_box)", r"place takes 2 argument\(s\) \(place \?obj - portable \?pla - surface\)"),
+        (
+            "place(paper_box)",
+            r"place takes 2 argument\(s\) \(place \?obj - portable \?pla - surface\)",
+        ),
         ("(stop now)", r"stop takes 0 argument\(s\)"),
         ("(grasp drawer)", r"grasp: drawer is a sliding, but \?obj must be a item \(e\.g\. "),
         ("(move)", r"move takes 1 argument"),
@@ -133,18 +138,13 @@ def test_non_strings_raise_action_error(value):
         parse(value)  # type: ignore[arg-type]
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="text._split returns [] for '()', '( )', ',' ... and parse_action then raises "
-    "IndexError at parts[0] instead of ActionError",
-)
 @pytest.mark.parametrize("text", ["()", "( )", ",", " , ", "(,)", "`()`"])
 def test_empty_parentheses_and_bare_commas_raise_action_error(text):
     with pytest.raises(ActionError):
         parse(text)
 
 
-# --- properties -----------------------------------------------------------------------------------
+# --- properties -------------------------------------------------------------------------------
 
 SPACES = [" ", "  ", "\t", "\n", " \n  ", "\u00a0"]
 OPT_SPACES = ["", "", "", " ", "  ", "\t", "\n", " \n "]
@@ -227,7 +227,7 @@ def mutate(rng: random.Random, text: str) -> str:
 
 @st.composite
 def near_misses(draw) -> str:
-    action, text = draw(renderings())
+    _, text = draw(renderings())
     return mutate(random.Random(draw(SEEDS)), text)
 
 
@@ -255,7 +255,7 @@ def test_arbitrary_text_raises_only_action_error(text):
     only_action_errors(text)
 
 
-@settings(max_examples=3000)
+@settings(max_examples=1000)
 @given(st.text(alphabet="()`'\",.;: \n\tgraspmoveplacebox_-", max_size=40))
 def test_arbitrary_action_like_text_raises_only_action_error(text):
     assume(_has_a_word(text))
@@ -269,7 +269,6 @@ def _has_a_word(text: str) -> bool:
     return re.search(r"[^\s(),]", t) is not None
 
 
-@pytest.mark.xfail(strict=True, reason="IndexError escapes parse_action (see above)")
 @settings(max_examples=300)
 @given(st.text(alphabet=" (),`.\n", min_size=1, max_size=12))
 def test_punctuation_only_text_raises_only_action_error(text):

@@ -7,7 +7,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from ialp.errors import ActionError, IalpError, ParseError
-from ialp.pddl import FALSE, TRUE, And, Atom, Not, Or, State, holds, parse_goal, room_domain
+from ialp.pddl import FALSE, And, Atom, Not, Or, State, holds, parse_goal, room_domain
 from ialp.tasks import get_task
 
 ROOM = room_domain()
@@ -46,13 +46,18 @@ def goal(text: str, **kw) -> object:
         ("(and (on paper_box black_table) ; the box\n (at door))", And((ON, AT_DOOR))),
         ("(and (on paper_box black_table) (and (at door)))", And((ON, AT_DOOR))),
         ("(imply (holding blue_jacket) (at door))", Or((Not(HOLD), AT_DOOR))),
-        ("(= door door)", TRUE),
         ("(not (= door door))", FALSE),
         ("(and (at door) (not (= door user)))", AT_DOOR),
     ],
 )
 def test_goal_forms(text, expected):
     assert goal(text) == expected
+
+
+@pytest.mark.parametrize("text", ["()", "(and)", "(= door door)", "(and (and) (= user user))"])
+def test_a_goal_that_is_always_true_is_rejected(text):
+    with pytest.raises(ParseError, match="always true"):
+        goal(text)
 
 
 def test_quantifiers_are_expanded_over_the_scene():

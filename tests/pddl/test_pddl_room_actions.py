@@ -12,7 +12,16 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from ialp.errors import ActionError, IalpError
-from ialp.pddl import Atom, GroundAction, Not, Semantics, State, holds, parse_action, to_pddl
+from ialp.pddl import (
+    Atom,
+    GroundAction,
+    Semantics,
+    State,
+    TypedObject,
+    holds,
+    parse_action,
+    to_pddl,
+)
 
 ACTIONS = {
     "move": ("locatable",),
@@ -64,7 +73,7 @@ def unmet_text(sem: Semantics, state: State, action: GroundAction) -> list[str]:
     return [to_pddl(f) for f in sem.check(state, action).unmet]
 
 
-# --- the domain as a whole ---------------------------------------------------------------
+# --- the domain as a whole --------------------------------------------------------------------
 
 
 def test_the_domain_has_the_thirteen_actions_with_their_parameter_types(room):
@@ -107,7 +116,7 @@ def test_check_reason_of_an_executable_action(sem, init):
     assert c.reason() == "(move book) is executable"
 
 
-# --- move ---------------------------------------------------------------------------------
+# --- move -------------------------------------------------------------------------------------
 
 
 def test_move_needs_a_path(sem, init):
@@ -193,15 +202,12 @@ def test_the_robot_is_near_one_place_at_a_time(sem, init):
         s = sem.apply(s, A("move", target))
         near = {a.args[0] for a in s.atoms if a.predicate == "at"}
         related = {
-            x
-            for a in s.atoms
-            if a.predicate in ("on", "in") and target in a.args
-            for x in a.args
+            x for a in s.atoms if a.predicate in ("on", "in") and target in a.args for x in a.args
         }
         assert near == {target} | related, target
 
 
-# --- scan ---------------------------------------------------------------------------------
+# --- scan -------------------------------------------------------------------------------------
 
 
 def test_scan_detects_what_the_robot_is_near(sem, init):
@@ -227,6 +233,10 @@ def test_scan_is_blocked_for_an_item_in_a_closed_drawer(sem, init):
     assert unmet_text(sem, s, A("scan", "pill_box")) == [
         "(or (not (in pill_box drawer)) (opened drawer))"
     ]
+    assert sem.check(s, A("scan", "pill_box")).reason() == (
+        "(scan pill_box) is not executable: "
+        "(or (not (in pill_box drawer)) (opened drawer)) does not hold"
+    )
     assert sem.check(s, A("scan", "drawer")).ok  # the drawer itself is visible
     s = run(sem, s, A("scan", "drawer"), A("pull", "drawer"))
     assert sem.check(s, A("scan", "pill_box")).ok
@@ -241,7 +251,7 @@ def test_scan_is_not_blocked_by_a_shelf_or_a_hinged_object(sem, init):
     assert sem.check(s, A("scan", "paper_box")).ok
 
 
-# --- grasp --------------------------------------------------------------------------------
+# --- grasp ------------------------------------------------------------------------------------
 
 
 def test_grasp_lists_exactly_the_unmet_preconditions(sem, init):
@@ -283,9 +293,7 @@ def test_grasp_unreachable_bucket_in_the_lift_task(sem, tasks):
     s = run(sem, t.init, A("move", "blue_bucket"), A("scan", "blue_bucket"))
     assert unmet_text(sem, s, A("grasp", "blue_bucket")) == ["(reachable blue_bucket)"]
     c = sem.check(s, A("grasp", "blue_bucket"))
-    assert c.reason() == (
-        "(grasp blue_bucket) is not executable: (reachable blue_bucket) is false"
-    )
+    assert c.reason() == ("(grasp blue_bucket) is not executable: (reachable blue_bucket) is false")
 
 
 def test_grasp_takes_the_object_off_its_support(sem, init):
@@ -336,13 +344,15 @@ def test_grasp_a_heavy_object_is_a_ground_action(sem):
     assert A("grasp", "blue_bucket") in sem.ground_actions
 
 
-# --- place / insert / lift ------------------------------------------------------------------
+# --- place / insert / lift --------------------------------------------------------------------
 
 
 def holding_near(sem: Semantics, init: State, obj: str, target: str) -> State:
     """The robot holds ``obj`` and is near ``target``, which it has seen."""
     s = with_(init, f"(holding {obj})", f"(at {obj})", f"(detected {obj})", f"(reachable {obj})")
-    s = with_(s, remove=tuple(str(a) for a in s.atoms if a.predicate in ("on", "in") and a.args[0] == obj))
+    s = with_(
+        s, remove=tuple(str(a) for a in s.atoms if a.predicate in ("on", "in") and a.args[0] == obj)
+    )
     return run(sem, s, A("move", target), A("scan", target))
 
 
@@ -425,7 +435,7 @@ def test_lift_sets_the_held_heavy_object_on_a_surface(sem, init):
     ]
 
 
-# --- pull / rotate / push -------------------------------------------------------------------
+# --- pull / rotate / push ---------------------------------------------------------------------
 
 
 def near_seen(sem: Semantics, state: State, obj: str) -> State:
@@ -487,7 +497,7 @@ def test_open_close_round_trip(sem, init):
     assert run(sem, s, A("rotate", "door"), A("push", "door")) == s
 
 
-# --- reach / adjust / alert / stop ----------------------------------------------------------
+# --- reach / adjust / alert / stop ------------------------------------------------------------
 
 
 def test_reach_changes_nothing(sem, init):
@@ -528,7 +538,7 @@ def test_alert_and_stop_are_always_applicable_and_change_nothing(sem, init, name
         assert A(name) not in {a for a, _ in sem.successors(s)}
 
 
-# --- errors for actions that are not ground actions of the domain ----------------------------
+# --- errors for actions that are not ground actions of the domain -----------------------------
 
 
 def test_wrong_arity_and_unknown_object_raise_action_error(sem, init):
@@ -538,17 +548,17 @@ def test_wrong_arity_and_unknown_object_raise_action_error(sem, init):
         sem.check(init, A("grasp", "boook"))
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="Semantics.info raises UnknownNameError (a KeyError), not ActionError, "
-    "for an unknown action name",
-)
 def test_unknown_action_name_raises_action_error(sem, init):
     with pytest.raises(ActionError, match=r"unknown action 'fly'"):
         sem.check(init, A("fly"))
 
 
-# --- properties over reachable states --------------------------------------------------------
+def test_an_object_of_an_undeclared_type_is_a_clear_error(room):
+    with pytest.raises(IalpError, match=r"unknown type 'nosuch'"):
+        Semantics(room, [TypedObject("x", "nosuch")])
+
+
+# --- properties over reachable states ---------------------------------------------------------
 
 
 @st.composite

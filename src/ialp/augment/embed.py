@@ -13,6 +13,7 @@ Embedders:
 * :class:`LexicalEmbedder` (``lexical``): character n-gram vectors, no model. It only catches
   spelling variants ("pillbox" vs ``pill_box``), not synonyms ("cloth hanger" vs
   ``coat_stand``). It is never chosen automatically: ask for it by name.
+* :class:`ExactEmbedder` (``exact``): equal names only. For tests and debugging; opt-in too.
 
 How a query is compared (in this order):
 
@@ -51,11 +52,13 @@ __all__ = [
     "DEFAULT_THRESHOLD",
     "EMBEDDERS",
     "PRONOUN_ALIASES",
+    "ExactEmbedder",
     "LexicalEmbedder",
     "MiniLMEmbedder",
     "ObjectMatch",
     "ObjectMatcher",
     "TextEmbedder",
+    "default_embedder",
     "make_embedder",
     "normalise_name",
     "task_objects",
@@ -214,6 +217,31 @@ class LexicalEmbedder:
         return out
 
 
+class ExactEmbedder:
+    """Exact names only: two texts are similar (1.0) when they are equal after
+    :func:`normalise_name`, else not at all (0.0). No model; for tests and debugging.
+
+    The vectors are one-hot over the distinct texts of one :meth:`embed` call, so they are
+    comparable only within that call (the matcher embeds objects and queries together).
+    """
+
+    name = "exact"
+
+    def __repr__(self) -> str:
+        return "ExactEmbedder()"
+
+    def embed(self, texts: Sequence[str]) -> np.ndarray:
+        import numpy as np
+
+        texts = _check_texts(texts)
+        keys = [normalise_name(t) for t in texts]
+        axis = {k: i for i, k in enumerate(dict.fromkeys(keys))}
+        out = np.zeros((len(texts), max(1, len(axis))), dtype=np.float32)
+        for row, k in enumerate(keys):
+            out[row, axis[k]] = 1.0
+        return out
+
+
 def _check_texts(texts: Sequence[str]) -> list[str]:
     if isinstance(texts, str):
         raise ConfigError("embed() takes a sequence of texts, not one string")
@@ -239,9 +267,23 @@ EMBEDDERS.register(
 )
 
 
+EMBEDDERS.register(
+    "exact",
+    ExactEmbedder,
+    summary="equal names only (after normalisation): no synonyms, no spelling variants (opt-in)",
+    tags=("exact",),
+)
+
+
 def make_embedder(name: str = "minilm", **options: Any) -> TextEmbedder:
-    """An embedder by name (``minilm`` or ``lexical``); unknown names get a "did you mean"."""
+    """An embedder by name (``minilm``, ``lexical`` or ``exact``); unknown names get a
+    "did you mean"."""
     return EMBEDDERS.make(name, **options)
+
+
+def default_embedder(name: str = "minilm") -> TextEmbedder:
+    """The embedder a configuration names (``minilm`` unless the user asks for another)."""
+    return make_embedder(name)
 
 
 # -- matching --------------------------------------------------------------------------------
@@ -392,6 +434,7 @@ class ObjectMatcher:
         obj_vecs = vectors[: len(descriptions)].reshape(len(objects), 2, -1)
         query_vecs = vectors[len(descriptions) :]
         sims = np.einsum("okd,qd->qok", obj_vecs, query_vecs).max(axis=2)  # (queries, objects)
+        sims = np.clip(sims, -1.0, 1.0)  # float rounding can exceed 1 for equal texts
         for row, (i, text, method) in enumerate(pending):
             scores = sims[row]
             order = np.argsort(-scores, kind="stable")

@@ -29,6 +29,7 @@ from ialp.pddl.model import TypedObject
 from ialp.pddl.text import strip_wrappers
 
 __all__ = [
+    "EXAMPLE",
     "MAX_NAME_CHARS",
     "MAX_OTHER_OBJECTS",
     "OBJECT_KEYS",
@@ -44,29 +45,37 @@ __all__ = [
 
 OBJECT_KEYS = ("object_name", "related_object_name", "other_object_names")
 MAX_OTHER_OBJECTS = 5
-MAX_NAME_CHARS = 32
+MAX_NAME_CHARS = 24
 
 _NAME = re.compile(r"[a-z][a-z0-9_]*")
 
-PROMPT = """Read the robot instruction below and name the objects it is about.
-- "object_name": the object the robot has to act on.
-- "related_object_name": the object that tells where to find it (what it is on or in now); \
-"" if the instruction names none.
+RULES = """Name the objects a robot instruction is about, as JSON:
+- "object_name": the object the robot has to act on;
+- "related_object_name": the object that tells where to find it (what it is on or in now), \
+or "" if the instruction names none;
 - "other_object_names": the other objects needed to carry out the instruction, such as the \
-place where the object has to go; an empty list if there are none.
-Write names in lower case and join the words of a name with "_": "black table" becomes \
-"black_table". Answer with the JSON object only, without a markdown code fence, in this form:
+place where the object has to go ([] if there are none).
+Write names in lower case and join the words of a name with "_" ("black table" becomes \
+"black_table"). Answer with the JSON object only, without a markdown code fence."""
 
-{{"object_name": "str", "related_object_name": "str", "other_object_names": ["str", "str"]}}
-
-The instruction: {instruction}"""
+#: The worked example (its own objects, none of the tasks'): instruction and answer.
+EXAMPLE = (
+    "Put the red cup from the desk into the kitchen sink.",
+    '{"object_name": "red_cup", "related_object_name": "desk", '
+    '"other_object_names": ["kitchen_sink"]}',
+)
 
 
 def object_prompt(instruction: str) -> tuple[Message, ...]:
-    """The extraction prompt for ``instruction`` (one user turn)."""
+    """The extraction chat: the rules with the example instruction, the example answer as
+    the assistant's turn, then the real instruction."""
     if not isinstance(instruction, str) or not instruction.strip():
         raise ConfigError("the instruction must be a non-empty string")
-    return (Message("user", PROMPT.format(instruction=instruction.strip())),)
+    return (
+        Message("user", f"{RULES}\n\nThe instruction: {EXAMPLE[0]}"),
+        Message("assistant", EXAMPLE[1]),
+        Message("user", f"The instruction: {instruction.strip()}"),
+    )
 
 
 def object_grammar(
@@ -132,6 +141,10 @@ class ObjectExtraction:
     @property
     def ok(self) -> bool:
         return self.objects is not None
+
+    def names(self) -> tuple[str, ...]:
+        """The extracted names (object, related, others; ``()`` when the answer was invalid)."""
+        return self.objects.names() if self.objects is not None else ()
 
     def to_dict(self) -> dict[str, Any]:
         return {

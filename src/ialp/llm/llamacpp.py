@@ -183,7 +183,9 @@ class LlamaCppBackend:
             raise BackendError(f"llama.cpp could not load {path}: {e}") from None
         self._n_vocab = self._llm.n_vocab()
         self._vocab = llama_cpp.llama_model_get_vocab(self._llm.model)
-        self._n_seq = options.parallel + 1
+        # sequence 0: the prompt; 1..parallel: samples or continuations; the last one: scratch
+        self._n_seq = options.parallel + 2
+        self._scratch = options.parallel + 1
         params = llama_cpp.llama_context_default_params()
         params.n_ctx = options.n_ctx
         params.n_batch = options.n_batch
@@ -193,6 +195,9 @@ class LlamaCppBackend:
         params.n_threads_batch = options.n_threads
         params.kv_unified = True  # sequences share the prompt's cells
         params.swa_full = True  # sliding-window layers keep every cell, so rollback is exact
+        # CPU flash attention computes in half precision: a prompt evaluated in two parts would
+        # give other logits than in one part (up to 0.1 nat here), so the cache would not be exact
+        params.flash_attn_type = llama_cpp.LLAMA_FLASH_ATTN_TYPE_DISABLED
         params.no_perf = True
         ctx = llama_cpp.llama_init_from_model(self._llm.model, params)
         if not ctx:
@@ -286,7 +291,16 @@ class LlamaCppBackend:
 
     def _decode(self, entries: Sequence[tuple[int, int, Sequence[int], bool]]) -> list[int]:
         """Decode one batch of ``(token, pos, seq_ids, want_logits)``; return the batch rows
-        that carry logits (read them with :meth:`_logits` before the next decode)."""
+        that carry logits (read them with :meth:`_logits` before the next decode).
+
+        llama.cpp computes a one-token batch with other kernels (matrix-vector) than a larger
+        one, and their logits differ by up to ~0.2 nat. A lone token therefore gets a
+        companion in the scratch sequence, so every logit comes from the same kernels and
+        a text gets the same log-probability however the cache was filled.
+        """
+        padded = len(entries) == 1
+        if padded:
+            entries = [*entries, (entries[0][0], 0, (self._scratch,), False)]
         b = self._batch
         rows = []
         for i, (tok, pos, seqs, want) in enumerate(entries):
@@ -300,6 +314,8 @@ class LlamaCppBackend:
                 rows.append(i)
         b.n_tokens = len(entries)
         rc = self._lib.llama_decode(self._ctx, b)
+        if padded:
+            self._lib.llama_memory_seq_rm(self._mem, self._scratch, -1, -1)
         if rc != 0:
             self._reset_cache()
             raise BackendError(

@@ -54,8 +54,8 @@ class Param:
     name: str
     type: str = "object"
 
-    def __str__(self) -> str:
-        return f"{self.name} - {self.type}"
+    def __str__(self) -> str:  # untyped domains write no "- object"
+        return self.name if self.type == "object" else f"{self.name} - {self.type}"
 
 
 class Formula:

@@ -161,6 +161,12 @@ class Domain:
         """Map every type to the names of the objects (and constants) of it or its subtypes."""
         pools: dict[str, list[str]] = {t: [] for t in self.all_types()}
         for obj in (*self.constants, *objects):
+            if obj.type not in pools:
+                from ialp.errors import did_you_mean
+
+                raise DomainError(
+                    f"object {obj.name}: unknown type {obj.type!r}{did_you_mean(obj.type, pools)}"
+                )
             for t in self.ancestors(obj.type):
                 if obj.name not in pools[t]:
                     pools[t].append(obj.name)

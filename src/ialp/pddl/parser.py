@@ -605,7 +605,12 @@ def parse_problem(text: str, domain: Domain, source: str = "<problem>") -> Probl
 
 
 def parse_formula(
-    text: str, domain: Domain, objects: Sequence[TypedObject], *, source: str = "<goal>"
+    text: str,
+    domain: Domain,
+    objects: Sequence[TypedObject],
+    *,
+    source: str = "<goal>",
+    what: str = "goal",
 ) -> Formula:
     """Parse one formula (e.g. a goal) over ``objects``; several formulas mean their conjunction."""
     forms = parse_sexpr(text, source)
@@ -615,7 +620,7 @@ def parse_formula(
     b.types = dict(domain.types)
     b.constants = list(domain.constants)
     b.predicates = dict(domain.predicates)
-    ctx = _Ctx(b, {}, "goal", {o.name: o.type for o in objects})
+    ctx = _Ctx(b, {}, what, {o.name: o.type for o in objects})
     parts = [ctx.formula(f) for f in forms]
     return parts[0] if len(parts) == 1 else And(tuple(parts))
 

@@ -127,7 +127,11 @@ class Semantics:
             raise ActionError(self._why_not_ground(action)) from None
 
     def _why_not_ground(self, action: GroundAction) -> str:
-        schema = self.domain.action(action.name)
+        from ialp.errors import did_you_mean
+
+        if action.name not in self.domain.actions:
+            return f"unknown action {action.name!r}{did_you_mean(action.name, self.domain.actions)}"
+        schema = self.domain.actions[action.name]
         if len(action.args) != schema.arity:
             return (
                 f"{action.name} takes {schema.arity} argument(s) {schema.signature()}, "
@@ -135,8 +139,6 @@ class Semantics:
             )
         for arg, p in zip(action.args, schema.params, strict=True):
             if arg not in self.object_types:
-                from ialp.errors import did_you_mean
-
                 return f"unknown object {arg!r}{did_you_mean(arg, self.object_types)}"
             if not self.domain.is_subtype(self.object_types[arg], p.type):
                 return (

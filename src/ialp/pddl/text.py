@@ -14,7 +14,7 @@ import re
 from collections.abc import Sequence
 
 from ialp.errors import ActionError, ParseError, did_you_mean
-from ialp.pddl.logic import Formula, ground
+from ialp.pddl.logic import TRUE, Formula, ground
 from ialp.pddl.model import Domain, GroundAction, TypedObject
 from ialp.pddl.parser import parse_formula
 
@@ -80,6 +80,8 @@ def parse_action(
     if len(text) > _MAX_LEN:
         raise ActionError(f"action text is {len(text)} characters long (at most {_MAX_LEN})")
     parts = [p.lower() for p in _split(text)]
+    if not parts:
+        raise ActionError(f"empty action text {text!r}; expected e.g. (grasp paper_box)")
     name, args = parts[0], parts[1:]
     if not _NAME.fullmatch(name):
         raise ActionError(f"{name!r} is not an action name{did_you_mean(name, domain.actions)}")
@@ -128,4 +130,11 @@ def parse_goal(
     if m:
         t = m.group(1)
     f = parse_formula(t, domain, objects, source=source)
-    return ground(f, {}, domain.objects_by_type(objects))
+    g = ground(f, {}, domain.objects_by_type(objects))
+    if g == TRUE:
+        raise ParseError(
+            f"the goal {t.strip()!r} is empty (always true); expected e.g. "
+            "(on paper_box black_table)",
+            source=source,
+        )
+    return g

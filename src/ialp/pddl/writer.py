@@ -14,7 +14,9 @@ def write_objects(objects: Iterable[TypedObject], indent: str = "        ") -> l
     by_type: dict[str, list[str]] = {}
     for o in sorted(objects):
         by_type.setdefault(o.type, []).append(o.name)
-    return [f"{indent}{' '.join(names)} - {t}" for t, names in sorted(by_type.items())]
+    # untyped names last: an untyped name before a typed list would take that list's type
+    order = sorted(by_type, key=lambda t: (t == "object", t))
+    return [f"{indent}{' '.join(by_type[t])}" + ("" if t == "object" else f" - {t}") for t in order]
 
 
 def write_problem(

@@ -7,6 +7,7 @@ registering a directory with :func:`register_task_dir`.
 
 from __future__ import annotations
 
+import re
 import tomllib
 from collections.abc import Iterable
 from dataclasses import dataclass
@@ -41,6 +42,7 @@ __all__ = [
     "task_names",
 ]
 
+_PDDL_NAME = re.compile(r"[A-Za-z][A-Za-z0-9_\-]*")
 _TOP = {"name", "title", "instruction", "domain", "summary", "objects", "state", "judge"}
 _STATE = {"init"}
 _JUDGE = {"goal", "reference_plan"}
@@ -81,14 +83,17 @@ def _fail(path: str, field: str, msg: str) -> TaskError:
     return TaskError(f"{path}: field '{field}': {msg}")
 
 
-def _str(data: dict[str, Any], key: str, path: str, *, required: bool = True) -> str:
+def _str(
+    data: dict[str, Any], key: str, path: str, *, required: bool = True, label: str = ""
+) -> str:
+    field = label or key
     if key not in data:
         if required:
-            raise _fail(path, key, "is missing (a string is required)")
+            raise _fail(path, field, "is missing (a string is required)")
         return ""
     v = data[key]
     if not isinstance(v, str) or (required and not v.strip()):
-        raise _fail(path, key, f"must be a non-empty string, got {v!r}")
+        raise _fail(path, field, f"must be a non-empty string, got {v!r}")
     return v.strip()
 
 
@@ -105,7 +110,10 @@ def _domain(spec: str, base: Path | None, path: str) -> Domain:
         p = Path(spec)
         if not p.is_absolute() and base is not None:
             p = base / p
-        return load_domain(p)
+        try:
+            return load_domain(p)
+        except IalpError as e:
+            raise _fail(path, "domain", str(e)) from None
     try:
         return room_domain(spec)
     except UnknownNameError as e:
@@ -129,7 +137,17 @@ def parse_task(data: dict[str, Any], *, source: str, base: Path | None = None) -
     if not isinstance(objs, dict) or not objs:
         raise _fail(path, "objects", 'must be a table of name = "type" entries')
     objects = []
+    seen: set[str] = set()
     for oname, otype in objs.items():
+        if not _PDDL_NAME.fullmatch(oname):
+            raise _fail(
+                path,
+                f"objects.{oname}",
+                "an object name must be a PDDL name: a letter, then letters, digits, _ or -",
+            )
+        if oname.lower() in seen:
+            raise _fail(path, f"objects.{oname}", "is declared twice (names ignore case)")
+        seen.add(oname.lower())
         if not isinstance(otype, str):
             raise _fail(path, f"objects.{oname}", f"type must be a string, got {otype!r}")
         if otype not in domain.all_types():
@@ -155,7 +173,9 @@ def parse_task(data: dict[str, Any], *, source: str, base: Path | None = None) -
         if not isinstance(text, str):
             raise _fail(path, f"state.init[{i}]", f"must be a string, got {text!r}")
         try:
-            f = parse_formula(text, domain, objects_t, source=f"{path} state.init[{i}]")
+            f = parse_formula(
+                text, domain, objects_t, source=f"{path} state.init[{i}]", what="atom"
+            )
         except IalpError as e:
             raise _fail(path, f"state.init[{i}]", str(e)) from None
         if not isinstance(f, Atom):
@@ -166,7 +186,7 @@ def parse_task(data: dict[str, Any], *, source: str, base: Path | None = None) -
     if not isinstance(judge, dict):
         raise _fail(path, "judge", "is missing (a table with 'goal' is required)")
     _unknown_keys(judge, _JUDGE, path, "judge.")
-    goal_text = _str(judge, "goal", path)
+    goal_text = _str(judge, "goal", path, label="judge.goal")
     try:
         goal = parse_goal(goal_text, domain, objects_t, source=f"{path} judge.goal")
     except IalpError as e:

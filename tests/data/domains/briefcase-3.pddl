@@ -2,7 +2,6 @@
 ; at the start and a one-way listing of roads (home - park - office) that must be used both ways.
 (define (problem briefcase-3)
   (:domain briefcase)
-  (:requirements :negative-preconditions :disjunctive-preconditions)
   (:objects home park office - location dictionary paycheck umbrella - portable)
   (:init (is-at office) (locked)
          (road home park) (road park office)
