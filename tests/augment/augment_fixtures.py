@@ -19,6 +19,7 @@ import signal
 import subprocess
 import sys
 from collections.abc import Iterator
+from functools import lru_cache
 
 import pytest
 
@@ -33,6 +34,7 @@ llm.eval(llm.tokenize(b"one two three four five six seven eight nine ten"))
 """
 
 
+@lru_cache(maxsize=1)  # once per process, though every test module gets its own fixture
 def _amx_breaks_llama() -> bool:
     r = subprocess.run([sys.executable, "-c", _PROBE], capture_output=True, timeout=300)
     return r.returncode == -signal.SIGILL

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import pytest
+from augment_fixtures import smollm2  # noqa: F401  (fixture)
 
 from ialp.augment.checks import (
     GROUNDING_PREDICATES,
@@ -193,3 +194,17 @@ def test_default_checks_rejects_unknown_inputs():
     roles = grounded("place_box", ExtractedObjects("paper_box", "", ()))
     with pytest.raises(UnknownNameError, match="predicate"):
         default_checks(DOMAIN, OBJECTS, roles, grounding=["seen"])
+
+
+# -- integration: the real SmolLM2 ------------------------------------------------------------
+
+
+@pytest.mark.integration
+def test_constrained_selection_with_smollm2_gives_only_valid_atoms(smollm2):  # noqa: F811
+    sel = select_checks(
+        smollm2, TASK.instruction, DOMAIN, OBJECTS, constrained=True, max_lines=3, max_tokens=64
+    )
+    assert sel.issue is None, sel.text
+    assert sel.invalid == ()
+    assert 1 <= len(sel.atoms) <= 3
+    assert all(set(a.args) <= {o.name for o in OBJECTS} for a in sel.atoms)

@@ -100,9 +100,7 @@ def test_cut_off_goal_says_so():
 
 def test_predicates_can_be_restricted():
     llm = make_backend("scripted", replies=["(detected pill_box)", "(holding pill_box)"])
-    gen = generate_goal(
-        llm, TASK.instruction, DOMAIN, OBJECTS, predicates=["holding", "at", "on"]
-    )
+    gen = generate_goal(llm, TASK.instruction, DOMAIN, OBJECTS, predicates=["holding", "at", "on"])
     assert gen.goal == Atom("holding", ("pill_box",))
     assert "may not be used" in gen.attempts[0].error
     assert "(detected" not in llm.calls[0].prompt[0].content

@@ -123,9 +123,8 @@ def test_grammar_has_exactly_the_answer_shape():
         assert f'\\"{key}\\": ' in root
     assert "{0,4}" in root  # at most five other objects
     assert "[a-z0-9_]{0,23}" in g
-    assert "root ::=" in object_grammar(max_other=0) and "name (" not in object_grammar(
-        max_other=0
-    ).split("root ::=")[1].split("\n")[0].split("[")[-1]
+    no_others = object_grammar(max_other=0).splitlines()[0]
+    assert no_others.endswith('[" "]}"')  # the list is always empty
     with pytest.raises(ConfigError):
         object_grammar(max_other=-1)
 
@@ -151,7 +150,7 @@ def test_ground_objects_maps_roles_and_records_misses():
 def test_ground_objects_refuses_a_failed_extraction():
     llm = make_backend("scripted", replies=["nope"])
     failed = extract_objects(llm, INSTRUCTION)
-    with pytest.raises(ConfigError, match="check extraction.ok"):
+    with pytest.raises(ConfigError, match=r"check extraction\.ok"):
         ground_objects(failed, get_task("place_box").objects, ObjectMatcher(ExactEmbedder()))
 
 

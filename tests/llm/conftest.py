@@ -149,7 +149,11 @@ def llama_server_plain(tmp_path_factory) -> Iterator[Server]:
 
 def chat_body(text: str = "(scan robot)", *, logprobs: bool = True, n: int = 1) -> dict[str, Any]:
     tokens = [text[i : i + 3] for i in range(0, len(text), 3)]
-    choice_lp = {"content": [{"token": t, "logprob": -0.25, "bytes": None, "top_logprobs": []} for t in tokens]}
+    choice_lp = {
+        "content": [
+            {"token": t, "logprob": -0.25, "bytes": None, "top_logprobs": []} for t in tokens
+        ]
+    }
     return {
         "id": "chatcmpl-test",
         "object": "chat.completion",

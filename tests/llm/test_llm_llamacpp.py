@@ -133,7 +133,10 @@ def test_generation_reports_cache_reuse(smollm2):
     assert [c.cached_tokens for c in several] == [several[0].prompt_tokens] * 3
     after = smollm2.stats()
     assert after.calls - before.calls == 3
-    assert after.cached_tokens - before.cached_tokens == second.cached_tokens + several[0].prompt_tokens
+    assert (
+        after.cached_tokens - before.cached_tokens
+        == second.cached_tokens + several[0].prompt_tokens
+    )
     assert after.evaluated_tokens - before.evaluated_tokens == (
         first.prompt_tokens + second.prompt_tokens - second.cached_tokens
     )
@@ -203,7 +206,9 @@ def test_missing_model_package_names_the_pip_command():
 def test_gemma_renders_chats_as_plain_text(gemma3):
     assert isinstance(gemma3.chat_template, PlainChatTemplate)
     text = gemma3.render(CHAT)
-    assert text.startswith("System:\n") and text.endswith("User:\n" + CHAT[1].content + "\n\nAssistant:\n")
+    assert text.startswith("System:\n") and text.endswith(
+        "User:\n" + CHAT[1].content + "\n\nAssistant:\n"
+    )
 
 
 def test_gemma_generate_n4_and_grammar(gemma3):

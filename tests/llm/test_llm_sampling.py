@@ -46,8 +46,14 @@ def test_greedy_and_constrained_greedy():
 
 
 def test_seeded_sampling_is_reproducible():
-    a = [choose_token(LOGITS, temperature=1.0, top_p=1.0, rng=np.random.default_rng(7)) for _ in range(5)]
-    b = [choose_token(LOGITS, temperature=1.0, top_p=1.0, rng=np.random.default_rng(7)) for _ in range(5)]
+    a = [
+        choose_token(LOGITS, temperature=1.0, top_p=1.0, rng=np.random.default_rng(7))
+        for _ in range(5)
+    ]
+    b = [
+        choose_token(LOGITS, temperature=1.0, top_p=1.0, rng=np.random.default_rng(7))
+        for _ in range(5)
+    ]
     assert a == b
 
 

@@ -36,7 +36,9 @@ def test_logprobs_sum_and_match_score():
 
 
 def test_given_logprobs_and_choices_ranking():
-    b = ScriptedBackend(logprobs={"(scan robot)": -0.5, "(stop robot)": -4.0, "(alert robot)": -2.0})
+    b = ScriptedBackend(
+        logprobs={"(scan robot)": -0.5, "(stop robot)": -4.0, "(alert robot)": -2.0}
+    )
     ranked = b.generate("prompt", choices=["(stop robot)", "(scan robot)", "(alert robot)"], n=2)
     assert [c.text for c in ranked] == ["(scan robot)", "(alert robot)"]
     assert [c.finish_reason for c in ranked] == ["choice", "choice"]

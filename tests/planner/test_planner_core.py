@@ -128,21 +128,22 @@ def test_exhaustive_scores_every_passing_action_in_one_call(task):
 
 
 def test_saycan_product_prefers_goal_progress(task):
-    ctx = ctx_at(task, 0)
-    be = ScriptedBackend([])
+    ctx = ctx_at(task, 4)  # holding the box at the black table: scanning it is the way on
+    be = ScriptedBackend([], logprobs={"(move wooden_table)": -1.0, "(scan black_table)": -7.0})
     cfg = planner_config("paper", selection="exhaustive", score="saycan")
     d = ActionSelector(be, cfg).decide(ctx)
-    progress = {str(c.action): c.components["progress"] for c in d.candidates}
-    # h_add sees every move as equal progress (delete relaxation), and alert as none
-    assert len({progress[k] for k in progress if k.startswith("(move")}) == 1
-    assert progress["(alert)"] < progress["(move paper_box)"]
+    assert d.action == GroundAction("scan", ("black_table",))
+    comp = {str(c.action): c.components for c in d.candidates}
+    assert comp["(scan black_table)"]["progress"] == 1.0  # the best h_add among candidates
+    assert comp["(move wooden_table)"]["progress"] < math.exp(-4)
     for c in d.candidates:
-        assert set(c.components) == {"p_llm", "feasibility", "progress"}
+        assert set(c.components) == {"p_llm", "feasibility", "progress", "h"}
         assert math.isclose(
-            c.score,
-            math.log(c.components["p_llm"]) + math.log(c.components["progress"]),
-            rel_tol=1e-6,
+            c.score, c.logprob + math.log(c.components["progress"]), rel_tol=1e-9, abs_tol=1e-9
         )
+    # with the paper's score the LLM alone decides
+    d = ActionSelector(be, planner_config("paper", selection="exhaustive")).decide(ctx)
+    assert d.action == GroundAction("move", ("wooden_table",))
 
 
 def test_classical_variant_needs_no_llm_and_follows_the_oracle(task):

@@ -13,6 +13,7 @@ mode, carried forward afterwards by the effects of the actions that succeeded (s
 
 from __future__ import annotations
 
+import math
 import time
 from collections.abc import Sequence
 from dataclasses import dataclass, field
@@ -36,22 +37,39 @@ PROMPTABLE_SENSED = ("holding", "opened")
 
 @dataclass(frozen=True)
 class AugmentConfig:
-    """``faithful``: every prompt of the paper every step, nothing reused. ``checks``:
-    ``default`` (every grounding predicate over the task objects, relations of the task
-    objects) or ``llm`` (the paper's predicate-selection prompt). ``matcher``: ``minilm``
-    (all-MiniLM-L6-v2 embeddings) or ``exact`` (lexical, for tests and debugging)."""
+    """How the instruction is augmented.
+
+    * ``faithful``: every prompt of the paper every step, nothing reused (implies
+      ``checks='llm'`` and ``goal='generate'``);
+    * ``checks``: ``default`` (every grounding predicate over the task objects, relations of
+      the task objects) or ``llm`` (the paper's predicate-selection prompt);
+    * ``goal``: ``generate`` (the paper: the LLM writes the goal, grammar-constrained when
+      ``constrained``; re-asked with the parser's error) or ``score`` (every achievable goal
+      atom and "carry X to Y" conjunction over the task objects is scored by the LLM after
+      the same prompt, the best mean log-probability wins: for small models);
+    * ``ground_instruction``: add the world objects that a phrase of the instruction names
+      (embedding similarity >= 0.8) to those the LLM extracted;
+    * ``matcher``: ``minilm`` (all-MiniLM-L6-v2) or ``lexical``/``exact`` (tests, debugging).
+    """
 
     faithful: bool = False
     constrained: bool = True
     checks: str = "default"
+    goal: str = "score"
+    ground_instruction: bool = True
     matcher: str = "minilm"
     seed: int = 0
 
     def __post_init__(self) -> None:
+        if self.goal not in ("generate", "score"):
+            raise UnknownNameError("goal method", self.goal, ("generate", "score"))
+        if self.faithful:
+            object.__setattr__(self, "checks", "llm")
+            object.__setattr__(self, "goal", "generate")
         if self.checks not in ("default", "llm"):
             raise UnknownNameError("check selection", self.checks, ("default", "llm"))
-        if self.matcher not in ("minilm", "exact"):
-            raise UnknownNameError("object matcher", self.matcher, ("minilm", "exact"))
+        if self.matcher not in ("minilm", "lexical", "exact"):
+            raise UnknownNameError("object matcher", self.matcher, ("minilm", "lexical", "exact"))
 
 
 @dataclass(frozen=True)
@@ -100,6 +118,7 @@ class _Episode:
     history: list[str] = field(default_factory=list)
     last: str = ""
     asked_relations: bool = False
+    goal_pending: bool = False
 
 
 class Augmenter:
@@ -135,9 +154,7 @@ class Augmenter:
     def _setup(self, observation: Observation, usage: _Usage) -> dict[str, Any]:
         from ialp.augment.checks import default_checks, select_checks
         from ialp.augment.goal import generate_goal
-
-        from ialp.augment.embed import task_objects
-        from ialp.augment.objects import extract_objects
+        from ialp.augment.objects import extract_objects, ground_objects, instruction_objects
 
         cfg = self.config
         ep = self.ep
@@ -147,35 +164,94 @@ class Augmenter:
         )
         usage.add(extraction.completions)
         record["extraction"] = extraction.to_dict()
-        matches = self._get_matcher().match(extraction.names(), observation.objects)
-        record["matches"] = [m.to_dict() for m in matches]
-        ep.objects = task_objects(matches)
+        if not extraction.ok:
+            ep.goal = None
+            ep.goal_error = f"the task objects could not be extracted: {extraction.error}"
+            ep.setup_record = record
+            return record
+        roles = ground_objects(extraction, observation.objects, self._get_matcher())
+        record["matches"] = [m.to_dict() for m in roles.matches]
+        ep.objects = roles.objects
+        if cfg.ground_instruction:
+            named, found = instruction_objects(
+                ep.instruction, observation.objects, self._get_matcher()
+            )
+            record["instruction_matches"] = [m.to_dict() for m in found]
+            extra = [o for o in named if o not in ep.objects]
+            ep.objects = (*ep.objects, *extra)
+        if not ep.objects:
+            ep.goal = None
+            ep.goal_error = "none of the extracted objects matches an object the world reports"
+            ep.setup_record = record
+            return record
         if cfg.checks == "llm":
             sel = select_checks(
                 self.backend, ep.instruction, self.domain, ep.objects, seed=cfg.seed
             )
             usage.add(sel.completions)
             record["checks"] = sel.to_dict()
-            ep.checks = tuple(sel.atoms) + tuple(
-                default_checks(self.domain, ep.objects, extraction, grounding_only=True)
-            )
+            grounding = default_checks(self.domain, ep.objects, roles, grounding_only=True)
+            ep.checks = tuple(dict.fromkeys((*sel.atoms, *grounding)))
         else:
-            ep.checks = tuple(default_checks(self.domain, ep.objects, extraction))
-        gen = generate_goal(
-            self.backend,
-            ep.instruction,
-            self.domain,
-            ep.objects,
-            constrained=cfg.constrained,
-            seed=cfg.seed,
-        )
-        for comps in gen.completion_groups():
-            usage.add(comps)
-        record["goal"] = gen.to_dict()
-        ep.goal = gen.goal
-        ep.goal_error = "" if gen.goal is not None else gen.error()
+            ep.checks = tuple(default_checks(self.domain, ep.objects, roles))
+        ep.checks = self._complete_checks(ep.checks, ep.objects)
+        if cfg.goal == "score":
+            ep.goal = None
+            ep.goal_pending = True  # scored once the current state is known (see build)
+        else:
+            gen = generate_goal(
+                self.backend,
+                ep.instruction,
+                self.domain,
+                ep.objects,
+                constrained=cfg.constrained,
+                seed=cfg.seed,
+            )
+            for comps in gen.completion_groups():
+                usage.add(comps)
+            record["goal"] = gen.to_dict()
+            ep.goal = gen.goal
+            ep.goal_error = "" if gen.goal is not None else (gen.error() or "invalid goal")
         ep.setup_record = record
         return record
+
+    def _complete_checks(
+        self, checks: Sequence[Atom], objects: Sequence[TypedObject]
+    ) -> tuple[Atom, ...]:
+        """Add what a robot always needs to know about its task objects, whatever roles the
+        LLM gave them: ``holding`` of every item, ``opened`` of every openable object, and
+        ``on``/``in`` of every item with every other task object."""
+        d = self.domain
+        extra: list[Atom] = []
+
+        def fits(pred: str, args: tuple[str, ...]) -> bool:
+            params = d.predicates.get(pred)
+            types = {o.name: o.type for o in objects}
+            return (
+                params is not None
+                and len(params) == len(args)
+                and all(d.is_subtype(types[a], p.type) for a, p in zip(args, params, strict=True))
+            )
+
+        grasp = d.actions.get("grasp")
+        item_type = grasp.params[0].type if grasp and grasp.params else "object"
+        items = [o for o in objects if d.is_subtype(o.type, item_type)]
+        for o in objects:
+            for pred in ("holding", "opened"):
+                if pred in PROMPTABLE_SENSED and fits(pred, (o.name,)):
+                    if pred == "holding" and o not in items:
+                        continue
+                    extra.append(Atom(pred, (o.name,)))
+        for i in items:
+            for o in objects:
+                if o != i:
+                    for pred in PROMPTABLE_TEXT:
+                        if fits(pred, (i.name, o.name)):
+                            extra.append(Atom(pred, (i.name, o.name)))
+        # relations are asked about items only: what a table stands on is not the task's
+        item_names = {i.name for i in items}
+        kept = [a for a in checks if a.predicate not in PROMPTABLE_TEXT or a.args[0] in item_names]
+        return tuple(dict.fromkeys((*kept, *extra)))
 
     # --- per step ---
     def build(self, observation: Observation) -> Augmented:
@@ -188,13 +264,28 @@ class Augmenter:
             record["setup_reused"] = False
         else:
             record["setup_reused"] = True
-        if ep.goal is None:
+        if ep.goal is None and not ep.goal_pending:
             return Augmented(
                 None, (), record, usage.calls, usage.prompt, usage.cached, usage.completion,
                 time.perf_counter() - t0, goal_error=ep.goal_error,
             )  # fmt: skip
         facts = self._facts(observation, usage, record)
         state = state_of(facts)
+        if ep.goal_pending:
+            from ialp.augment.goal import select_goal
+
+            sel = select_goal(self.backend, ep.instruction, self.domain, ep.objects, exclude=state)
+            for comps in sel.completion_groups():
+                usage.add(comps)
+            record["goal_selection"] = sel.to_dict()
+            ep.goal, ep.goal_pending = sel.goal, False
+            if ep.goal is None:
+                ep.goal_error = sel.error() or "no goal"
+                return Augmented(
+                    None, tuple(facts), record, usage.calls, usage.prompt, usage.cached,
+                    usage.completion, time.perf_counter() - t0, goal_error=ep.goal_error,
+                )  # fmt: skip
+        assert ep.goal is not None  # set above or by the setup
         ctx = PlanningContext(
             ep.instruction, self.domain, ep.objects, state, ep.goal, ep.last or "none yet"
         )
@@ -236,7 +327,7 @@ class Augmenter:
             rel = ask_relations(self.backend, ep.instruction, ep.history, relation_atoms)
             for comps in rel.completion_groups():
                 usage.add(comps)
-            ep.belief = {f.atom: f for f in rel.facts}
+            ep.belief = {f.atom: f for f in _exclusive_support(rel.facts)}
             ep.asked_relations = True
             record["relations"] = "asked"
         else:
@@ -263,3 +354,31 @@ class Augmenter:
             value = atom in after.atoms
             new[atom] = Fact(atom, value, "belief", {"after": str(action)})
         ep.belief = new
+
+
+def _exclusive_support(facts: Sequence[Fact]) -> list[Fact]:
+    """An item rests on or in one thing at most. Per item, keep the single relation whose
+    answer the LLM scored highest across all partners (if it beat "none" for that pair) and
+    make the others false. This compares the model's answers with each other rather than
+    trusting each in isolation, which a small model's near-constant "on" needs."""
+    by_subject: dict[str, list[Fact]] = {}
+    for f in facts:
+        by_subject.setdefault(f.atom.args[0], []).append(f)
+    out: list[Fact] = []
+    for group in by_subject.values():
+        best: Fact | None = None
+        best_lp = -math.inf
+        for f in group:
+            lp = f.evidence.get("logprobs", {}).get(f.atom.predicate)
+            p = f.evidence.get("p", {})
+            beats_none = p.get(f.atom.predicate, 0.0) > p.get("none", 0.0)
+            if lp is not None and beats_none and lp > best_lp:
+                best, best_lp = f, lp
+        if best is None:  # no scores (e.g. a generated answer): keep the answers as given
+            out.extend(group)
+            continue
+        for f in group:
+            value = f is best
+            ev = {**f.evidence, "exclusive_support": "kept" if value else "dropped"}
+            out.append(Fact(f.atom, value, f.source, ev))
+    return out

@@ -139,7 +139,9 @@ class MiniLMEmbedder:
     """all-MiniLM-L6-v2 (or another sentence-transformers model at ``model_path``).
 
     The model is loaded on the first :meth:`embed` call and shared by every embedder of the
-    same path and device in the process; embeddings of texts already seen are cached.
+    same path and device in the process; embeddings of texts already seen are cached. Loading
+    sets ``HF_HUB_OFFLINE=1`` and ``TRANSFORMERS_OFFLINE=1`` unless they are set already: the
+    model comes from the installed package, never from a hub.
     """
 
     name = "minilm"

@@ -22,7 +22,7 @@ from typing import Any, NamedTuple
 from ialp.errors import ConfigError, DomainError, ParseError
 from ialp.llm import Backend, Completion, Message, Prompt
 from ialp.pddl.logic import And, Atom, Formula, Not, Or
-from ialp.pddl.model import Domain, TypedObject
+from ialp.pddl.model import Domain, State, TypedObject
 from ialp.pddl.text import parse_goal
 
 __all__ = [
@@ -292,3 +292,103 @@ def _atoms(f: Formula) -> list[Atom]:
     if isinstance(f, And | Or):
         return [a for x in f.args for a in _atoms(x)]
     return []
+
+
+# -- goal selection by scoring (for small models) ----------------------------------------------
+
+
+@dataclass(frozen=True)
+class GoalSelection:
+    """The goal chosen by scoring candidate goals with the LLM after the goal prompt.
+
+    ``candidates`` holds every candidate's text with its summed and mean log-probability.
+    """
+
+    goal: Formula | None
+    text: str
+    candidates: tuple[tuple[str, float, float], ...]
+    scored: tuple[Any, ...]
+    prompt: tuple[Message, ...]
+
+    def ok(self) -> bool:
+        return self.goal is not None
+
+    def error(self) -> str | None:
+        return None if self.goal is not None else "no achievable goal atom over the task objects"
+
+    def completion_groups(self) -> tuple[tuple[Any, ...], ...]:
+        return (self.scored,) if self.scored else ()
+
+    def to_dict(self) -> dict[str, Any]:
+        ranked = sorted(self.candidates, key=lambda c: -c[2])
+        return {
+            "method": "score",
+            "goal": None if self.goal is None else str(self.goal),
+            "text": self.text,
+            "candidates": [
+                {"text": t, "logprob": lp, "mean_logprob": m} for t, lp, m in ranked[:12]
+            ],
+            "n_candidates": len(self.candidates),
+        }
+
+
+def achievable_atoms(domain: Domain, objects: Sequence[TypedObject]) -> list[Atom]:
+    """Ground atoms over ``objects`` that some action adds: the only atoms a goal can need
+    that the robot could make true (``(on wooden_table black_table)`` is not among them)."""
+    from ialp.pddl.semantics import semantics_for
+
+    sem = semantics_for(domain, tuple(sorted(set(objects))))
+    names = {o.name for o in objects}
+    out: dict[Atom, None] = {}
+    for a in sem.ground_actions:
+        for eff in sem.info(a).effects:
+            atom = eff.literal.atom
+            if eff.literal.positive and set(atom.args) <= names:
+                out.setdefault(atom)
+    return sorted(out)
+
+
+def goal_candidates(domain: Domain, objects: Sequence[TypedObject]) -> list[str]:
+    """Candidate goals: every achievable atom, and every "carry X to Y" conjunction
+    ``(and (holding X) (at Y))`` (the shape of "take X to me / to the door")."""
+    atoms = [a for a in achievable_atoms(domain, objects) if a.predicate not in ("detected",)]
+    texts = [str(a) for a in atoms]
+    held = [a for a in atoms if a.predicate == "holding"]
+    places = [a for a in atoms if a.predicate == "at"]
+    for h in held:
+        for p in places:
+            if p.args[0] != h.args[0]:
+                texts.append(f"(and {h} {p})")
+    return texts
+
+
+def select_goal(
+    backend: Backend,
+    instruction: str,
+    domain: Domain,
+    objects: Sequence[TypedObject],
+    *,
+    exclude: State | None = None,
+) -> GoalSelection:
+    """Score every candidate goal (:func:`goal_candidates`) as the answer to the goal prompt
+    in one ``score`` call and keep the highest mean token log-probability (length-normalised,
+    so that one-atom and two-atom goals compete fairly). Candidates that already hold in
+    ``exclude`` (the current state) are left out: an instruction asks for a change."""
+    prompt = goal_prompt(instruction, domain, objects)
+    texts = goal_candidates(domain, objects)
+    if exclude is not None:
+        from ialp.pddl.logic import holds
+
+        kept = []
+        for t in texts:
+            f, _ = _check_goal(t, domain, objects)
+            if f is not None and not holds(f, exclude.atoms):
+                kept.append(t)
+        texts = kept
+    if not texts:
+        return GoalSelection(None, "", (), (), prompt)
+    scored = tuple(backend.score(prompt, texts, include_end=True))
+    cands = tuple((s.text, s.logprob, s.logprob / max(1, s.n_tokens)) for s in scored)
+    best = max(cands, key=lambda c: c[2])
+    goal, _ = _check_goal(best[0], domain, objects)
+    return GoalSelection(goal, best[0], cands, scored, prompt)

@@ -86,12 +86,12 @@ def object_grammar(
         raise ConfigError(f"max_other must be an integer >= 0, got {max_other!r}")
     if not isinstance(max_name_chars, int) or max_name_chars < 1:
         raise ConfigError(f"max_name_chars must be an integer >= 1, got {max_name_chars!r}")
-    more = f'( ", " name ){{0,{max_other - 1}}}' if max_other > 1 else ""
-    others = f"( name {more} )?" if max_other > 0 else ""
+    more = f' ( ", " name ){{0,{max_other - 1}}}' if max_other > 1 else ""
+    others = f" ( name{more} )?" if max_other > 0 else ""
     return "\n".join(
         [
             'root ::= "{\\"object_name\\": " name ", \\"related_object_name\\": " optname '
-            f'", \\"other_object_names\\": [" {others} "]}}"',
+            f'", \\"other_object_names\\": ["{others} "]}}"',
             'name ::= "\\"" word "\\""',
             'optname ::= "\\"" word? "\\""',
             f"word ::= [a-z] [a-z0-9_]{{0,{max_name_chars - 1}}}",
@@ -324,3 +324,70 @@ def ground_objects(
         related, rest = rest[0].object, rest[1:]
     others = tuple(dict.fromkeys(m.object for m in rest if m.object is not None))
     return TaskObjects(obj, related, others, tuple(matches), task_objects(matches))
+
+
+# -- objects named by the instruction, found by embeddings ------------------------------------
+
+_EDGE_WORDS = frozenset(
+    [
+        "a",
+        "an",
+        "the",
+        "it",
+        "its",
+        "to",
+        "on",
+        "in",
+        "from",
+        "of",
+        "and",
+        "with",
+        "at",
+        "into",
+        "onto",
+        "me",
+        "my",
+        "your",
+        "this",
+        "that",
+    ]
+)
+
+
+def instruction_phrases(instruction: str, max_words: int = 3) -> list[str]:
+    """The instruction's word n-grams (1 to ``max_words``) that do not start or end with a
+    function word: the phrases that can name an object ("paper box", "black table", "me")."""
+    words = re.findall(r"[a-z0-9]+", instruction.lower())
+    out: dict[str, None] = {}
+    for n in range(1, max_words + 1):
+        for i in range(len(words) - n + 1):
+            gram = words[i : i + n]
+            if n > 1 and (gram[0] in _EDGE_WORDS or gram[-1] in _EDGE_WORDS):
+                continue
+            if n == 1 and gram[0] in _EDGE_WORDS and gram[0] not in ("me",):
+                continue
+            out.setdefault(" ".join(gram))
+    return list(out)
+
+
+def instruction_objects(
+    instruction: str,
+    world_objects: Sequence[TypedObject],
+    matcher: ObjectMatcher | None = None,
+    *,
+    threshold: float = 0.8,
+) -> tuple[tuple[TypedObject, ...], list[ObjectMatch]]:
+    """World objects that some phrase of the instruction names with similarity >= ``threshold``.
+
+    This complements the LLM's extraction: a small model may name the wrong roles or miss an
+    object, while the embedding model still finds "paper box" in the sentence. Returns the
+    objects (in world order) and the matches that selected them.
+    """
+    matcher = matcher if matcher is not None else ObjectMatcher()
+    phrases = instruction_phrases(instruction)
+    if not phrases:
+        return (), []
+    matches = matcher.match(phrases, world_objects)
+    keep = [m for m in matches if m.object is not None and m.score >= threshold]
+    chosen = {m.object.name for m in keep if m.object is not None}
+    return tuple(o for o in world_objects if o.name in chosen), keep

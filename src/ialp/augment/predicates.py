@@ -81,6 +81,35 @@ class PerceptPredicate:
 
 PREDICATES: Registry[Predicate] = Registry("predicate")
 
+
+def _relation(name: str) -> Predicate:
+    from ialp.augment.promptable import RelationPredicate
+
+    return RelationPredicate(name)  # type: ignore[return-value]
+
+
+def _sensed(name: str) -> Predicate:
+    from ialp.augment.promptable import SensedOrVisionPredicate
+
+    return SensedOrVisionPredicate(name)  # type: ignore[return-value]
+
+
+for _name in ("on", "in"):
+    PREDICATES.register(
+        _name,
+        _relation,
+        summary=f"promptable predicate {_name}, answered by the LLM from the instruction",
+        defaults={"name": _name},
+        tags=("promptable",),
+    )
+for _name in ("holding", "opened"):
+    PREDICATES.register(
+        _name,
+        _sensed,
+        summary=f"promptable predicate {_name}: a VLM on the camera image, else the robot's sensor",
+        defaults={"name": _name},
+        tags=("promptable",),
+    )
 for _name in ("at", "find", "detected", "graspable", "reachable", "placeable"):
     PREDICATES.register(
         _name,

@@ -164,10 +164,17 @@ class LlamaCppBackend:
                 raise ConfigError(f"llama-cpp backend: model_path {str(path)!r} is not a file")
             self.model = path.stem
             template_kind = "auto"
+            multiple = 8
         else:
             source, path = locate_model(options.model, cache_dir)
             self.model = source.name
             template_kind = source.chat_template
+            multiple = source.batch_multiple
+        self._multiple = max(2, options.batch_multiple or multiple)
+        # chunks of a long prompt stay multiples of the padding unit
+        self._step = max(self._multiple, options.n_batch - options.n_batch % self._multiple)
+        # one decode call is one micro-batch: a split would break the padding rule
+        cap = max(self._step, -(-options.parallel // self._multiple) * self._multiple)
         self.model_path = path
         try:
             # The Llama object loads weights, tokenizer and metadata. Its own context is kept
@@ -188,8 +195,8 @@ class LlamaCppBackend:
         self._scratch = options.parallel + 1
         params = llama_cpp.llama_context_default_params()
         params.n_ctx = options.n_ctx
-        params.n_batch = options.n_batch
-        params.n_ubatch = options.n_batch
+        params.n_batch = cap
+        params.n_ubatch = cap
         params.n_seq_max = self._n_seq
         params.n_threads = options.n_threads
         params.n_threads_batch = options.n_threads
@@ -208,7 +215,7 @@ class LlamaCppBackend:
         self._ctx = ctx
         self._n_ctx = llama_cpp.llama_n_ctx(ctx)
         self._mem = llama_cpp.llama_get_memory(ctx)
-        self._batch = llama_cpp.llama_batch_init(options.n_batch, 0, self._n_seq)
+        self._batch = llama_cpp.llama_batch_init(cap, 0, self._n_seq)
         self._template = self._make_template(template_kind)
         self._eos = self._llm.token_eos()
         self._pieces: dict[int, bytes] = {}
@@ -293,14 +300,17 @@ class LlamaCppBackend:
         """Decode one batch of ``(token, pos, seq_ids, want_logits)``; return the batch rows
         that carry logits (read them with :meth:`_logits` before the next decode).
 
-        llama.cpp computes a one-token batch with other kernels (matrix-vector) than a larger
-        one, and their logits differ by up to ~0.2 nat. A lone token therefore gets a
-        companion in the scratch sequence, so every logit comes from the same kernels and
-        a text gets the same log-probability however the cache was filled.
+        llama.cpp's CPU kernels depend on the batch size: a one-token batch runs matrix-vector
+        code, and with repacked K-quant weights (Gemma's Q4_K) rows outside full blocks take
+        another path; their logits differ by up to ~0.3 nat. Every batch is therefore padded
+        with tokens of the scratch sequence to a multiple of the model's ``batch_multiple``
+        (found by measuring: SmolLM2 2, Gemma 3 8), so a text gets the same log-probability
+        however the cache was filled and however many sequences ran beside it.
         """
-        padded = len(entries) == 1
-        if padded:
-            entries = [*entries, (entries[0][0], 0, (self._scratch,), False)]
+        pad = -len(entries) % self._multiple
+        if pad:
+            filler = entries[0][0]
+            entries = [*entries, *((filler, i, (self._scratch,), False) for i in range(pad))]
         b = self._batch
         rows = []
         for i, (tok, pos, seqs, want) in enumerate(entries):
@@ -314,7 +324,7 @@ class LlamaCppBackend:
                 rows.append(i)
         b.n_tokens = len(entries)
         rc = self._lib.llama_decode(self._ctx, b)
-        if padded:
+        if pad:
             self._lib.llama_memory_seq_rm(self._mem, self._scratch, -1, -1)
         if rc != 0:
             self._reset_cache()
@@ -362,7 +372,7 @@ class LlamaCppBackend:
             common = 0
         self._cached = tokens[:common]
         self._last_logits = None
-        step = self.options.n_batch
+        step = self._step
         pos = common
         row = -1
         while pos < n:
@@ -430,7 +440,7 @@ class LlamaCppBackend:
                 group = max(1, (self._n_ctx - P - 1) // args.max_tokens)
             else:
                 group = args.n
-            group = min(group, self.options.parallel)
+            group = 1 if self.options.exact else min(group, self.options.parallel)
             stops = tuple(args.stop) + (self._template.stops if not isinstance(prompt, str) else ())
             base_seed = (
                 args.seed if args.seed is not None else derive_seed(self.options.seed, self._calls)
@@ -602,7 +612,7 @@ class LlamaCppBackend:
             cont_ids.append(ids)
         prefix_logits, cached = self._prefill(tokens)
         logprobs: list[list[float]] = [[] for _ in conts]
-        group = self.options.parallel
+        group = 1 if self.options.exact else self.options.parallel
         for start in range(0, len(conts), group):
             members = list(range(start, min(len(conts), start + group)))
             self._score_group(
@@ -684,7 +694,7 @@ class LlamaCppBackend:
         try:
             for s in used:
                 self._lib.llama_memory_seq_cp(self._mem, 0, s, 0, P)
-            step = self.options.n_batch
+            step = self._step
             for begin in range(0, len(tokens), step):
                 nodes = range(begin, min(len(tokens), begin + step))
                 entries = [(tokens[i], P + depth[i], seqs[i], needs[i]) for i in nodes]

@@ -29,7 +29,9 @@ class ModelSource:
     """Where one embedded model's GGUF file comes from.
 
     ``chat_template``: ``"model"`` when the GGUF carries a usable chat template, ``"plain"``
-    for base models whose chats are rendered as a plain transcript.
+    for base models whose chats are rendered as a plain transcript. ``batch_multiple``: every
+    batch the backend decodes is padded to a multiple of it, the smallest size for which this
+    model's logits do not depend on the batch size (measured; see ``ialp.llm.llamacpp``).
     """
 
     name: str
@@ -38,6 +40,7 @@ class ModelSource:
     chat_template: str
     locate: Callable[[Path | None], Path]
     description: str = ""
+    batch_multiple: int = 8
 
 
 def _package_dir(module: str, pip: str) -> Path:
@@ -119,6 +122,7 @@ _register(
         chat_template="model",
         locate=_locate_smollm2,
         description="SmolLM2 135M Instruct, Q4_1 (93 MB), ChatML chat template, Apache-2.0",
+        batch_multiple=2,
     )
 )
 _register(
@@ -129,6 +133,7 @@ _register(
         chat_template="plain",
         locate=_locate_gemma3,
         description="Gemma 3 270M base model, Q4_K_M (253 MB), no chat template",
+        batch_multiple=8,
     )
 )
 

@@ -25,7 +25,10 @@ class LlamaCppOptions:
 
     ``model`` names a registered model (:data:`ialp.llm.models.MODELS`); ``model_path`` (a
     GGUF file) replaces it. ``parallel`` bounds how many sequences are decoded together
-    (samples of one call, or continuations of one scoring batch).
+    (samples of one call, or continuations of one scoring batch). ``batch_multiple`` pads
+    every decoded batch to a multiple of it (0: the model's own value, 8 for a GGUF file).
+    ``exact=True`` samples and scores one sequence at a time (slower, bit-reproducible; see
+    :mod:`ialp.llm.llamacpp`).
     """
 
     model: str = "smollm2-135m"
@@ -35,6 +38,8 @@ class LlamaCppOptions:
     n_threads: int = 2
     n_batch: int = 512
     parallel: int = 24
+    batch_multiple: int = 0
+    exact: bool = False
     seed: int = 0
     cache_dir: str = ""
     verbose: bool = False
@@ -53,6 +58,10 @@ class LlamaCppOptions:
                 raise ConfigError(
                     f"llama-cpp backend: {key} must be an integer >= {low}, got {value!r}"
                 )
+        if not isinstance(self.batch_multiple, int) or not 0 <= self.batch_multiple <= 64:
+            raise ConfigError(
+                f"llama-cpp backend: batch_multiple must be in 0..64, got {self.batch_multiple!r}"
+            )
         if self.parallel > 64:
             raise ConfigError(f"llama-cpp backend: parallel must be <= 64, got {self.parallel}")
 

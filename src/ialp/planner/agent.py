@@ -33,6 +33,7 @@ class IALPPlanner:
         vlm: Backend | None = None,
         matcher: object = None,
         task_name: str = "",
+        max_failures: int = 2,
     ):
         self.backend = backend
         self.domain = domain
@@ -42,6 +43,9 @@ class IALPPlanner:
         self.selector = ActionSelector(backend, config)
         self._last_ctx: PlanningContext | None = None
         self._last_action: GroundAction | None = None
+        self.max_failures = max_failures
+        self._failures: dict[GroundAction, int] = {}
+        self._blocked: set[GroundAction] = set()
 
     def reset(self, instruction: str, observation: Observation) -> None:
         self.augmenter.reset(instruction, observation)
@@ -50,6 +54,8 @@ class IALPPlanner:
         self.selector = ActionSelector(self.backend, self.config, examples=examples)
         self._last_ctx = None
         self._last_action = None
+        self._failures.clear()
+        self._blocked.clear()
 
     def get_action(self, observation: Observation) -> Decision:
         aug = self.augmenter.build(observation)
@@ -68,8 +74,11 @@ class IALPPlanner:
                 config=self.config.label(),
                 augment=aug.record,
             )
-        d = self.selector.decide(aug.context)
-        self._last_ctx = aug.context
+        ctx = aug.context
+        if self._blocked:
+            ctx = replace(ctx, blocked=frozenset(self._blocked))
+        d = self.selector.decide(ctx)
+        self._last_ctx = ctx
         self._last_action = d.action
         return replace(
             d,
@@ -84,3 +93,13 @@ class IALPPlanner:
     def update(self, result: SkillResult) -> None:
         before = self._last_ctx.state if self._last_ctx else None
         self.augmenter.update(result.action, result, before)
+        # an action that failed ``max_failures`` times in a row is refused by the gate until
+        # something else succeeds (the world may know what the belief does not)
+        if result.ok:
+            self._failures.clear()
+            self._blocked.clear()
+        else:
+            n = self._failures.get(result.action, 0) + 1
+            self._failures[result.action] = n
+            if n >= self.max_failures:
+                self._blocked.add(result.action)

@@ -47,6 +47,8 @@ log = logging.getLogger(__name__)
 #: The paper's feasibility (grounding) predicates, hidden from the LLM by ``no-feasibility``.
 GROUNDING_PREDICATES = frozenset({"at", "find", "detected", "graspable", "reachable", "placeable"})
 VARIANTS = ("ialp", "no-feasibility", "no-optimal-selection", "classical")
+ALERT_PENALTY = 3.0  # h_add units: alerting is worse than an action that stands still
+DEAD_END_GAP = 10.0  # h_add units for a successor from which the goal is relaxed-unreachable
 SELECTIONS = ("sample", "exhaustive")
 SCORES = ("logprob", "mean-logprob", "saycan")
 
@@ -63,8 +65,9 @@ class PlannerConfig:
     * ``constrained``: sample under a grammar of well-formed actions over the known objects;
     * ``examples``: number of in-context worked examples (oracle-made, from other tasks);
     * ``score``: ``logprob`` (sum, the paper), ``mean-logprob`` (length-normalised) or
-      ``saycan`` (LLM probability × feasibility × goal progress from h_add, SayCan's
-      product form).
+      ``saycan`` (LLM probability × feasibility × goal progress, SayCan's product form;
+      progress is ``exp(-progress_weight × (h_add after the action − the best h_add among the
+      candidates))``, so the LLM decides among the actions a classical heuristic ranks best).
     """
 
     variant: str = "ialp"
@@ -80,6 +83,7 @@ class PlannerConfig:
     max_tokens: int = 24
     style: str = "compact"
     seed: int = 0
+    progress_weight: float = 3.0
 
     def __post_init__(self) -> None:
         if self.variant not in VARIANTS:
@@ -142,6 +146,7 @@ class PlanningContext:
     state: State
     goal: Formula
     last: str = ""
+    blocked: frozenset[GroundAction] = frozenset()  # failed repeatedly: the gate refuses them
 
     def problem_text(self, hidden: frozenset[str] = frozenset()) -> str:
         state = self.state.without(hidden) if hidden else self.state
@@ -371,7 +376,7 @@ class ActionSelector:
                     )
                 )  # fmt: skip
                 continue
-            v = gate.judge(ctx.state, ctx.goal, action)
+            v = gate.judge(ctx.state, ctx.goal, action, ctx.blocked)
             out.append(
                 Candidate(
                     c.text, action, c.logprob, len(c.tokens), "sample", rnd,
@@ -388,7 +393,7 @@ class ActionSelector:
         usage: _Usage,
     ) -> list[Candidate]:
         if gate.check_preconditions:
-            options = gate.passing(ctx.state, ctx.goal)
+            options = gate.passing(ctx.state, ctx.goal, ctx.blocked)
         else:  # nothing to check: every well-formed action is an option
             options = [*gate.semantics.ground_actions]
         texts = [str(a) for a in options]
@@ -416,7 +421,8 @@ class ActionSelector:
         gate: FeasibilityGate,
     ) -> Decision:
         cfg = self.config
-        scored = [self._score(ctx, c, gate) if c.passed else c for c in cands]
+        hs = self._goal_distances(ctx, cands, gate) if cfg.score == "saycan" else {}
+        scored = [self._score(ctx, c, hs) if c.passed else c for c in cands]
         passed = [c for c in scored if c.passed]
         if not passed:
             return self._finish(
@@ -432,35 +438,46 @@ class ActionSelector:
         assert best.action is not None  # passed candidates are parsed
         return self._finish(best.action, why, scored, rounds, problem, usage, t0)
 
-    def _score(self, ctx: PlanningContext, c: Candidate, gate: FeasibilityGate) -> Candidate:
+    def _goal_distances(
+        self, ctx: PlanningContext, cands: Sequence[Candidate], gate: FeasibilityGate
+    ) -> dict[GroundAction, float]:
+        """h_add of the state after each passing candidate (``stop``: 0; ``alert``: 0 when
+        no progress is possible, else a little worse than standing still)."""
+        sem = gate.semantics
+        h_now = h_add(sem, ctx.state, ctx.goal)
+        out: dict[GroundAction, float] = {}
+        for c in cands:
+            a = c.action
+            if not c.passed or a is None or a in out:
+                continue
+            if a.name == "stop":
+                out[a] = 0.0
+            elif a.name == "alert":
+                out[a] = 0.0 if math.isinf(h_now) else h_now + ALERT_PENALTY
+            else:
+                out[a] = h_add(sem, sem.apply(ctx.state, a, check=False), ctx.goal)
+        return out
+
+    def _score(
+        self, ctx: PlanningContext, c: Candidate, hs: dict[GroundAction, float]
+    ) -> Candidate:
         cfg = self.config
         if cfg.score == "logprob":
             return replace(c, score=c.logprob)
         if cfg.score == "mean-logprob":
             return replace(c, score=c.logprob / max(1, c.n_tokens))
-        # SayCan's product form, in logs: log p_llm + log feasibility + log progress
-        assert c.action is not None
-        sem = gate.semantics
+        # SayCan's product form, in logs: log p_llm + log feasibility + log progress, where
+        # progress = exp(-weight * (h(after a) - best h among the candidates)) in (0, 1]
+        best = min(hs.values(), default=0.0)
+        h = hs.get(c.action, math.inf) if c.action is not None else math.inf
+        gap = DEAD_END_GAP if math.isinf(h) else h - (0.0 if math.isinf(best) else best)
+        progress = math.exp(-cfg.progress_weight * max(0.0, gap))
         feas = 1.0  # the gate passed it; perception confidences would multiply in here
-        if c.action.name in ("stop", "alert"):
-            h_now = h_add(sem, ctx.state, ctx.goal)
-            if c.action.name == "stop":
-                progress = 1.0
-            else:  # alert is right only when no progress is possible
-                progress = 1.0 if math.isinf(h_now) else math.exp(-3.0)
-        else:
-            h_now = h_add(sem, ctx.state, ctx.goal)
-            h_next = h_add(sem, sem.apply(ctx.state, c.action, check=False), ctx.goal)
-            if math.isinf(h_next):
-                progress = math.exp(-6.0)
-            else:
-                delta = (h_next - h_now) if not math.isinf(h_now) else 0.0
-                progress = math.exp(-max(-3.0, min(6.0, delta)))
         total = c.logprob + math.log(feas) + math.log(progress)
         return replace(
             c,
             score=total,
-            components={"p_llm": c.prob, "feasibility": feas, "progress": progress},
+            components={"p_llm": c.prob, "feasibility": feas, "progress": progress, "h": h},
         )
 
     # --- baselines and bookkeeping ---

@@ -20,7 +20,8 @@ SPECIAL = ("stop", "alert")
 
 @dataclass(frozen=True)
 class Verdict:
-    """``code`` is one of ``ok``, ``infeasible``, ``stop-before-goal``, ``no-op``."""
+    """``code`` is one of ``ok``, ``infeasible``, ``stop-before-goal``, ``no-op``,
+    ``repeated-failure``."""
 
     passed: bool
     code: str
@@ -34,9 +35,19 @@ class FeasibilityGate:
     stop_needs_goal: bool = True
     reject_noop: bool = True
 
-    def judge(self, state: State, goal: Formula, action: GroundAction) -> Verdict:
+    def judge(
+        self,
+        state: State,
+        goal: Formula,
+        action: GroundAction,
+        blocked: frozenset[GroundAction] = frozenset(),
+    ) -> Verdict:
         if action.name == "alert":
             return Verdict(True, "ok", "alert is always allowed")
+        if action in blocked:
+            return Verdict(
+                False, "repeated-failure", f"{action} failed in the world repeatedly; try another"
+            )
         if action.name == "stop":
             if self.stop_needs_goal and not holds(goal, state.atoms):
                 return Verdict(False, "stop-before-goal", "the goal does not hold yet")
@@ -49,12 +60,14 @@ class FeasibilityGate:
             return Verdict(False, "no-op", f"{action} would change nothing: its effects hold")
         return Verdict(True, "ok")
 
-    def passing(self, state: State, goal: Formula) -> list[GroundAction]:
+    def passing(
+        self, state: State, goal: Formula, blocked: frozenset[GroundAction] = frozenset()
+    ) -> list[GroundAction]:
         """Every ground action the gate lets through in ``state`` (``alert`` last)."""
         out = [
             a
             for a in self.semantics.ground_actions
-            if a.name not in SPECIAL and self.judge(state, goal, a).passed
+            if a.name not in SPECIAL and self.judge(state, goal, a, blocked).passed
         ]
         stop = GroundAction("stop")
         if self.judge(state, goal, stop).passed:
