@@ -43,6 +43,24 @@ def smollm2():
 
 
 @pytest.fixture(scope="session")
+def smollm2_exact():
+    from ialp.llm.llamacpp import LlamaCppBackend
+
+    b = LlamaCppBackend(model="smollm2-135m", n_ctx=4096, seed=0, exact=True)
+    yield b
+    b.close()
+
+
+@pytest.fixture(scope="session")
+def gemma3_exact():
+    from ialp.llm.llamacpp import LlamaCppBackend
+
+    b = LlamaCppBackend(model="gemma3-270m", n_ctx=4096, seed=0, exact=True)
+    yield b
+    b.close()
+
+
+@pytest.fixture(scope="session")
 def gemma3():
     from ialp.llm.llamacpp import LlamaCppBackend
 

@@ -42,7 +42,13 @@ ACTIONS = [
 ]
 
 
-def _consistent(backend, prompt, completions, tol=0.05):
+#: In the default (parallel) mode sampled and scored values of the same text differ by the
+#: order of float sums over interleaved cache cells (see ialp.llm.llamacpp); measured up to
+#: ~0.2 nat for a ten-token action with Gemma. exact=True makes them identical.
+PARALLEL_TOL = 0.3
+
+
+def _consistent(backend, prompt, completions, tol):
     """Summed logprobs equal the tokens' and match score() of the same text."""
     compared = 0
     for c in completions:
@@ -67,13 +73,19 @@ def test_smollm2_uses_its_chat_template(smollm2):
     assert smollm2.chat_template.end_text == "<|im_end|>"
 
 
-def test_generate_n4_logprobs_match_score(smollm2):
-    out = smollm2.generate(CHAT, n=4, max_tokens=16, temperature=1.0, stop=["\n"], seed=11)
+def test_generate_n4_logprobs_match_score(smollm2_exact):
+    b = smollm2_exact
+    out = b.generate(CHAT, n=4, max_tokens=16, temperature=1.0, stop=["\n"], seed=11)
     assert len(out) == 4
     for c in out:
-        assert c.prompt_tokens > 50 and c.completion_tokens == len(c.tokens)
+        assert c.prompt_tokens > 50 and c.completion_tokens >= len(c.tokens)
         assert c.backend == "llama-cpp" and c.model == "smollm2-135m"
-    assert _consistent(smollm2, CHAT, out) >= 2
+    assert _consistent(b, CHAT, out, tol=1e-9) >= 3  # exact mode: identical values
+
+
+def test_parallel_samples_agree_with_score(smollm2):
+    out = smollm2.generate(CHAT, n=6, max_tokens=24, temperature=1.2, grammar=GRAMMAR, seed=4)
+    assert _consistent(smollm2, CHAT, out, tol=PARALLEL_TOL) >= 4
 
 
 def test_grammar_output_matches_and_logprobs_are_the_models_own(smollm2):
@@ -84,7 +96,7 @@ def test_grammar_output_matches_and_logprobs_are_the_models_own(smollm2):
         assert c.finish_reason == "stop" and c.complete
         assert c.end_logprob is not None and c.end_logprob <= 0
     # the reported values are the unconstrained log-softmax: score() (no grammar) agrees
-    assert _consistent(smollm2, CHAT, out) >= 4
+    assert _consistent(smollm2, CHAT, out, tol=PARALLEL_TOL) >= 4
     assert len({c.text for c in out}) >= 2  # temperature 1.5 samples differ
 
 
@@ -95,15 +107,21 @@ def test_grammar_that_does_not_parse(smollm2):
 
 def test_seeded_sampling_is_reproducible(smollm2):
     kw = dict(n=4, max_tokens=12, temperature=1.0, stop=["\n"])
-    a = smollm2.generate(CHAT, seed=42, **kw)
+    smollm2.clear_cache()
+    a = smollm2.generate(CHAT, seed=42, **kw)  # cold
     smollm2.generate(CHAT2, seed=1, **kw)  # something else in between
-    b = smollm2.generate(CHAT, seed=42, **kw)
+    b = smollm2.generate(CHAT, seed=42, **kw)  # on top of the shared system turn
+    assert b[0].cached_tokens > 0
     assert [(c.text, c.logprob) for c in a] == [(c.text, c.logprob) for c in b]
-    # sample i does not depend on n
-    two = smollm2.generate(CHAT, seed=42, **{**kw, "n": 2})
-    assert [c.text for c in two] == [c.text for c in a[:2]]
     other = smollm2.generate(CHAT, seed=43, **kw)
     assert [c.text for c in other] != [c.text for c in a]
+
+
+def test_exact_mode_samples_do_not_depend_on_n(smollm2_exact):
+    kw = dict(max_tokens=12, temperature=1.0, stop=["\n"], seed=42)
+    four = smollm2_exact.generate(CHAT, n=4, **kw)
+    two = smollm2_exact.generate(CHAT, n=2, **kw)
+    assert [(c.text, c.logprob) for c in two] == [(c.text, c.logprob) for c in four[:2]]
 
 
 def test_cached_prefix_scoring_equals_cold(smollm2):
@@ -115,11 +133,11 @@ def test_cached_prefix_scoring_equals_cold(smollm2):
     assert warm[0].cached_tokens >= 60 and warm[0].cached_tokens < warm[0].prefix_tokens
     for a, b in zip(cold, warm, strict=True):
         assert a.text == b.text and a.n_tokens == b.n_tokens
-        assert b.logprob == pytest.approx(a.logprob, abs=0.05)
-    # one at a time (a single-branch tree) gives the same as the whole batch
+        assert b.logprob == pytest.approx(a.logprob, abs=1e-9)
+    # one at a time (a single-branch tree) gives nearly the same as the whole tree
     for a in cold[:3]:
         (single,) = smollm2.score(CHAT2, [a.text])
-        assert single.logprob == pytest.approx(a.logprob, abs=0.05)
+        assert single.logprob == pytest.approx(a.logprob, abs=PARALLEL_TOL)
 
 
 def test_generation_reports_cache_reuse(smollm2):
@@ -211,13 +229,16 @@ def test_gemma_renders_chats_as_plain_text(gemma3):
     )
 
 
-def test_gemma_generate_n4_and_grammar(gemma3):
-    out = gemma3.generate(CHAT, n=4, max_tokens=16, temperature=1.0, stop=["\n"], seed=2)
+def test_gemma_generate_n4_matches_score(gemma3_exact):
+    out = gemma3_exact.generate(CHAT, n=4, max_tokens=16, temperature=1.0, stop=["\n"], seed=2)
     assert len(out) == 4
-    assert _consistent(gemma3, CHAT, out) >= 2
+    assert _consistent(gemma3_exact, CHAT, out, tol=1e-9) >= 3
+
+
+def test_gemma_grammar(gemma3):
     constrained = gemma3.generate(CHAT, n=4, max_tokens=24, grammar=GRAMMAR, seed=3)
-    assert all(GRAMMAR_RE.fullmatch(c.text) for c in constrained)
-    assert _consistent(gemma3, CHAT, constrained) >= 3
+    assert all(GRAMMAR_RE.fullmatch(c.text) for c in constrained), [c.text for c in constrained]
+    assert _consistent(gemma3, CHAT, constrained, tol=PARALLEL_TOL) >= 3
 
 
 def test_gemma_cached_prefix_scoring_equals_cold(gemma3):
@@ -226,4 +247,5 @@ def test_gemma_cached_prefix_scoring_equals_cold(gemma3):
     gemma3.score(CHAT, ACTIONS[:1])
     warm = gemma3.score(CHAT2, ACTIONS[:4])
     assert warm[0].cached_tokens > 0
-    assert [s.logprob for s in warm] == pytest.approx([s.logprob for s in cold], abs=0.05)
+    # the prefix's logits are bit-identical cold and cached, so the tree gives the same values
+    assert [s.logprob for s in warm] == pytest.approx([s.logprob for s in cold], abs=1e-9)

@@ -13,6 +13,23 @@ from ialp.llm.sampling import choose_token, logsumexp, nucleus_weights, token_lo
 LOGITS = np.array([2.0, 1.0, 0.5, -1.0, -3.0], dtype=np.float32)
 
 
+class Allowed:
+    """A constraint that accepts a fixed set of tokens and counts how it is asked."""
+
+    def __init__(self, mask):
+        self.mask = np.asarray(mask, dtype=bool)
+        self.single = 0
+        self.checked = 0
+
+    def accepts(self, token):
+        self.single += 1
+        return bool(self.mask[token])
+
+    def allowed(self):
+        self.checked += 1
+        return np.flatnonzero(self.mask)
+
+
 def test_logprob_is_log_softmax():
     lp = [token_logprob(LOGITS, t) for t in range(len(LOGITS))]
     assert np.exp(lp).sum() == pytest.approx(1.0, abs=1e-6)
@@ -33,16 +50,8 @@ def test_nucleus_keeps_smallest_set_reaching_p():
 def test_greedy_and_constrained_greedy():
     rng = np.random.default_rng(0)
     assert choose_token(LOGITS, temperature=0.0, top_p=1.0, rng=rng) == 0
-    allowed = np.array([False, False, True, True, False])
-    t = choose_token(
-        LOGITS,
-        temperature=0.0,
-        top_p=1.0,
-        rng=rng,
-        accepts=lambda i: bool(allowed[i]),
-        accepted_mask=lambda: allowed,
-    )
-    assert t == 2
+    allowed = Allowed([False, False, True, True, False])
+    assert choose_token(LOGITS, temperature=0.0, top_p=1.0, rng=rng, constraint=allowed) == 2
 
 
 def test_seeded_sampling_is_reproducible():
@@ -67,50 +76,46 @@ def test_sampling_follows_the_distribution():
 
 def test_constrained_sampling_is_the_conditional_distribution():
     """Fast path (first draw accepted) plus fallback equals p restricted to the accepted set."""
-    allowed = np.array([True, False, True, True, False])
+    allowed = Allowed([True, False, True, True, False])
     rng = np.random.default_rng(2)
     draws = [
-        choose_token(
-            LOGITS,
-            temperature=1.0,
-            top_p=1.0,
-            rng=rng,
-            accepts=lambda i: bool(allowed[i]),
-            accepted_mask=lambda: allowed,
-        )
+        choose_token(LOGITS, temperature=1.0, top_p=1.0, rng=rng, constraint=allowed)
         for _ in range(4000)
     ]
-    assert all(allowed[d] for d in draws)
-    p = np.exp(LOGITS - logsumexp(LOGITS)) * allowed
+    assert all(allowed.mask[d] for d in draws)
+    p = np.exp(LOGITS - logsumexp(LOGITS)) * allowed.mask
     p /= p.sum()
     freq = np.bincount(draws, minlength=len(LOGITS)) / len(draws)
     assert freq == pytest.approx(p, abs=0.03)
 
 
 def test_constraint_outside_the_nucleus_falls_back_to_full_vocabulary():
-    allowed = np.array([False, False, False, True, False])
+    allowed = Allowed([False, False, False, True, False])
     t = choose_token(
-        LOGITS,
-        temperature=1.0,
-        top_p=0.5,
-        rng=np.random.default_rng(0),
-        accepts=lambda i: bool(allowed[i]),
-        accepted_mask=lambda: allowed,
+        LOGITS, temperature=1.0, top_p=0.5, rng=np.random.default_rng(0), constraint=allowed
     )
     assert t == 3
 
 
 def test_constraint_that_accepts_nothing_raises():
-    none = np.zeros(len(LOGITS), dtype=bool)
-    with pytest.raises(BackendError, match="accepts no token"):
-        choose_token(
-            LOGITS,
-            temperature=1.0,
-            top_p=1.0,
-            rng=np.random.default_rng(0),
-            accepts=lambda i: False,
-            accepted_mask=lambda: none,
-        )
+    none = Allowed(np.zeros(len(LOGITS), dtype=bool))
+    for temperature in (0.0, 1.0):
+        with pytest.raises(BackendError, match="accepts no token"):
+            choose_token(
+                LOGITS,
+                temperature=temperature,
+                top_p=1.0,
+                rng=np.random.default_rng(0),
+                constraint=none,
+            )
+
+
+def test_accepted_set_is_only_asked_for_after_a_rejection():
+    allowed = Allowed([True, True, True, True, True])
+    rng = np.random.default_rng(4)
+    for _ in range(20):
+        choose_token(LOGITS, temperature=1.0, top_p=1.0, rng=rng, constraint=allowed)
+    assert allowed.single == 20 and allowed.checked == 0
 
 
 @settings(max_examples=60, deadline=None, derandomize=True)

@@ -15,8 +15,9 @@
 * ``score_s``: time to score 20 known candidate actions after the cached prompt.
 
 The planner prompt is a chat: a system turn (role, rules, a PDDL room domain with
-move/scan/grasp/place) and a user turn (the PDDL problem with 13 objects and the current
-state, the instruction and the last action); about 1,500 tokens.
+move/scan/grasp/place) and a user turn (the instruction, the PDDL problem with 14 objects and
+the current state, the last action); about 1,500 tokens. The parts that stay the same from
+step to step come first, the way a planner prompt should be laid out for the prefix cache.
 """
 
 from __future__ import annotations
@@ -204,12 +205,13 @@ def planner_prompt(step: int = 0) -> tuple[Message, ...]:
     """The benchmark's planner chat at step 0 (start) or 1 (after moving to the bedroom)."""
     if step not in (0, 1):
         raise ValueError("step is 0 or 1")
+    # what does not change between steps comes first, so that a step only evaluates the
+    # state that changed and what follows it
     user = (
-        "The problem, with the current state in :init:\n"
+        INSTRUCTION
+        + "\n\nThe problem, with the current state in :init:\n"
         + PROBLEM_HEAD
         + STEP_STATE[step]
-        + "\n"
-        + INSTRUCTION
         + "\n"
         + LAST_ACTION[step]
         + "\nNext action?"

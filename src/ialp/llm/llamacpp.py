@@ -2,25 +2,24 @@
 
 How it evaluates (the reasons are speed and memory on a small CPU machine):
 
-* **one prompt evaluation, logits of the last token only.** ``logits_all`` is never used
-  (it costs gigabytes for a 262k vocabulary). Log-probabilities are computed from the logits
-  of the positions that need them.
+* **one prompt evaluation, logits only where needed.** ``logits_all`` is never used (it costs
+  gigabytes with a 262k vocabulary). The prompt is evaluated once; log-probabilities come
+  from the logits of the positions whose next token is sampled or scored.
 * **prefix cache.** The tokens held in the KV cache are remembered. A new prompt reuses the
   longest common token prefix and only the rest is evaluated; a planner prompt whose stable
   part (system text, domain, examples) comes first pays only for what changed. Every result
-  reports ``prompt_tokens`` and ``cached_tokens``.
+  reports ``prompt_tokens`` and ``cached_tokens``; :meth:`LlamaCppBackend.stats` sums them.
 * **n samples in parallel.** ``generate(n=k)`` shares the prompt's cache cells among ``k``
   sequences and decodes one token of every live sequence per step in one batch. Sample ``i``
-  draws from its own random stream seeded with ``(seed, i)``, so it does not depend on ``n``.
+  draws from its own random stream seeded with ``(seed, i)``.
 * **scoring as a token tree.** ``score(prefix, continuations)`` puts the continuations' tokens
-  into a trie (a shared first token is evaluated once) and evaluates the trie on top of the
-  cached prefix in one batch, one sequence per continuation, logits only where a next token's
-  probability is needed. The cache is rolled back to the prefix afterwards.
+  into a trie (a shared first token is evaluated once) and evaluates it on top of the cached
+  prefix in one batch, one sequence per continuation; the cache goes back to the prefix after.
 
 What the numbers mean:
 
 * A token's log-probability is the model's own log-softmax at temperature 1 of the raw logits,
-  also under ``temperature``, ``top_p`` and ``grammar``; these change which token is drawn,
+  also under ``temperature``, ``top_p`` and ``grammar``: these change which token is drawn,
   never the reported value. So a constrained answer's ``logprob`` is what ``score()`` gives the
   same text, and candidates from different constraints compare fairly.
 * ``score()`` tokenises each continuation on its own (no BOS, special tokens not parsed) and
@@ -33,6 +32,24 @@ What the numbers mean:
   in ``tokens``), or at ``max_tokens`` (``finish_reason="length"``).
 * ``choices=[...]``: every choice is scored with ``score()`` (``include_end=False``) and the
   ``n`` best are returned, highest summed log-probability first; nothing is sampled.
+
+Numerical reproducibility (measured with llama.cpp 0.3.36 on AVX-512, see the tests):
+
+* The CPU kernels compute quantised activations, and their results depend on the batch size
+  (one-token batches, and rows outside full blocks of repacked K-quant weights, take other
+  code paths; differences reach 0.3 nat per token). Every batch is therefore padded with a
+  scratch sequence to a multiple of the model's ``batch_multiple``, and flash attention is
+  off (its half-precision sums differ between a prompt evaluated at once and in parts). With
+  that, a prompt gives bit-identical logits whether it was evaluated cold or on top of a
+  cached prefix, so seeded sampling is reproducible across cache histories.
+* What remains is the order of float sums over the cache cells: sequences decoded side by
+  side interleave their cells, and that changes the last bits, which quantisation can
+  amplify. In the default (parallel) mode a sampled candidate's ``logprob`` and ``score()``
+  of its text usually agree to 0.02 nat and differ by up to ~0.2 nat (Gemma) for a
+  ten-token action, and sample ``i`` can depend on ``n``. With ``exact=True`` every sample
+  and every scored continuation runs alone on top of the prefix: results are then
+  bit-identical between ``generate`` and ``score``, independent of ``n`` and of the cache
+  history, at the cost of speed (about 3x for K=4).
 """
 
 from __future__ import annotations
@@ -73,9 +90,21 @@ _INSTALL = "pip install 'llama-cpp-python>=0.3.16'"
 
 
 class _Grammar:
-    """One GBNF grammar state (a llama.cpp grammar sampler) for one sequence."""
+    """One GBNF grammar state (a llama.cpp grammar sampler) for one sequence.
 
-    def __init__(self, lib: Any, vocab: Any, text: str, n_vocab: int) -> None:
+    The set of tokens allowed next depends only on the grammar and the text accepted so far,
+    so it is memoised on that pair (``cache``, shared by all samples and calls): the samples
+    of one call, and the steps of a planner, pass through the same states again and again.
+    """
+
+    def __init__(
+        self,
+        lib: Any,
+        vocab: Any,
+        text: str,
+        n_vocab: int,
+        cache: dict[tuple[str, bytes], np.ndarray],
+    ) -> None:
         self._lib = lib
         ptr = lib.llama_sampler_init_grammar(vocab, text.encode("utf-8"), b"root")
         if not ptr:
@@ -84,7 +113,10 @@ class _Grammar:
                 'it needs a \'root\' rule, e.g. root ::= "(" [a-z ]+ ")"'
             )
         self._ptr = ptr
+        self._text = text
         self._n_vocab = n_vocab
+        self._cache = cache
+        self._accepted = b""
         self._one = (lib.llama_token_data * 1)()
         self._one_arr = lib.llama_token_data_array(
             data=ctypes.cast(self._one, lib.llama_token_data_p), size=1, selected=-1, sorted=False
@@ -99,25 +131,35 @@ class _Grammar:
         self._lib.llama_sampler_apply(self._ptr, ctypes.byref(self._one_arr))
         return bool(np.isfinite(self._one[0].logit))
 
-    def mask(self) -> np.ndarray:
-        data = np.zeros(
-            self._n_vocab,
-            dtype=np.dtype([("id", np.intc), ("logit", np.single), ("p", np.single)], align=True),
-        )
-        data["id"] = np.arange(self._n_vocab, dtype=np.intc)
-        arr = self._lib.llama_token_data_array(
-            data=data.ctypes.data_as(self._lib.llama_token_data_p),
-            size=self._n_vocab,
-            selected=-1,
-            sorted=False,
-        )
-        self._lib.llama_sampler_apply(self._ptr, ctypes.byref(arr))
-        if arr.size != self._n_vocab:  # the sampler must only mask, never drop entries
-            raise BackendError("the grammar sampler changed the candidate list")
-        return np.isfinite(data["logit"])
+    def allowed(self) -> np.ndarray:
+        key = (self._text, self._accepted)
+        ids = self._cache.get(key)
+        if ids is None:
+            data = np.zeros(
+                self._n_vocab,
+                dtype=np.dtype(
+                    [("id", np.intc), ("logit", np.single), ("p", np.single)], align=True
+                ),
+            )
+            data["id"] = np.arange(self._n_vocab, dtype=np.intc)
+            arr = self._lib.llama_token_data_array(
+                data=data.ctypes.data_as(self._lib.llama_token_data_p),
+                size=self._n_vocab,
+                selected=-1,
+                sorted=False,
+            )
+            self._lib.llama_sampler_apply(self._ptr, ctypes.byref(arr))
+            if arr.size != self._n_vocab:  # the sampler must only mask, never drop entries
+                raise BackendError("the grammar sampler changed the candidate list")
+            ids = np.flatnonzero(np.isfinite(data["logit"]))
+            if len(self._cache) >= 4096:
+                self._cache.pop(next(iter(self._cache)))
+            self._cache[key] = ids
+        return ids
 
-    def accept(self, token: int) -> None:
+    def accept(self, token: int, piece: bytes) -> None:
         self._lib.llama_sampler_accept(self._ptr, token)
+        self._accepted += piece
 
     def close(self) -> None:
         if self._ptr:
@@ -219,6 +261,7 @@ class LlamaCppBackend:
         self._template = self._make_template(template_kind)
         self._eos = self._llm.token_eos()
         self._pieces: dict[int, bytes] = {}
+        self._allowed: dict[tuple[str, bytes], np.ndarray] = {}  # grammar state -> tokens
         self._cached: list[int] = []  # tokens of sequence 0 in the KV cache
         self._last_logits: tuple[int, np.ndarray] | None = None
         self._lock = threading.RLock()
@@ -479,7 +522,7 @@ class LlamaCppBackend:
         try:
             for i in idx:
                 grammar = (
-                    _Grammar(self._lib, self._vocab, args.grammar, self._n_vocab)
+                    _Grammar(self._lib, self._vocab, args.grammar, self._n_vocab, self._allowed)
                     if args.grammar is not None
                     else None
                 )
@@ -531,19 +574,19 @@ class LlamaCppBackend:
             temperature=args.temperature,
             top_p=args.top_p,
             rng=smp.rng,
-            accepts=g.accepts if g is not None else None,
-            accepted_mask=g.mask if g is not None else None,
+            constraint=g,
         )
         lp = float(logits[token]) - logsumexp(logits)
         if self._lib.llama_vocab_is_eog(self._vocab, token):
             smp.finish = "stop"
             smp.end_logprob = lp
             return
+        piece = self._piece(token)
         if g is not None:
-            g.accept(token)
+            g.accept(token, piece)
         smp.ids.append(token)
         smp.logprobs.append(lp)
-        smp.pieces.append(self._piece(token))
+        smp.pieces.append(piece)
         if stop_bytes:
             text = b"".join(smp.pieces)
             tail_from = max(0, len(text) - len(smp.pieces[-1]) - max(map(len, stop_bytes)))

@@ -14,14 +14,20 @@ temperature) is used instead.
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from typing import Protocol
 
 import numpy as np
 import numpy.typing as npt
 
 from ialp.errors import BackendError
 
-__all__ = ["choose_token", "logsumexp", "nucleus_weights", "token_logprob"]
+__all__ = [
+    "Constraint",
+    "choose_token",
+    "logsumexp",
+    "nucleus_weights",
+    "token_logprob",
+]
 
 FloatArray = npt.NDArray[np.floating]
 
@@ -72,41 +78,48 @@ def _draw(weights: npt.NDArray[np.float64], rng: np.random.Generator) -> int:
     return int(min(np.searchsorted(cum, u, side="right"), len(cum) - 1))
 
 
+class Constraint(Protocol):
+    """What token choice needs from a constraint (a grammar state)."""
+
+    def accepts(self, token: int) -> bool:
+        """Whether ``token`` may come next."""
+        ...
+
+    def allowed(self) -> npt.NDArray[np.intp]:
+        """Every token that may come next (ids, any order)."""
+        ...
+
+
 def choose_token(
     logits: FloatArray,
     *,
     temperature: float,
     top_p: float,
     rng: np.random.Generator,
-    accepts: Callable[[int], bool] | None = None,
-    accepted_mask: Callable[[], npt.NDArray[np.bool_]] | None = None,
+    constraint: Constraint | None = None,
 ) -> int:
     """Pick the next token (see the module documentation for the constraint rule).
 
-    ``accepts(token)`` checks one token against the constraint; ``accepted_mask()`` returns
-    a boolean mask over the vocabulary. Both or neither must be given. ``temperature == 0``
-    is greedy (the most probable accepted token).
+    ``temperature == 0`` is greedy: the most probable accepted token.
     """
-    if (accepts is None) != (accepted_mask is None):
-        raise ValueError("give both accepts and accepted_mask, or neither")
     if temperature == 0.0:
         best = int(np.argmax(logits))
-        if accepts is None or accepts(best):
+        if constraint is None or constraint.accepts(best):
             return best
-        mask = accepted_mask()  # type: ignore[misc]
-        if not mask.any():
+        ids = constraint.allowed()
+        if not len(ids):
             raise BackendError("the grammar accepts no token here")
-        return int(np.argmax(np.where(mask, logits, -np.inf)))
+        return int(ids[int(np.argmax(logits[ids]))])
     weights = nucleus_weights(logits, temperature, top_p)
     token = _draw(weights, rng)
-    if accepts is None or accepts(token):
+    if constraint is None or constraint.accepts(token):
         return token
-    mask = accepted_mask()  # type: ignore[misc]
-    if not mask.any():
+    ids = constraint.allowed()
+    if not len(ids):
         raise BackendError("the grammar accepts no token here")
-    constrained = np.where(mask, weights, 0.0)
-    if not constrained.sum() > 0:
-        constrained = np.where(mask, nucleus_weights(logits, temperature, 1.0), 0.0)
-        if not constrained.sum() > 0:  # every accepted token underflowed: take the best
-            return int(np.argmax(np.where(mask, logits, -np.inf)))
-    return _draw(constrained, rng)
+    w = weights[ids]
+    if not w.sum() > 0:  # the nucleus holds no accepted token: use the whole distribution
+        w = nucleus_weights(logits, temperature, 1.0)[ids]
+        if not w.sum() > 0:  # every accepted token underflowed: take the best
+            return int(ids[int(np.argmax(logits[ids]))])
+    return int(ids[_draw(w, rng)])

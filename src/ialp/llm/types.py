@@ -110,6 +110,8 @@ class Completion:
 
     Cache accounting: ``prompt_tokens`` is the prompt length; ``cached_tokens`` of them were
     reused from the backend's cache and ``prompt_tokens - cached_tokens`` were evaluated.
+    ``completion_tokens`` counts what the backend generated, including tokens of a stop string
+    that were cut from ``text``. ``latency_s`` is the wall time of the call that produced it.
 
     ``complete`` and ``issue`` are computed: an answer that is empty or was cut off at
     ``max_tokens`` is not complete, and ``issue`` says why. Use :func:`require_complete` where
