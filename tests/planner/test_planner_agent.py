@@ -13,7 +13,10 @@ from ialp.tasks import get_task
 from ialp.trace import read_trace
 from ialp.world import SymbolicWorld
 
-EXTRACTION = '{"object_name": "paper_box", "related_object_name": "wooden_table", "other_object_names": ["black_table"]}'
+EXTRACTION = (
+    '{"object_name": "paper_box", "related_object_name": "wooden_table", '
+    '"other_object_names": ["black_table"]}'
+)
 
 
 def make(task, **augment):
@@ -28,7 +31,7 @@ def make(task, **augment):
 
 def test_episode_trace_records_sources_cache_and_reuse(tmp_path):
     task = get_task("place_box")
-    be, planner = make(task)
+    _, planner = make(task)
     trace = tmp_path / "t.jsonl"
     res = run_episode(SymbolicWorld(), planner, task, trace_path=trace, max_steps=12)
     steps = [r for r in read_trace(trace) if r["kind"] == "step"]
