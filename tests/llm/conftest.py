@@ -150,18 +150,6 @@ def llama_server(tmp_path_factory) -> Iterator[Server]:
         _stop(server.process)
 
 
-@pytest.fixture(scope="module")
-def llama_server_plain(tmp_path_factory) -> Iterator[Server]:
-    """The same server without --logits_all (it then returns no log-probabilities)."""
-    if not have("llama_cpp") or not have("uvicorn"):
-        pytest.skip("llama-cpp-python[server] is not installed")
-    server = _start_llama_server(tmp_path_factory.mktemp("server"), logits_all=False)
-    try:
-        yield server
-    finally:
-        _stop(server.process)
-
-
 # -- a real stdlib HTTP server answering with scripted statuses ------------------------------
 
 

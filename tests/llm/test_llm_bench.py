@@ -5,9 +5,9 @@ from __future__ import annotations
 import io
 
 import pytest
-from conftest import needs_llama
 from rich.console import Console
 
+from conftest import needs_llama
 from ialp.bench.llm import (
     KNOWN_ACTIONS,
     bench_llm_command,

@@ -67,9 +67,9 @@ def test_environment_strings_are_converted():
     }
     r = resolve_backend_config("llama-cpp", environ=env)
     assert r.options == {"n_ctx": 2048, "verbose": True, "chat_template": "plain"}
-    with pytest.raises(ConfigError, match="IALP_LLM_N_CTX.*'lots'"):
+    with pytest.raises(ConfigError, match=r"IALP_LLM_N_CTX.*'lots'"):
         resolve_backend_config("llama-cpp", environ={"IALP_LLM_N_CTX": "lots"})
-    with pytest.raises(ConfigError, match="IALP_LLM_VERBOSE.*true/false"):
+    with pytest.raises(ConfigError, match=r"IALP_LLM_VERBOSE.*true/false"):
         resolve_backend_config("llama-cpp", environ={"IALP_LLM_VERBOSE": "maybe"})
 
 
@@ -107,7 +107,7 @@ def test_bad_files(tmp_path):
 def test_values_are_validated_by_the_backend_options():
     with pytest.raises(ConfigError, match="chat_template must be one of auto, model, plain"):
         make_backend("llama-cpp", environ={}, chat_template="jinja")
-    with pytest.raises(UnknownNameError, match="embedded model 'smollm'.*'smollm2-135m'"):
+    with pytest.raises(UnknownNameError, match=r"embedded model 'smollm'.*'smollm2-135m'"):
         make_backend("llama-cpp", environ={}, model="smollm")
     with pytest.raises(ConfigError, match="base_url must be an http"):
         make_backend("openai", environ={}, base_url="localhost:8000")

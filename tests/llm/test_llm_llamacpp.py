@@ -5,8 +5,8 @@ from __future__ import annotations
 import re
 
 import pytest
-from conftest import needs_llama
 
+from conftest import needs_llama
 from ialp.errors import BackendError, BackendUnavailable, ConfigError
 from ialp.llm import MODELS, Message, ModelSource, make_backend
 from ialp.llm.chat import JinjaChatTemplate, PlainChatTemplate
@@ -23,7 +23,8 @@ CHAT2 = (Message("system", SYSTEM), Message("user", "The book is in the bedroom.
 
 GRAMMAR = r"""
 root ::= "(" act ")"
-act ::= "move robot " room | "scan robot " room | "grasp robot " item | "place robot " item " " place
+act ::= ("move robot " room | "scan robot " room | "grasp robot " item
+  | "place robot " item " " place)
 room ::= "kitchen" | "hallway" | "bedroom"
 item ::= "cup" | "book"
 place ::= "table" | "shelf"
@@ -249,3 +250,33 @@ def test_gemma_cached_prefix_scoring_equals_cold(gemma3):
     assert warm[0].cached_tokens > 0
     # the prefix's logits are bit-identical cold and cached, so the tree gives the same values
     assert [s.logprob for s in warm] == pytest.approx([s.logprob for s in cold], abs=1e-9)
+
+
+def test_default_backend_is_the_embedded_smollm2():
+    from ialp.llm.llamacpp import LlamaCppBackend
+
+    b = make_backend(environ={})
+    try:
+        assert isinstance(b, LlamaCppBackend) and b.model == "smollm2-135m"
+        assert b.stats().calls == 0 and "smollm2" in repr(b)
+    finally:
+        b.close()
+    with pytest.raises(BackendError, match="closed"):
+        b.generate(CHAT)
+
+
+def test_passive_openmp_wait_unless_set():
+    import os
+    import subprocess
+    import sys
+
+    code = (
+        "import os; from ialp.llm.llamacpp import LlamaCppBackend; "
+        "b = LlamaCppBackend(); print(os.environ.get('OMP_WAIT_POLICY')); b.close()"
+    )
+    env = {k: v for k, v in os.environ.items() if k != "OMP_WAIT_POLICY"}
+    out = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True)
+    assert out.stdout.split()[-1] == "PASSIVE", out.stderr[-500:]
+    env["OMP_WAIT_POLICY"] = "active"
+    out = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True)
+    assert out.stdout.split()[-1] == "active", out.stderr[-500:]

@@ -10,8 +10,8 @@ import logging
 import time
 
 import pytest
-from conftest import Reply, chat_body, free_port
 
+from conftest import Reply, chat_body, free_port
 from ialp.errors import BackendError, BackendUnavailable
 from ialp.llm import Message
 from ialp.llm.openai_compat import OpenAIBackend
@@ -96,7 +96,7 @@ def test_timeout_is_retried_then_reported(endpoint, no_api_key):
 
 def test_missing_logprobs_is_an_error_unless_allowed(endpoint, no_api_key):
     ep = endpoint([Reply(200, chat_body(logprobs=False))] * 2)
-    with pytest.raises(BackendError, match="no token log-probabilities.*--logits_all true"):
+    with pytest.raises(BackendError, match=r"no token log-probabilities.*--logits_all true"):
         _backend(ep.base_url).generate(CHAT)
     (c,) = _backend(ep.base_url, require_logprobs=False).generate(CHAT)
     assert c.tokens == () and c.logprob != c.logprob  # NaN
@@ -156,6 +156,89 @@ def test_echo_refused_means_cannot_score(endpoint, no_api_key):
     ep = endpoint([Reply(400, {"error": {"message": "echo is not supported with logprobs"}})])
     with pytest.raises(BackendError, match=r"cannot score.*echo is not supported"):
         _backend(ep.base_url).score("Next action:", [" (scan robot)"])
+
+
+def _completion_body(prompt_tokens, values, generated=("x",)):
+    """A /completions answer with echo: ``prompt_tokens`` then ``generated``."""
+    tokens = [*prompt_tokens, *generated]
+    offsets, at = [], 0
+    for t in tokens:
+        offsets.append(at)
+        at += len(t)
+    return {
+        "id": "cmpl-test",
+        "object": "text_completion",
+        "created": 0,
+        "model": "test-model",
+        "choices": [
+            {
+                "index": 0,
+                "text": "".join(tokens),
+                "logprobs": {
+                    "tokens": list(prompt_tokens),
+                    "token_logprobs": list(values),
+                    "text_offset": offsets[: len(prompt_tokens)],
+                    "top_logprobs": None,
+                },
+                "finish_reason": "length",
+            }
+        ],
+        "usage": {"prompt_tokens": len(prompt_tokens), "completion_tokens": 1, "total_tokens": 9},
+    }
+
+
+def test_echo_scoring_sums_the_continuation_tokens(endpoint, no_api_key):
+    probe1 = ["The", " robot", " moves", " to", " the"]
+    probe2 = ["Plan:\n1. open the door\n2."]
+    ep = endpoint(
+        [
+            # alignment check: a greedy token after each probe, then its echo agrees
+            Reply(200, _completion_body([], [], generated=(" kitchen",))),
+            Reply(200, _completion_body([*probe1, " kitchen"], [None, -1, -2, -1, -1, -0.7])),
+            Reply(200, _completion_body([], [], generated=(" close",))),
+            Reply(200, _completion_body([*probe2, " close"], [None, -1.2])),
+            # the scored text: "Next:" + " (scan robot)"
+            Reply(
+                200,
+                _completion_body(
+                    ["Next", ":", " (", "scan", " robot", ")"], [None, -2, -0.5, -1.5, -0.25, -0.1]
+                ),
+            ),
+        ]
+    )
+    for reply in (ep.replies[0], ep.replies[2]):  # generation answers carry their own token
+        choice = reply.body["choices"][0]
+        choice["logprobs"] = {
+            "tokens": [choice["text"]],
+            "token_logprobs": [-0.7 if reply is ep.replies[0] else -1.2],
+            "text_offset": [0],
+            "top_logprobs": None,
+        }
+    (s,) = _backend(ep.base_url).score("Next:", [" (scan robot)"])
+    assert [t.token for t in s.tokens] == [" (", "scan", " robot", ")"]
+    assert s.logprob == pytest.approx(-0.5 - 1.5 - 0.25 - 0.1)
+    assert s.prefix_tokens == 2
+    bodies = [r["body"] for r in ep.requests]
+    assert bodies[-1]["echo"] is True and bodies[-1]["max_tokens"] == 1
+    assert bodies[-1]["prompt"] == "Next: (scan robot)"
+
+
+def test_misaligned_echo_is_refused(endpoint, no_api_key):
+    gen = _completion_body([], [], generated=(" kitchen",))
+    gen["choices"][0]["logprobs"] = {
+        "tokens": [" kitchen"],
+        "token_logprobs": [-0.7],
+        "text_offset": [0],
+        "top_logprobs": None,
+    }
+    probe = ["The", " robot", " moves", " to", " the", " kitchen"]
+    shifted = _completion_body(probe, [-3, -1, -2, -1, -1, -9.0])  # not the sampled -0.7
+    ep = endpoint([Reply(200, gen), Reply(200, shifted)])
+    b = _backend(ep.base_url)
+    for _ in range(2):  # the verdict is remembered: no more requests the second time
+        with pytest.raises(BackendError, match="echo log-probabilities do not belong"):
+            b.score("Next:", [" (scan robot)"])
+    assert len(ep.requests) == 2
 
 
 def test_images_are_sent_as_data_urls(endpoint, no_api_key):

@@ -5,8 +5,8 @@ from __future__ import annotations
 import re
 
 import pytest
-from conftest import needs_llama
 
+from conftest import needs_llama
 from ialp.errors import BackendError
 from ialp.llm import Message, make_backend
 from ialp.llm.openai_compat import OpenAIBackend
@@ -46,18 +46,20 @@ def test_chat_with_n_fills_in_missing_choices(llama_server):
     b.close()
 
 
-def test_raw_prompt_and_echo_scoring_match_the_embedded_model(llama_server, smollm2):
+def test_raw_prompt_and_echo_check(llama_server, smollm2):
     b = _backend(llama_server)
-    (c,) = b.generate(RAW, max_tokens=8, temperature=0.0, stop=["\n"])
-    assert c.tokens and c.text.strip()
-    conts = ["(scan robot kitchen)", "(grasp robot cup)"]
-    remote = b.score(RAW, conts)
-    local = smollm2.score(RAW, conts)
-    for r, loc in zip(remote, local, strict=True):
-        assert r.n_tokens == loc.n_tokens
-        assert r.logprob == pytest.approx(loc.logprob, abs=0.1)
+    out = b.generate(RAW, n=2, max_tokens=8, temperature=0.0, stop=["\n"])
+    assert len(out) == 2 and all(c.tokens and c.text.strip() for c in out)
+    # the same model embedded gives the same greedy answer and nearly the same values
+    (local,) = smollm2.generate(RAW, max_tokens=8, temperature=0.0, stop=["\n"])
+    assert local.text == out[0].text
+    assert local.logprob == pytest.approx(out[0].logprob, abs=0.5)
+    # llama_cpp.server 0.3.x shifts echoed log-probabilities by one token: the backend
+    # notices and refuses to score rather than return wrong numbers
+    with pytest.raises(BackendError, match="cannot score: its echo log-probabilities do not"):
+        b.score(RAW, ["(scan robot kitchen)"])
     with pytest.raises(BackendError, match="cannot score a chat prefix"):
-        b.score(CHAT, conts)
+        b.score(CHAT, ["(scan robot kitchen)"])
 
 
 def test_grammar_through_the_request_body(llama_server):
@@ -74,9 +76,3 @@ def test_made_from_environment(llama_server, monkeypatch):
     b = make_backend()
     assert isinstance(b, OpenAIBackend) and b.endpoint == llama_server.base_url
     assert b.generate(CHAT, max_tokens=4, seed=1)[0].tokens
-
-
-def test_server_without_logits_all_is_reported(llama_server_plain):
-    b = _backend(llama_server_plain)
-    with pytest.raises(BackendError, match="--logits_all true"):
-        b.generate(CHAT, max_tokens=4)

@@ -60,7 +60,7 @@ def test_empty_answer_is_reported():
 
 
 def test_unknown_finish_reason_is_refused():
-    with pytest.raises(ConfigError, match="finish reason 'tool_calls'.*accepted: stop, length"):
+    with pytest.raises(ConfigError, match=r"finish reason 'tool_calls'.*accepted: stop, length"):
         _completion(finish="tool_calls")
 
 
@@ -76,7 +76,7 @@ def test_round_trip_through_dict():
 
 
 def test_message_checks_role_and_hides_image_bytes():
-    with pytest.raises(ConfigError, match="role 'robot'.*accepted: system, user, assistant"):
+    with pytest.raises(ConfigError, match=r"role 'robot'.*accepted: system, user, assistant"):
         Message("robot", "hi")  # type: ignore[arg-type]
     m = Message("user", "what is on the table?", image=b"\x89PNG" + b"0" * 1000)
     assert "1004 bytes" in repr(m) and "PNG" not in repr(m)
@@ -87,5 +87,5 @@ def test_chat_must_not_end_with_assistant_turn():
         as_chat((Message("user", "a"), Message("assistant", "b")))
     with pytest.raises(ConfigError, match="at least one message"):
         as_chat(())
-    with pytest.raises(ConfigError, match="sequence of ialp.llm.Message"):
+    with pytest.raises(ConfigError, match=r"sequence of ialp.llm.Message"):
         as_chat(("hello",))  # type: ignore[arg-type]

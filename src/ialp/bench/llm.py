@@ -171,7 +171,11 @@ LAST_ACTION = (
 
 ACTIONS_GBNF = r"""
 root ::= "(" act ")"
-act ::= "move robot " room " " room | "scan robot " room | "grasp robot " item " " furn " " room | "place robot " item " " furn " " room
+act ::= (
+    "move robot " room " " room
+  | "scan robot " room
+  | "grasp robot " item " " furn " " room
+  | "place robot " item " " furn " " room)
 room ::= "hallway" | "kitchen" | "living_room" | "bedroom"
 furn ::= "counter" | "dining_table" | "sofa" | "coffee_table" | "nightstand" | "wardrobe"
 item ::= "pillbox" | "water_bottle" | "book"

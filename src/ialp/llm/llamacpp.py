@@ -50,6 +50,14 @@ Numerical reproducibility (measured with llama.cpp 0.3.36 on AVX-512, see the te
   and every scored continuation runs alone on top of the prefix: results are then
   bit-identical between ``generate`` and ``score``, independent of ``n`` and of the cache
   history, at the cost of speed (about 3x for K=4).
+
+Installing the runtime: llama-cpp-python compiles llama.cpp for the build machine. On a CPU
+with AMX inside a VM that does not enable AMX state (this project's 2-core machines), a
+native build dies with SIGILL at the first decode; build it without AMX::
+
+    CMAKE_ARGS="-DGGML_NATIVE=OFF -DGGML_AVX2=ON -DGGML_FMA=ON -DGGML_F16C=ON \\
+      -DGGML_AVX512=ON -DGGML_AVX512_VNNI=ON -DGGML_AMX_TILE=OFF -DGGML_AMX_INT8=OFF \\
+      -DGGML_AMX_BF16=OFF" pip install --no-cache-dir 'llama-cpp-python>=0.3.36'
 """
 
 from __future__ import annotations
@@ -58,6 +66,8 @@ import contextlib
 import ctypes
 import itertools
 import logging
+import os
+import sys
 import threading
 import time
 from collections.abc import Sequence
@@ -86,7 +96,20 @@ __all__ = ["LlamaCppBackend", "LlamaCppOptions"]
 
 log = logging.getLogger(__name__)
 
-_INSTALL = "pip install 'llama-cpp-python>=0.3.16'"
+_INSTALL = "pip install 'llama-cpp-python>=0.3.36'"
+#: the low-level llama.cpp functions this backend drives
+_NEEDED = (
+    "llama_init_from_model",
+    "llama_get_memory",
+    "llama_memory_seq_rm",
+    "llama_memory_seq_cp",
+    "llama_memory_clear",
+    "llama_batch_init",
+    "llama_get_logits_ith",
+    "llama_sampler_init_grammar",
+    "llama_vocab_is_eog",
+    "LLAMA_FLASH_ATTN_TYPE_DISABLED",
+)
 
 
 class _Grammar:
@@ -191,12 +214,21 @@ class LlamaCppBackend:
         elif kwargs:
             raise ConfigError("pass either options= or keyword options, not both")
         self.options = options
+        if options.passive_wait and "llama_cpp" not in sys.modules:
+            # read by OpenMP when llama.cpp's CPU library loads, i.e. at the first import
+            os.environ.setdefault("OMP_WAIT_POLICY", "PASSIVE")
         try:
             import llama_cpp
         except ImportError:
             raise BackendUnavailable(
                 f"the llama-cpp backend needs llama-cpp-python: {_INSTALL}"
             ) from None
+        missing = [f for f in _NEEDED if not hasattr(llama_cpp, f)]
+        if missing:
+            raise BackendUnavailable(
+                f"llama-cpp-python {getattr(llama_cpp, '__version__', '?')} lacks "
+                f"{', '.join(missing)}: {_INSTALL}"
+            )
         self._lib = llama_cpp
         t0 = time.perf_counter()
         cache_dir = Path(options.cache_dir) if options.cache_dir else None

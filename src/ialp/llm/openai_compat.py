@@ -15,9 +15,13 @@ Chat prompts go to ``/chat/completions`` with ``logprobs=True``; raw text prompt
   no echo), so only a raw text prefix can be scored: the completions endpoint is called with
   ``echo=True, logprobs=1, max_tokens=1`` on ``prefix + continuation`` and the tokens from the
   continuation's first character on are summed (a token that straddles the boundary counts).
-  An endpoint that refuses echo with log-probabilities raises a :class:`BackendError` saying
-  it cannot score. ``max_tokens=1`` rather than 0 because ``llama_cpp.server`` reads 0 as
-  "no limit".
+  ``max_tokens=1`` rather than 0 because ``llama_cpp.server`` reads 0 as "no limit". Before
+  the first score the backend checks that echoed values belong to their tokens (one greedy
+  token, then its echo, on two probe texts): ``llama_cpp.server`` 0.3.x shifts them by one
+  position. An endpoint that refuses echo, or fails the check, raises a
+  :class:`BackendError` saying it cannot score.
+* **chat log-probabilities** are requested with ``top_logprobs >= 1``: ``llama_cpp.server``
+  returns none with ``logprobs=True`` alone.
 * **grammar**: OpenAI has no GBNF. Servers that take one in the request body name the field
   differently: set ``grammar_field`` (``"grammar"`` for ``llama_cpp.server``,
   ``"guided_grammar"`` for vLLM); without it a grammar request raises.
@@ -107,6 +111,7 @@ class OpenAIBackend:
         self._stats = StatsCounter()
         self._calls = 0
         self._honours_n = True
+        self._echo_ok: bool | None = None
 
     def __repr__(self) -> str:
         return f"OpenAIBackend(model={self.model!r}, base_url={self.endpoint!r})"
@@ -238,9 +243,8 @@ class OpenAIBackend:
                 )
             )
         else:
-            kwargs = dict(common, logprobs=True)
-            if self.options.top_logprobs:
-                kwargs["top_logprobs"] = self.options.top_logprobs
+            # llama_cpp.server returns chat log-probabilities only when top_logprobs is given
+            kwargs = dict(common, logprobs=True, top_logprobs=max(1, self.options.top_logprobs))
             messages = [_message_payload(m) for m in prompt]
             response = self._request(
                 lambda: self._client.chat.completions.create(messages=messages, **kwargs)
@@ -347,6 +351,7 @@ class OpenAIBackend:
                 "OpenAI-compatible endpoint (its end-of-text token cannot be sent as text)"
             )
         t0 = time.perf_counter()
+        self._check_echo()
         out = [self._score_one(prefix, c) for c in conts]
         self._stats.add(
             calls=1,
@@ -356,6 +361,51 @@ class OpenAIBackend:
             seconds=time.perf_counter() - t0,
         )
         return out
+
+    def _check_echo(self) -> None:
+        """Make sure the endpoint's echo log-probabilities are aligned with their tokens.
+
+        Some servers (llama_cpp.server 0.3.x) report for each echoed token the probability
+        distribution of the *next* position. The check: sample one token greedily after a
+        probe text, then echo probe + token; the echoed value of that token must be the
+        sampled one (up to numerical noise, far below the shift's error).
+        """
+        if self._echo_ok is not None:
+            if not self._echo_ok:
+                raise self._echo_error()
+            return
+        for probe in ("The robot moves to the", "Plan:\n1. open the door\n2."):
+            try:
+                got = self._request(
+                    lambda probe=probe: self._client.completions.create(
+                        model=self.model, prompt=probe, max_tokens=1, temperature=0.0, logprobs=1
+                    )
+                )
+            except BackendError as e:
+                raise BackendError(
+                    f"{self.endpoint} ({self.model}) cannot score: its completions endpoint "
+                    f"failed ({e})"
+                ) from None
+            tokens = self._completion_tokens(got.choices[0]) if got.choices else None
+            if not tokens:
+                raise BackendError(
+                    f"{self.endpoint} ({self.model}) cannot score: the completions endpoint "
+                    "returns no log-probabilities"
+                )
+            text, value = tokens[0].token, tokens[0].logprob
+            echoed = self._score_one(probe, text)
+            if not echoed.tokens or abs(echoed.logprob - value) >= 1.0:
+                self._echo_ok = False
+                raise self._echo_error()
+        self._echo_ok = True
+
+    def _echo_error(self) -> BackendError:
+        return BackendError(
+            f"{self.endpoint} ({self.model}) cannot score: its echo log-probabilities do not "
+            "belong to the tokens they are reported for (llama_cpp.server reports each "
+            "token with the next position's distribution); rank generated candidates "
+            "instead, or use the embedded llama-cpp backend to score"
+        )
 
     def _score_one(self, prefix: str, continuation: str) -> Scored:
         full = prefix + continuation

@@ -28,7 +28,9 @@ class LlamaCppOptions:
     (samples of one call, or continuations of one scoring batch). ``batch_multiple`` pads
     every decoded batch to a multiple of it (0: the model's own value, 8 for a GGUF file).
     ``exact=True`` samples and scores one sequence at a time (slower, bit-reproducible; see
-    :mod:`ialp.llm.llamacpp`).
+    :mod:`ialp.llm.llamacpp`). ``passive_wait`` sets ``OMP_WAIT_POLICY=PASSIVE`` (unless it is
+    set already) before llama.cpp is first imported: spinning OpenMP threads make llama.cpp
+    10-30x slower when other processes share the cores, at ~10% cost on an idle machine.
     """
 
     model: str = "smollm2-135m"
@@ -40,6 +42,7 @@ class LlamaCppOptions:
     parallel: int = 24
     batch_multiple: int = 0
     exact: bool = False
+    passive_wait: bool = True
     seed: int = 0
     cache_dir: str = ""
     verbose: bool = False
