@@ -23,7 +23,7 @@ def first_commands() -> list[str]:
 def test_readme_opens_with_install_and_run_then_test():
     install_run, test = first_commands()[:2]
     assert install_run.startswith("bash scripts/install.sh && ")
-    assert " ialp run " in f" {install_run.split('&&', 1)[1]} "
+    assert re.match(r"\s*(\S*/)?ialp run \S+", install_run.split("&&", 1)[1])
     assert test == "bash scripts/test.sh"
     ci = (ROOT / ".ci" / "run").read_text(encoding="utf-8")
     assert "scripts/test.sh" in ci
