@@ -21,7 +21,7 @@ from typing import Any
 
 from ialp.augment.facts import Fact, state_of
 from ialp.augment.predicates import PREDICATES, PredicateContext
-from ialp.errors import UnknownNameError
+from ialp.errors import IalpError, UnknownNameError
 from ialp.llm import Backend
 from ialp.pddl.logic import Atom, Formula
 from ialp.pddl.model import Domain, GroundAction, TypedObject
@@ -285,9 +285,11 @@ class Augmenter:
                     None, tuple(facts), record, usage.calls, usage.prompt, usage.cached,
                     usage.completion, time.perf_counter() - t0, goal_error=ep.goal_error,
                 )  # fmt: skip
-        assert ep.goal is not None  # set above or by the setup
+        goal = ep.goal  # set by the setup or by the selection above
+        if goal is None:  # pragma: no cover - both paths return early without a goal
+            raise IalpError("augmentation produced no goal")
         ctx = PlanningContext(
-            ep.instruction, self.domain, ep.objects, state, ep.goal, ep.last or "none yet"
+            ep.instruction, self.domain, ep.objects, state, goal, ep.last or "none yet"
         )
         record["objects"] = [str(o) for o in ep.objects]
         record["goal"] = str(ep.goal)

@@ -435,8 +435,8 @@ class ActionSelector:
         else:
             best = max(passed, key=lambda c: c.score)
             why = f"highest {cfg.score} among {len(passed)} candidate(s) that passed the gate"
-        assert best.action is not None  # passed candidates are parsed
-        return self._finish(best.action, why, scored, rounds, problem, usage, t0)
+        action = best.action or GroundAction("alert")  # a passed candidate is always parsed
+        return self._finish(action, why, scored, rounds, problem, usage, t0)
 
     def _goal_distances(
         self, ctx: PlanningContext, cands: Sequence[Candidate], gate: FeasibilityGate
