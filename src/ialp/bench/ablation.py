@@ -35,6 +35,8 @@ from ialp.tasks import Task, iter_tasks
 __all__ = [
     "ABLATION_CONFIGS",
     "AblationRow",
+    "Outcome",
+    "OutcomeLog",
     "observation_sets",
     "run_ablation",
     "write_ablation",
@@ -80,6 +82,8 @@ def observation_sets(task: Task, n: int, seed: int = 0) -> list[State]:
 
 @dataclass(frozen=True)
 class Outcome:
+    """One decision of one configuration on one observation set."""
+
     config: str
     task: str
     index: int
@@ -124,8 +128,16 @@ def run_ablation(
     n_obs: int = 20,
     seed: int = 0,
     progress: Callable[[str, int], None] | None = None,
+    done: Sequence[Outcome] = (),
+    on_outcome: Callable[[Outcome], None] | None = None,
 ) -> tuple[list[AblationRow], list[Outcome]]:
-    """Run the ablation; ``progress(description, advance)`` is called after each decision."""
+    """Run the ablation; ``progress(description, advance)`` is called after each decision.
+
+    ``done`` holds outcomes of an earlier run with the same seed (see :class:`OutcomeLog`):
+    their decisions are not made again, and the summary covers them and the new ones (so runs
+    of different configurations can be merged). ``on_outcome`` sees each new outcome as soon as
+    it is decided.
+    """
     names = list(configs or ABLATION_CONFIGS)
     for n in names:
         if n not in ABLATION_CONFIGS:
@@ -138,38 +150,106 @@ def run_ablation(
     for t in task_list:
         oracle = Oracle(t.domain, t.relevant_objects())
         judged[t.name] = [oracle.optimal_next_actions(s, t.goal) for s in sets[t.name]]
-    outcomes: list[Outcome] = []
+    outcomes: list[Outcome] = list(done)
+    known = {(o.config, o.task, o.index) for o in outcomes}
     for name in names:
         cfg = ABLATION_CONFIGS[name]
         for t in task_list:
+            todo = [i for i in range(n_obs) if (name, t.name, i) not in known]
+            if not todo:
+                continue
+            if progress and len(todo) < n_obs:
+                progress(f"{name} / {t.name} (resumed)", n_obs - len(todo))
             examples = worked_examples(t.name, cfg.examples)
             sel = ActionSelector(
                 backend if cfg.variant != "classical" else None, cfg, examples=examples
             )
-            for i, state in enumerate(sets[t.name]):
+            for i in todo:
+                state = sets[t.name][i]
                 ctx = PlanningContext(
                     t.instruction, t.domain, t.relevant_objects(), state, t.goal, "none yet"
                 )
                 d = sel.decide(ctx)
                 nxt = judged[t.name][i]
-                outcomes.append(
-                    Outcome(
-                        config=name,
-                        task=t.name,
-                        index=i,
-                        action=str(d.action),
-                        executable=_executable(t, state, d.action),
-                        solvable=nxt.solvable,
-                        optimal=nxt.solvable and d.action in nxt.actions,
-                        alert=d.alert,
-                        llm_calls=d.llm_calls,
-                        seconds=d.seconds,
-                        rounds=d.rounds,
-                    )
+                outcome = Outcome(
+                    config=name,
+                    task=t.name,
+                    index=i,
+                    action=str(d.action),
+                    executable=_executable(t, state, d.action),
+                    solvable=nxt.solvable,
+                    optimal=nxt.solvable and d.action in nxt.actions,
+                    alert=d.alert,
+                    llm_calls=d.llm_calls,
+                    seconds=d.seconds,
+                    rounds=d.rounds,
                 )
+                outcomes.append(outcome)
+                if on_outcome:
+                    on_outcome(outcome)
                 if progress:
                     progress(f"{name} / {t.name}", 1)
     return summarize(outcomes), outcomes
+
+
+class OutcomeLog:
+    """``outcomes.jsonl`` written as decisions are made, so an interrupted run can resume.
+
+    Each line carries the model and seed it was made with; :meth:`load` refuses a file made
+    with another model or seed, since its decisions would not be comparable.
+    """
+
+    def __init__(self, path: Path, *, model: str, seed: int) -> None:
+        self.path = path
+        self.model = model
+        self.seed = seed
+
+    def load(self, n_obs: int) -> list[Outcome]:
+        """Outcomes already in the file for observation sets ``0..n_obs-1``."""
+        from ialp.errors import IalpError
+
+        if not self.path.exists():
+            return []
+        out = []
+        fields = set(Outcome.__dataclass_fields__)
+        for lineno, line in enumerate(self.path.read_text(encoding="utf-8").splitlines(), 1):
+            if not line.strip():
+                continue
+            try:
+                rec = json.loads(line)
+                model, seed = rec.get("model"), rec.get("seed", 0)
+                outcome = Outcome(**{k: v for k, v in rec.items() if k in fields})
+            except (json.JSONDecodeError, TypeError) as e:
+                raise IalpError(f"{self.path}:{lineno}: not an ablation outcome ({e})") from e
+            if model != self.model or seed != self.seed:
+                raise IalpError(
+                    f"{self.path}:{lineno} was made with model {model!r} and seed {seed}; "
+                    f"this run uses {self.model!r} and seed {self.seed}: use another --out "
+                    "or the same model and seed"
+                )
+            if outcome.config not in ABLATION_CONFIGS:
+                raise IalpError(
+                    f"{self.path}:{lineno}: unknown configuration {outcome.config!r} "
+                    f"(known: {', '.join(ABLATION_CONFIGS)})"
+                )
+            if outcome.index < n_obs:
+                out.append(outcome)
+        return out
+
+    def start(self, keep: Sequence[Outcome]) -> None:
+        """Rewrite the file with ``keep`` only; later :meth:`append` calls add to it."""
+        self.path.parent.mkdir(parents=True, exist_ok=True)
+        with self.path.open("w", encoding="utf-8") as fh:
+            for o in keep:
+                fh.write(self._line(o))
+
+    def append(self, outcome: Outcome) -> None:
+        with self.path.open("a", encoding="utf-8") as fh:
+            fh.write(self._line(outcome))
+            fh.flush()
+
+    def _line(self, o: Outcome) -> str:
+        return json.dumps({**asdict(o), "model": self.model, "seed": self.seed}) + "\n"
 
 
 def summarize(outcomes: Sequence[Outcome]) -> list[AblationRow]:
@@ -217,7 +297,12 @@ def markdown_table(rows: Sequence[AblationRow], *, model: str = "") -> str:
 
 
 def write_ablation(
-    rows: Sequence[AblationRow], outcomes: Sequence[Outcome], out_dir: Path, *, model: str
+    rows: Sequence[AblationRow],
+    outcomes: Sequence[Outcome],
+    out_dir: Path,
+    *,
+    model: str,
+    seed: int = 0,
 ) -> dict[str, Path]:
     """Write ``ablation.md``, ``ablation.csv``, ``outcomes.jsonl`` and ``ablation.png``."""
     out_dir.mkdir(parents=True, exist_ok=True)
@@ -234,9 +319,7 @@ def write_ablation(
     for r in rows:
         w.writerow({**asdict(r), "model": model})
     paths["csv"].write_text(buf.getvalue(), encoding="utf-8")
-    with paths["outcomes"].open("w", encoding="utf-8") as fh:
-        for o in outcomes:
-            fh.write(json.dumps({**asdict(o), "model": model}) + "\n")
+    OutcomeLog(paths["outcomes"], model=model, seed=seed).start(outcomes)
     plot_ablation(rows, paths["plot"], model=model)
     return paths
 
