@@ -76,3 +76,54 @@ def test_unparseable_extraction_alerts_with_the_reason():
     planner.reset(task.instruction, obs)
     d = planner.get_action(obs)
     assert d.action.name == "alert" and "could not be extracted" in d.reason
+
+
+def _oscillating_backend() -> ScriptedBackend:
+    """Extraction for the pill box task, then actions that open and close the drawer forever
+    (what a small model did in an episode: pull, push, pull, push, ...)."""
+    extraction = (
+        '{"object_name": "pill_box", "related_object_name": "drawer", '
+        '"other_object_names": ["user"]}'
+    )
+
+    def rule(prompt, n):
+        if "as JSON" in prompt[0].content:
+            return [extraction] * n
+        text = prompt[-1].content
+        init = text.split(":init", 1)[-1].split(":goal", 1)[0]
+        if "(at drawer)" not in init:
+            return ["(move drawer)"] * n
+        if "(detected drawer)" not in init:
+            return ["(scan drawer)"] * n
+        return ["(push drawer)" if "(opened drawer)" in init else "(pull drawer)"] * n
+
+    return ScriptedBackend(rule)
+
+
+def _oscillation_episode(avoid_cycles: bool, trace):
+    task = get_task("take_pillbox")
+    planner = IALPPlanner(
+        _oscillating_backend(),
+        task.domain,
+        planner_config("paper"),
+        AugmentConfig(matcher="lexical"),
+        task_name=task.name,
+        avoid_cycles=avoid_cycles,
+    )
+    return run_episode(SymbolicWorld(), planner, task, max_steps=12, trace_path=trace)
+
+
+def test_without_the_cycle_guard_the_oscillation_runs_to_the_step_limit(tmp_path):
+    res = _oscillation_episode(False, tmp_path / "t.jsonl")
+    assert res.ended_by == "step-limit"
+    assert list(res.actions[-4:]) == ["(pull drawer)", "(push drawer)"] * 2
+
+
+def test_cycle_guard_refuses_to_go_round_again_and_records_why(tmp_path):
+    res = _oscillation_episode(True, tmp_path / "t.jsonl")
+    # pull and push once each; back in the same state, pull again is refused
+    assert res.actions.count("(pull drawer)") == 1 and res.actions.count("(push drawer)") == 1
+    assert res.ended_by == "alert" and res.steps < 12
+    steps = [r for r in read_trace(tmp_path / "t.jsonl") if r["kind"] == "step"]
+    refused = [c for s in steps for c in s["decision"]["candidates"] if c["verdict"] == "cycle"]
+    assert refused and "same state" in refused[0]["reason"]

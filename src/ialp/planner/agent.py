@@ -12,7 +12,7 @@ from dataclasses import replace
 
 from ialp.augment.augmenter import AugmentConfig, Augmenter
 from ialp.llm import Backend
-from ialp.pddl.model import Domain, GroundAction
+from ialp.pddl.model import Domain, GroundAction, State
 from ialp.planner.core import ActionSelector, Decision, PlannerConfig, PlanningContext
 from ialp.planner.examples import worked_examples
 from ialp.world.base import Observation, SkillResult
@@ -34,7 +34,11 @@ class IALPPlanner:
         matcher: object = None,
         task_name: str = "",
         max_failures: int = 2,
+        avoid_cycles: bool = True,
     ):
+        """``max_failures``: after that many failures in a row an action is refused until
+        another succeeds. ``avoid_cycles``: an action that succeeded from a believed state is
+        refused when the robot is back in exactly that state (it led round a loop)."""
         self.backend = backend
         self.domain = domain
         self.config = config
@@ -46,6 +50,8 @@ class IALPPlanner:
         self.max_failures = max_failures
         self._failures: dict[GroundAction, int] = {}
         self._blocked: set[GroundAction] = set()
+        self.avoid_cycles = avoid_cycles
+        self._done_from: dict[State, set[GroundAction]] = {}
 
     def reset(self, instruction: str, observation: Observation) -> None:
         self.augmenter.reset(instruction, observation)
@@ -56,6 +62,7 @@ class IALPPlanner:
         self._last_action = None
         self._failures.clear()
         self._blocked.clear()
+        self._done_from.clear()
 
     def get_action(self, observation: Observation) -> Decision:
         aug = self.augmenter.build(observation)
@@ -77,6 +84,8 @@ class IALPPlanner:
         ctx = aug.context
         if self._blocked:
             ctx = replace(ctx, blocked=frozenset(self._blocked))
+        if self.avoid_cycles and ctx.state in self._done_from:
+            ctx = replace(ctx, revisits=frozenset(self._done_from[ctx.state]))
         d = self.selector.decide(ctx)
         self._last_ctx = ctx
         self._last_action = d.action
@@ -98,6 +107,8 @@ class IALPPlanner:
         if result.ok:
             self._failures.clear()
             self._blocked.clear()
+            if before is not None and result.action.name not in ("stop", "alert"):
+                self._done_from.setdefault(before, set()).add(result.action)
         else:
             n = self._failures.get(result.action, 0) + 1
             self._failures[result.action] = n

@@ -147,6 +147,7 @@ class PlanningContext:
     goal: Formula
     last: str = ""
     blocked: frozenset[GroundAction] = frozenset()  # failed repeatedly: the gate refuses them
+    revisits: frozenset[GroundAction] = frozenset()  # done before from this state: a cycle
 
     def problem_text(self, hidden: frozenset[str] = frozenset()) -> str:
         state = self.state.without(hidden) if hidden else self.state
@@ -376,7 +377,7 @@ class ActionSelector:
                     )
                 )  # fmt: skip
                 continue
-            v = gate.judge(ctx.state, ctx.goal, action, ctx.blocked)
+            v = gate.judge(ctx.state, ctx.goal, action, ctx.blocked, ctx.revisits)
             out.append(
                 Candidate(
                     c.text, action, c.logprob, len(c.tokens), "sample", rnd,
@@ -393,7 +394,7 @@ class ActionSelector:
         usage: _Usage,
     ) -> list[Candidate]:
         if gate.check_preconditions:
-            options = gate.passing(ctx.state, ctx.goal, ctx.blocked)
+            options = gate.passing(ctx.state, ctx.goal, ctx.blocked, ctx.revisits)
         else:  # nothing to check: every well-formed action is an option
             options = [*gate.semantics.ground_actions]
         texts = [str(a) for a in options]

@@ -2,7 +2,10 @@
 
 It checks the candidate's preconditions in the current (believed) state, lets ``stop`` pass
 only when the goal holds, and rejects an action whose effects all hold already (a no-op).
-Each check is switchable and every verdict is recorded with its reason.
+Each check is switchable and every verdict is recorded with its reason. The agent adds two
+refusals from the episode's history: actions that failed in the world repeatedly
+(``blocked``) and actions already taken successfully from this very believed state, which
+would only go round the same cycle again (``revisits``).
 """
 
 from __future__ import annotations
@@ -21,7 +24,7 @@ SPECIAL = ("stop", "alert")
 @dataclass(frozen=True)
 class Verdict:
     """``code`` is one of ``ok``, ``infeasible``, ``stop-before-goal``, ``no-op``,
-    ``repeated-failure``."""
+    ``repeated-failure``, ``cycle``."""
 
     passed: bool
     code: str
@@ -41,12 +44,20 @@ class FeasibilityGate:
         goal: Formula,
         action: GroundAction,
         blocked: frozenset[GroundAction] = frozenset(),
+        revisits: frozenset[GroundAction] = frozenset(),
     ) -> Verdict:
         if action.name == "alert":
             return Verdict(True, "ok", "alert is always allowed")
         if action in blocked:
             return Verdict(
                 False, "repeated-failure", f"{action} failed in the world repeatedly; try another"
+            )
+        if action in revisits:
+            return Verdict(
+                False,
+                "cycle",
+                f"{action} was already done from this same state and the robot came back to "
+                "it; doing it again repeats the loop, so try another",
             )
         if action.name == "stop":
             if self.stop_needs_goal and not holds(goal, state.atoms):
@@ -61,13 +72,17 @@ class FeasibilityGate:
         return Verdict(True, "ok")
 
     def passing(
-        self, state: State, goal: Formula, blocked: frozenset[GroundAction] = frozenset()
+        self,
+        state: State,
+        goal: Formula,
+        blocked: frozenset[GroundAction] = frozenset(),
+        revisits: frozenset[GroundAction] = frozenset(),
     ) -> list[GroundAction]:
         """Every ground action the gate lets through in ``state`` (``alert`` last)."""
         out = [
             a
             for a in self.semantics.ground_actions
-            if a.name not in SPECIAL and self.judge(state, goal, a, blocked).passed
+            if a.name not in SPECIAL and self.judge(state, goal, a, blocked, revisits).passed
         ]
         stop = GroundAction("stop")
         if self.judge(state, goal, stop).passed:
