@@ -43,3 +43,20 @@ def test_domain_check_accepts_the_room_domain_and_rejects_a_broken_one(tmp_path,
 def test_no_command_prints_help(capsys):
     assert main([]) == 2
     assert "usage" in capsys.readouterr().out
+
+
+def test_bench_ablation_resumes_and_merges_configurations(tmp_path, capsys):
+    args = ["bench", "ablation", "--configs", "classical", "--tasks", "place_box"]
+    assert main([*args, "--obs", "2", "--out", str(tmp_path)]) == 0
+    log = tmp_path / "-" / "outcomes.jsonl"
+    assert len(log.read_text().splitlines()) == 2
+    assert main([*args, "--obs", "3", "--out", str(tmp_path), "--resume"]) == 0
+    out = capsys.readouterr().out
+    assert "resuming: 2 decisions" in out and "| classical (oracle) | all | 3 |" in out
+    assert len(log.read_text().splitlines()) == 3
+
+
+def test_bench_ablation_unknown_configuration_is_one_clear_line(tmp_path, capsys):
+    assert main(["bench", "ablation", "--configs", "ialp+exhaustve", "--out", str(tmp_path)]) == 2
+    err = capsys.readouterr().err
+    assert "ialp+exhaustive" in err and "Traceback" not in err

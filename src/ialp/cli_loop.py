@@ -11,7 +11,7 @@ from rich.console import Console
 from rich.live import Live
 from rich.table import Table
 
-from ialp.errors import ConfigError
+from ialp.errors import ConfigError, UnknownNameError
 
 # --- shared options ------------------------------------------------------------------------
 
@@ -60,6 +60,7 @@ def make_llm(args: argparse.Namespace) -> Any:
 
 
 def add_planner_options(p: argparse.ArgumentParser) -> None:
+    from ialp.augment.goal import GOAL_METHODS
     from ialp.planner.core import PRESETS, SCORES, SELECTIONS, VARIANTS
 
     g = p.add_argument_group("planner")
@@ -77,6 +78,21 @@ def add_planner_options(p: argparse.ArgumentParser) -> None:
     g.add_argument("--examples", type=int, help="in-context worked examples")
     g.add_argument("--score", choices=SCORES)
     g.add_argument("--faithful", action="store_true", help="every paper prompt every step")
+    g.add_argument(
+        "--goal",
+        choices=GOAL_METHODS,
+        help="how the goal is found: generate (the paper; default with --paper), score, or "
+        "score-pmi (default)",
+    )
+
+
+def goal_method(args: argparse.Namespace) -> str:
+    """``--goal``, else the paper's ``generate`` with ``--paper``/``--faithful``, else
+    ``score-pmi``."""
+    if getattr(args, "goal", None):
+        return str(args.goal)
+    paper = args.paper or getattr(args, "planner", "default") == "paper" or args.faithful
+    return "generate" if paper else "score-pmi"
 
 
 def planner_from(args: argparse.Namespace) -> Any:
@@ -112,12 +128,14 @@ def cmd_run(args: argparse.Namespace, out: Console) -> int:
         backend = make_llm(args)
     name = "-" if backend is None else f"{backend.name}:{backend.model}"
     out.print(f"[bold]{task.title}[/bold]: {task.instruction}")
-    out.print(f"planner: {cfg.label()}    LLM: {name}    world: {world.name}")
+    out.print(
+        f"planner: {cfg.label()}    goal: {goal_method(args)}    LLM: {name}    world: {world.name}"
+    )
     planner = IALPPlanner(
         backend,
         task.domain,
         cfg,
-        AugmentConfig(faithful=args.faithful, seed=args.seed),
+        AugmentConfig(faithful=args.faithful, seed=args.seed, goal=goal_method(args)),
         task_name=task.name,
     )
     table = Table(expand=False)
@@ -174,16 +192,31 @@ def _default_trace(task: str) -> Path:
 def cmd_bench_ablation(args: argparse.Namespace, out: Console) -> int:
     from rich.progress import Progress
 
-    from ialp.bench.ablation import ABLATION_CONFIGS, markdown_table, run_ablation, write_ablation
+    from ialp.bench.ablation import (
+        ABLATION_CONFIGS,
+        OutcomeLog,
+        markdown_table,
+        run_ablation,
+        write_ablation,
+    )
 
     configs = args.configs or list(ABLATION_CONFIGS)
+    for c in configs:
+        if c not in ABLATION_CONFIGS:
+            raise UnknownNameError("ablation configuration", c, ABLATION_CONFIGS)
     needs_llm = any(
         ABLATION_CONFIGS[c].variant != "classical" for c in configs if c in ABLATION_CONFIGS
     )
     backend = make_llm(args) if needs_llm else None
     model = "-" if backend is None else f"{backend.name}:{backend.model}"
+    out_dir = Path(args.out) / model.replace(":", "_").replace("/", "_")
+    log = OutcomeLog(out_dir / "outcomes.jsonl", model=model, seed=args.seed)
+    done = log.load(args.obs) if args.resume else []
+    log.start(done)
     n_tasks = len(args.tasks) if args.tasks else 5
     total = len(configs) * n_tasks * args.obs
+    if done:
+        out.print(f"resuming: {len(done)} decisions already in {log.path}")
     try:
         with Progress(console=out) as progress:
             bar = progress.add_task("ablation", total=total)
@@ -194,13 +227,48 @@ def cmd_bench_ablation(args: argparse.Namespace, out: Console) -> int:
                 n_obs=args.obs,
                 seed=args.seed,
                 progress=lambda desc, k: progress.update(bar, advance=k, description=desc),
+                done=done,
+                on_outcome=log.append,
             )
     finally:
         if backend is not None:
             backend.close()
-    out_dir = Path(args.out) / model.replace(":", "_").replace("/", "_")
-    paths = write_ablation(rows, outcomes, out_dir, model=model)
+    paths = write_ablation(rows, outcomes, out_dir, model=model, seed=args.seed)
     out.print(markdown_table([r for r in rows if r.task == "all" or args.per_task], model=model))
+    for k, p in paths.items():
+        out.print(f"{k}: {p}")
+    return 0
+
+
+def cmd_bench_goals(args: argparse.Namespace, out: Console) -> int:
+    from rich.progress import Progress
+
+    from ialp.augment.goal import GOAL_METHODS
+    from ialp.bench.goals import load_goal_items, markdown_table, run_goal_bench, write_goal_bench
+
+    methods = args.methods or list(GOAL_METHODS)
+    for m in methods:
+        if m not in GOAL_METHODS:
+            raise UnknownNameError("goal method", m, GOAL_METHODS)
+    items_path = Path(args.items) if args.items else None
+    _, items = load_goal_items(items_path)  # bad items fail before the model loads
+    backend = make_llm(args)
+    model = f"{backend.name}:{backend.model}"
+    try:
+        with Progress(console=out) as progress:
+            bar = progress.add_task("goals", total=len(methods) * len(items))
+            outcomes = run_goal_bench(
+                backend,
+                methods=methods,
+                items_path=items_path,
+                progress=lambda m: progress.update(bar, advance=1, description=m),
+            )
+    finally:
+        backend.close()
+    paths = write_goal_bench(
+        outcomes, Path(args.out) / model.replace(":", "_").replace("/", "_"), model=model
+    )
+    out.print(markdown_table(outcomes, model=model))
     for k, p in paths.items():
         out.print(f"{k}: {p}")
     return 0
@@ -225,6 +293,7 @@ def cmd_bench_episodes(args: argparse.Namespace, out: Console) -> int:
             faithful=args.faithful,
             compare_faithful=args.compare_faithful,
             console=out,
+            goal=goal_method(args),
         )
     finally:
         if backend is not None:
@@ -264,6 +333,12 @@ def register(sub: argparse._SubParsersAction, bsub: argparse._SubParsersAction) 
     b.add_argument("--seed", type=int, default=0)
     b.add_argument("--out", default="runs/bench", help="output folder")
     b.add_argument("--per-task", action="store_true", help="print per-task rows too")
+    b.add_argument(
+        "--resume",
+        action="store_true",
+        help="keep the decisions already in OUT's outcomes.jsonl (same model and seed) and "
+        "make only the missing ones; the table covers both",
+    )
     add_llm_options(b)
     b.set_defaults(func=cmd_bench_ablation)
 
@@ -283,6 +358,13 @@ def register(sub: argparse._SubParsersAction, bsub: argparse._SubParsersAction) 
     add_llm_options(b)
     add_planner_options(b)
     b.set_defaults(func=cmd_bench_episodes)
+
+    b = bsub.add_parser("goals", help="how often the goal found from an instruction is right")
+    b.add_argument("--methods", nargs="*", help="generate, score, score-pmi (default: all)")
+    b.add_argument("--items", help="TOML file of instructions and goals (default: built in)")
+    b.add_argument("--out", default="runs/bench", help="output folder")
+    add_llm_options(b)
+    b.set_defaults(func=cmd_bench_goals)
 
     b = bsub.add_parser("llm", help="LLM backend speed, memory and cache figures")
     b.add_argument("--backends", nargs="*", help="e.g. llama-cpp:smollm2-135m")

@@ -44,9 +44,12 @@ class AugmentConfig:
     * ``checks``: ``default`` (every grounding predicate over the task objects, relations of
       the task objects) or ``llm`` (the paper's predicate-selection prompt);
     * ``goal``: ``generate`` (the paper: the LLM writes the goal, grammar-constrained when
-      ``constrained``; re-asked with the parser's error) or ``score`` (every achievable goal
+      ``constrained``; re-asked with the parser's error), ``score`` (every achievable goal
       atom and "carry X to Y" conjunction over the task objects is scored by the LLM after
-      the same prompt, the best mean log-probability wins: for small models);
+      the same prompt, the best mean log-probability wins) or ``score-pmi`` (the default: the
+      same candidates read as English sentences, ranked by how much the instruction raises
+      their likelihood; see :func:`ialp.augment.goal.select_goal`). Both scoring methods are
+      for small models; ``ialp bench goals`` measures all three;
     * ``ground_instruction``: add the world objects that a phrase of the instruction names
       (embedding similarity >= 0.8) to those the LLM extracted;
     * ``matcher``: ``minilm`` (all-MiniLM-L6-v2) or ``lexical``/``exact`` (tests, debugging).
@@ -55,14 +58,16 @@ class AugmentConfig:
     faithful: bool = False
     constrained: bool = True
     checks: str = "default"
-    goal: str = "score"
+    goal: str = "score-pmi"
     ground_instruction: bool = True
     matcher: str = "minilm"
     seed: int = 0
 
     def __post_init__(self) -> None:
-        if self.goal not in ("generate", "score"):
-            raise UnknownNameError("goal method", self.goal, ("generate", "score"))
+        from ialp.augment.goal import GOAL_METHODS
+
+        if self.goal not in GOAL_METHODS:
+            raise UnknownNameError("goal method", self.goal, GOAL_METHODS)
         if self.faithful:
             object.__setattr__(self, "checks", "llm")
             object.__setattr__(self, "goal", "generate")
@@ -195,7 +200,7 @@ class Augmenter:
         else:
             ep.checks = tuple(default_checks(self.domain, ep.objects, roles))
         ep.checks = self._complete_checks(ep.checks, ep.objects)
-        if cfg.goal == "score":
+        if cfg.goal in ("score", "score-pmi"):
             ep.goal = None
             ep.goal_pending = True  # scored once the current state is known (see build)
         else:
@@ -274,7 +279,14 @@ class Augmenter:
         if ep.goal_pending:
             from ialp.augment.goal import select_goal
 
-            sel = select_goal(self.backend, ep.instruction, self.domain, ep.objects, exclude=state)
+            sel = select_goal(
+                self.backend,
+                ep.instruction,
+                self.domain,
+                ep.objects,
+                exclude=state,
+                method=self.config.goal,
+            )
             for comps in sel.completion_groups():
                 usage.add(comps)
             record["goal_selection"] = sel.to_dict()

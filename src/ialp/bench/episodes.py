@@ -154,9 +154,12 @@ def run_episodes(
     compare_faithful: bool = False,
     console: Console | None = None,
     trace_dir: Path | None = None,
+    goal: str = "score-pmi",
 ) -> EpisodesReport:
+    """``episodes`` seeded episodes per task (seeds ``seed .. seed+episodes-1``); ``goal`` is
+    the augmenter's goal method (:data:`ialp.augment.goal.GOAL_METHODS`)."""
     task_list = iter_tasks(tasks)
-    report = EpisodesReport(config.label(), skill_failure, percept_noise)
+    report = EpisodesReport(f"{config.label()}; goal {goal}", skill_failure, percept_noise)
     world = SymbolicWorld(SymbolicWorldConfig(skill_failure, percept_noise))
     total = len(task_list) * episodes + (len(task_list) if compare_faithful else 0)
     with Progress(console=console, disable=console is None) as progress:
@@ -170,7 +173,9 @@ def run_episodes(
                         backend,
                         task.domain,
                         config,
-                        AugmentConfig(faithful=faithful or mode == "faithful", seed=seed + e),
+                        AugmentConfig(
+                            faithful=faithful or mode == "faithful", seed=seed + e, goal=goal
+                        ),
                         task_name=task.name,
                     )
                     trace = (

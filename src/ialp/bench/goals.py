@@ -1,0 +1,177 @@
+"""How well the goal is found from the instruction: ``ialp bench goals``.
+
+Each item of ``bench/data/goals.toml`` is an instruction over the room of the five tasks and
+the goal it asks for. For each goal method (:data:`ialp.augment.goal.GOAL_METHODS`) the real
+augmentation runs on the symbolic world's first observation: the LLM extracts the objects, the
+matcher grounds them, and the goal is generated (``generate``) or chosen by scoring
+(``score``, ``score-pmi``). A goal is correct when its atoms equal the gold goal's atoms. The
+items are split into those written while the methods were compared (``dev``) and those
+written afterwards (``held-out``), and the table reports both.
+"""
+
+from __future__ import annotations
+
+import json
+import statistics
+import time
+import tomllib
+from collections.abc import Callable, Sequence
+from dataclasses import asdict, dataclass, replace
+from importlib import resources
+from pathlib import Path
+
+from ialp.augment.augmenter import AugmentConfig, Augmenter
+from ialp.augment.goal import GOAL_METHODS
+from ialp.errors import ConfigError, IalpError, UnknownNameError
+from ialp.llm import Backend
+from ialp.pddl.logic import Formula, atoms_of, holds
+from ialp.pddl.text import parse_goal
+from ialp.tasks import Task, get_task
+from ialp.world.symbolic import SymbolicWorld
+
+__all__ = [
+    "GoalItem",
+    "GoalOutcome",
+    "load_goal_items",
+    "markdown_table",
+    "run_goal_bench",
+    "write_goal_bench",
+]
+
+SPLITS = ("dev", "held-out")
+
+
+@dataclass(frozen=True)
+class GoalItem:
+    split: str
+    instruction: str
+    goal: Formula
+
+
+@dataclass(frozen=True)
+class GoalOutcome:
+    method: str
+    split: str
+    instruction: str
+    gold: str
+    goal: str | None
+    correct: bool
+    llm_calls: int
+    seconds: float
+    error: str = ""
+
+
+def load_goal_items(path: Path | None = None) -> tuple[Task, list[GoalItem]]:
+    """The scene task and the items; every gold goal must parse over the scene's objects and
+    must not hold in its initial state (an instruction asks for a change)."""
+    if path is None:
+        text = resources.files("ialp.bench").joinpath("data/goals.toml").read_text("utf-8")
+        where = "goals.toml"
+    else:
+        try:
+            text = Path(path).read_text(encoding="utf-8")
+        except OSError as e:
+            raise ConfigError(f"cannot read the goal items {path}: {e.strerror}") from e
+        where = str(path)
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as e:
+        raise ConfigError(f"{where}: not valid TOML ({e})") from e
+    scene = get_task(str(data.get("scene", "")))
+    items = []
+    for i, raw in enumerate(data.get("item", []), 1):
+        split = raw.get("split")
+        if split not in SPLITS:
+            raise ConfigError(f"{where}: item {i}: split {split!r}; accepted: {', '.join(SPLITS)}")
+        instruction = raw.get("instruction")
+        if not isinstance(instruction, str) or not instruction.strip():
+            raise ConfigError(f"{where}: item {i}: 'instruction' must be a non-empty string")
+        try:
+            goal = parse_goal(str(raw.get("goal", "")), scene.domain, scene.objects)
+        except IalpError as e:
+            raise ConfigError(f"{where}: item {i}: goal: {e}") from e
+        if holds(goal, scene.init.atoms):
+            raise ConfigError(f"{where}: item {i}: the goal {goal} already holds in the scene")
+        items.append(GoalItem(split, instruction.strip(), goal))
+    if not items:
+        raise ConfigError(f"{where}: no [[item]] entries")
+    return scene, items
+
+
+def run_goal_bench(
+    backend: Backend,
+    *,
+    methods: Sequence[str] = GOAL_METHODS,
+    items_path: Path | None = None,
+    progress: Callable[[str], None] | None = None,
+) -> list[GoalOutcome]:
+    """Find the goal of every item with every method (``progress`` after each)."""
+    for m in methods:
+        if m not in GOAL_METHODS:
+            raise UnknownNameError("goal method", m, GOAL_METHODS)
+    from ialp.augment.embed import ObjectMatcher, default_embedder
+
+    scene, items = load_goal_items(items_path)
+    matcher = ObjectMatcher(default_embedder(AugmentConfig().matcher))  # loaded once
+    out = []
+    for method in methods:
+        for item in items:
+            task = replace(scene, instruction=item.instruction, goal=item.goal)
+            world = SymbolicWorld()
+            obs = world.reset(task)
+            aug = Augmenter(backend, scene.domain, AugmentConfig(goal=method), matcher=matcher)
+            aug.reset(item.instruction, obs)
+            t0 = time.perf_counter()
+            built = aug.build(obs)
+            seconds = time.perf_counter() - t0
+            goal = aug.ep.goal
+            correct = goal is not None and set(atoms_of(goal)) == set(atoms_of(item.goal))
+            out.append(
+                GoalOutcome(
+                    method=method,
+                    split=item.split,
+                    instruction=item.instruction,
+                    gold=str(item.goal),
+                    goal=None if goal is None else str(goal),
+                    correct=correct,
+                    llm_calls=built.llm_calls,
+                    seconds=seconds,
+                    error=aug.ep.goal_error,
+                )
+            )
+            if progress:
+                progress(method)
+    return out
+
+
+def markdown_table(outcomes: Sequence[GoalOutcome], *, model: str = "") -> str:
+    lines = [
+        f"Goal from the instruction{f' ({model})' if model else ''}",
+        "",
+        "| method | dev | held-out | all | LLM calls/item | median s/item |",
+        "|---|---|---|---|---|---|",
+    ]
+    for method in dict.fromkeys(o.method for o in outcomes):
+        sel = [o for o in outcomes if o.method == method]
+        cells = []
+        for split in (*SPLITS, None):
+            part = [o for o in sel if split is None or o.split == split]
+            ok = sum(o.correct for o in part)
+            cells.append(f"{ok}/{len(part)} ({100 * ok / max(1, len(part)):.0f}%)")
+        calls = statistics.fmean(o.llm_calls for o in sel)
+        secs = statistics.median(o.seconds for o in sel)
+        lines.append(f"| {method} | {' | '.join(cells)} | {calls:.1f} | {secs:.2f} |")
+    return "\n".join(lines) + "\n"
+
+
+def write_goal_bench(
+    outcomes: Sequence[GoalOutcome], out_dir: Path, *, model: str
+) -> dict[str, Path]:
+    """``goals.md`` (the table) and ``goals.jsonl`` (every item's outcome)."""
+    out_dir.mkdir(parents=True, exist_ok=True)
+    paths = {"markdown": out_dir / "goals.md", "outcomes": out_dir / "goals.jsonl"}
+    paths["markdown"].write_text(markdown_table(outcomes, model=model), encoding="utf-8")
+    with paths["outcomes"].open("w", encoding="utf-8") as fh:
+        for o in outcomes:
+            fh.write(json.dumps({**asdict(o), "model": model}) + "\n")
+    return paths

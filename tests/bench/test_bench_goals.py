@@ -1,0 +1,66 @@
+from __future__ import annotations
+
+import pytest
+
+from ialp.bench.goals import load_goal_items, markdown_table, run_goal_bench, write_goal_bench
+from ialp.errors import ConfigError, UnknownNameError
+from ialp.llm.scripted import ScriptedBackend
+
+EXTRACTION = (
+    '{"object_name": "book", "related_object_name": "black_table", '
+    '"other_object_names": ["bookshelf"]}'
+)
+ITEMS = """scene = "take_pillbox"
+[[item]]
+split = "dev"
+instruction = "Put the book on the bookshelf."
+goal = "(on book bookshelf)"
+[[item]]
+split = "held-out"
+instruction = "Pick up the book."
+goal = "(holding book)"
+"""
+
+
+def test_the_built_in_items_load_and_are_split():
+    scene, items = load_goal_items()
+    assert scene.name == "take_pillbox" and len(items) >= 30
+    assert {i.split for i in items} == {"dev", "held-out"}
+    # the five tasks' own instructions are among the dev items
+    from ialp.tasks import iter_tasks
+
+    dev = {i.instruction for i in items if i.split == "dev"}
+    assert {t.instruction for t in iter_tasks()} <= dev
+
+
+@pytest.mark.parametrize(
+    ("edit", "match"),
+    [
+        (('split = "dev"', 'split = "train"'), "split 'train'"),
+        (("(holding book)", "(in pill_box drawer)"), "already holds"),
+        (("(holding book)", "(holding bok)"), "item 2: goal"),
+        (('instruction = "Pick up the book."', 'instruction = ""'), "non-empty"),
+    ],
+)
+def test_bad_items_are_refused_with_the_item_and_reason(tmp_path, edit, match):
+    p = tmp_path / "items.toml"
+    p.write_text(ITEMS.replace(*edit))
+    with pytest.raises(ConfigError, match=match):
+        load_goal_items(p)
+
+
+def test_bench_runs_every_method_and_writes_the_table(tmp_path):
+    p = tmp_path / "items.toml"
+    p.write_text(ITEMS)
+    be = ScriptedBackend(lambda prompt, n: [EXTRACTION] * n)
+    outcomes = run_goal_bench(be, methods=["score", "score-pmi"], items_path=p)
+    assert [(o.method, o.split) for o in outcomes] == [
+        ("score", "dev"), ("score", "held-out"), ("score-pmi", "dev"), ("score-pmi", "held-out"),
+    ]  # fmt: skip
+    assert all(o.goal for o in outcomes) and all(o.llm_calls >= 2 for o in outcomes)
+    table = markdown_table(outcomes, model="scripted:script")
+    assert "| score-pmi |" in table and "/1 (" in table
+    paths = write_goal_bench(outcomes, tmp_path / "out", model="m")
+    assert len(paths["outcomes"].read_text().splitlines()) == 4
+    with pytest.raises(UnknownNameError):
+        run_goal_bench(be, methods=["pmi"], items_path=p)
