@@ -127,3 +127,32 @@ def test_cycle_guard_refuses_to_go_round_again_and_records_why(tmp_path):
     steps = [r for r in read_trace(tmp_path / "t.jsonl") if r["kind"] == "step"]
     refused = [c for s in steps for c in s["decision"]["candidates"] if c["verdict"] == "cycle"]
     assert refused and "same state" in refused[0]["reason"]
+
+
+class _ReadsTheInstructionAsTheState(ScriptedBackend):
+    """Answers "on" for the paper box and the black table, where the instruction says the box
+    has to go: the mistake a tiny model makes (the scores of everything else are the double's)."""
+
+    def score(self, prefix, continuations, *, include_end=False):
+        out = super().score(prefix, continuations, include_end=include_end)
+        if "between paper box and black table" in prefix[-1].content:
+            from dataclasses import replace as _replace
+
+            out = [_replace(s, logprob=-0.01 if s.text == "on" else -20.0) for s in out]
+        return out
+
+
+def test_a_goal_the_llm_wrongly_believes_done_is_still_a_candidate(tmp_path):
+    task = get_task("place_box")
+    be = _ReadsTheInstructionAsTheState([EXTRACTION])
+    planner = IALPPlanner(
+        be, task.domain, planner_config("default"), AugmentConfig(matcher="lexical"),
+        task_name=task.name,
+    )  # fmt: skip
+    trace = tmp_path / "t.jsonl"
+    run_episode(SymbolicWorld(), planner, task, trace_path=trace, max_steps=1)
+    first = next(r for r in read_trace(trace) if r["kind"] == "step")
+    believed = {f["atom"] for f in first["facts"] if f["value"] and f["source"] == "llm"}
+    assert "(on paper_box black_table)" in believed  # the double made the mistake...
+    texts = {c["text"] for c in first["augment"]["goal_selection"]["candidates"]}
+    assert "(on paper_box black_table)" in texts  # ...and the goal was not thrown away

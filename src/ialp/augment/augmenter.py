@@ -279,12 +279,16 @@ class Augmenter:
         if ep.goal_pending:
             from ialp.augment.goal import select_goal
 
+            # a goal that already holds is no goal, but only what was sensed or perceived
+            # tells: the relations the LLM answered come from the instruction itself, and a
+            # small model reads "put it on the bookshelf" as "it is on the bookshelf"
+            observed = state_of(f for f in facts if not f.source.startswith("llm"))
             sel = select_goal(
                 self.backend,
                 ep.instruction,
                 self.domain,
                 ep.objects,
-                exclude=state,
+                exclude=observed,
                 method=self.config.goal,
             )
             for comps in sel.completion_groups():
