@@ -156,3 +156,28 @@ def test_a_goal_the_llm_wrongly_believes_done_is_still_a_candidate(tmp_path):
     assert "(on paper_box black_table)" in believed  # the double made the mistake...
     texts = {c["text"] for c in first["augment"]["goal_selection"]["candidates"]}
     assert "(on paper_box black_table)" in texts  # ...and the goal was not thrown away
+
+
+def test_a_relation_read_off_the_instruction_is_not_taken_for_done():
+    task = get_task("place_box")
+    goal = "(on paper_box black_table)"
+
+    def first_decision(**augment):
+        be = _ReadsTheInstructionAsTheState([EXTRACTION, goal])  # extraction, then the goal
+        planner = IALPPlanner(
+            be, task.domain, planner_config("default"),
+            AugmentConfig(matcher="lexical", goal="generate", **augment), task_name=task.name,
+        )  # fmt: skip
+        obs = SymbolicWorld().reset(task)
+        planner.reset(task.instruction, obs)
+        return planner.get_action(obs)
+
+    d = first_decision()
+    assert d.augment["goal"] == goal and d.augment["overridden"] == [goal]
+    fact = next(f for f in d.facts if str(f.atom) == goal)
+    assert fact.value is False and "instruction asks" in fact.evidence["overridden"]
+    assert str(d.action) != "(stop)"
+    # switched off, the belief says the goal holds already (so the gate would let stop pass)
+    d = first_decision(goal_not_done=False)
+    assert "overridden" not in d.augment
+    assert next(f for f in d.facts if str(f.atom) == goal).value is True

@@ -23,7 +23,7 @@ from ialp.augment.facts import Fact, state_of
 from ialp.augment.predicates import PREDICATES, PredicateContext
 from ialp.errors import IalpError, UnknownNameError
 from ialp.llm import Backend
-from ialp.pddl.logic import Atom, Formula
+from ialp.pddl.logic import Atom, Formula, atoms_of, holds
 from ialp.pddl.model import Domain, GroundAction, TypedObject
 from ialp.pddl.semantics import semantics_for
 from ialp.planner.core import PlanningContext
@@ -52,6 +52,9 @@ class AugmentConfig:
       for small models; ``ialp bench goals`` measures all three;
     * ``ground_instruction``: add the world objects that a phrase of the instruction names
       (embedding similarity >= 0.8) to those the LLM extracted;
+    * ``goal_not_done``: before the first action, LLM-answered relations that would make the
+      goal hold already are set false (the instruction asks for a change; a small model
+      reads "put it on the shelf" as "it is on the shelf"); off with ``faithful``;
     * ``matcher``: ``minilm`` (all-MiniLM-L6-v2) or ``lexical``/``exact`` (tests, debugging).
     """
 
@@ -60,6 +63,7 @@ class AugmentConfig:
     checks: str = "default"
     goal: str = "score-pmi"
     ground_instruction: bool = True
+    goal_not_done: bool = True
     matcher: str = "minilm"
     seed: int = 0
 
@@ -71,6 +75,7 @@ class AugmentConfig:
         if self.faithful:
             object.__setattr__(self, "checks", "llm")
             object.__setattr__(self, "goal", "generate")
+            object.__setattr__(self, "goal_not_done", False)
         if self.checks not in ("default", "llm"):
             raise UnknownNameError("check selection", self.checks, ("default", "llm"))
         if self.matcher not in ("minilm", "lexical", "exact"):
@@ -304,6 +309,9 @@ class Augmenter:
         goal = ep.goal  # set by the setup or by the selection above
         if goal is None:  # pragma: no cover - both paths return early without a goal
             raise IalpError("augmentation produced no goal")
+        if self.config.goal_not_done and not ep.history and holds(goal, state.atoms):
+            facts = self._not_done_yet(goal, facts, record)
+            state = state_of(facts)
         ctx = PlanningContext(
             ep.instruction, self.domain, ep.objects, state, goal, ep.last or "none yet"
         )
@@ -314,6 +322,26 @@ class Augmenter:
             ctx, tuple(facts), record, usage.calls, usage.prompt, usage.cached,
             usage.completion, record["seconds"],
         )  # fmt: skip
+
+    def _not_done_yet(self, goal: Formula, facts: list[Fact], record: dict[str, Any]) -> list[Fact]:
+        """Before the first action the goal cannot hold yet (an instruction asks for a
+        change): the LLM's relations that say it does are read off the instruction, so they
+        are set false, with the reason in their evidence and the trace."""
+        goal_atoms = set(atoms_of(goal))
+        out, overridden = [], []
+        for f in facts:
+            if f.source == "llm" and f.value and f.atom in goal_atoms:
+                f = Fact(
+                    f.atom,
+                    False,
+                    "llm",
+                    {**f.evidence, "overridden": "the instruction asks for it: not true yet"},
+                )
+                self.ep.belief[f.atom] = f
+                overridden.append(str(f.atom))
+            out.append(f)
+        record["overridden"] = overridden
+        return out
 
     def _facts(self, obs: Observation, usage: _Usage, record: dict[str, Any]) -> list[Fact]:
         from ialp.augment.promptable import SensedOrVisionPredicate, ask_relations
