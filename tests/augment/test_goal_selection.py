@@ -111,3 +111,15 @@ def test_real_model_finds_the_goal_of_the_tasks(smollm2, name):  # noqa: F811
     objs = task.relevant_objects()
     sel = select_goal(smollm2, task.instruction, task.domain, objs, exclude=task.init)
     assert set(atoms_of(sel.goal)) == set(atoms_of(task.goal)), sel.to_dict()
+
+
+def test_augment_config_takes_glosses_for_a_domain_of_ones_own():
+    from ialp.augment.augmenter import AugmentConfig
+
+    cfg = AugmentConfig(glosses={"wiped": "{0} is clean"})
+    assert cfg.glosses == (("wiped", "{0} is clean"),)
+    assert gloss_goal(
+        Atom("wiped", ("black_table",)), {**PREDICATE_GLOSSES, **dict(cfg.glosses)}
+    ) == ("the black table is clean")
+    with pytest.raises(ConfigError, match="pair of strings"):
+        AugmentConfig(glosses=(("wiped",),))

@@ -21,7 +21,7 @@ from typing import Any
 
 from ialp.augment.facts import Fact, state_of
 from ialp.augment.predicates import PREDICATES, PredicateContext
-from ialp.errors import IalpError, UnknownNameError
+from ialp.errors import ConfigError, IalpError, UnknownNameError
 from ialp.llm import Backend
 from ialp.pddl.logic import Atom, Formula, atoms_of, holds
 from ialp.pddl.model import Domain, GroundAction, TypedObject
@@ -55,6 +55,9 @@ class AugmentConfig:
     * ``goal_not_done``: before the first action, LLM-answered relations that would make the
       goal hold already are set false (the instruction asks for a change; a small model
       reads "put it on the shelf" as "it is on the shelf"); off with ``faithful``;
+    * ``glosses``: ``(predicate, English template)`` pairs for ``score-pmi``, over
+      :data:`ialp.augment.goal.PREDICATE_GLOSSES` (e.g. ``(("wiped", "{0} is clean"),)`` for a
+      domain of your own);
     * ``matcher``: ``minilm`` (all-MiniLM-L6-v2) or ``lexical``/``exact`` (tests, debugging).
     """
 
@@ -64,6 +67,7 @@ class AugmentConfig:
     goal: str = "score-pmi"
     ground_instruction: bool = True
     goal_not_done: bool = True
+    glosses: tuple[tuple[str, str], ...] = ()
     matcher: str = "minilm"
     seed: int = 0
 
@@ -76,6 +80,17 @@ class AugmentConfig:
             object.__setattr__(self, "checks", "llm")
             object.__setattr__(self, "goal", "generate")
             object.__setattr__(self, "goal_not_done", False)
+        if isinstance(self.glosses, dict):
+            object.__setattr__(self, "glosses", tuple(self.glosses.items()))
+        for pair in self.glosses:
+            if not (
+                isinstance(pair, tuple)
+                and len(pair) == 2
+                and all(isinstance(x, str) and x for x in pair)
+            ):
+                raise ConfigError(
+                    f"glosses: {pair!r} is not a (predicate, English template) pair of strings"
+                )
         if self.checks not in ("default", "llm"):
             raise UnknownNameError("check selection", self.checks, ("default", "llm"))
         if self.matcher not in ("minilm", "lexical", "exact"):
@@ -282,7 +297,7 @@ class Augmenter:
         facts = self._facts(observation, usage, record)
         state = state_of(facts)
         if ep.goal_pending:
-            from ialp.augment.goal import select_goal
+            from ialp.augment.goal import PREDICATE_GLOSSES, select_goal
 
             # a goal that already holds is no goal, but only what was sensed or perceived
             # tells: the relations the LLM answered come from the instruction itself, and a
@@ -295,6 +310,7 @@ class Augmenter:
                 ep.objects,
                 exclude=observed,
                 method=self.config.goal,
+                glosses={**PREDICATE_GLOSSES, **dict(self.config.glosses)},
             )
             for comps in sel.completion_groups():
                 usage.add(comps)
