@@ -47,13 +47,33 @@ def test_no_command_prints_help(capsys):
 
 def test_bench_ablation_resumes_and_merges_configurations(tmp_path, capsys):
     args = ["bench", "ablation", "--configs", "classical", "--tasks", "place_box"]
+    args += ["--objects", "relevant"]
     assert main([*args, "--obs", "2", "--out", str(tmp_path)]) == 0
-    log = tmp_path / "-" / "outcomes.jsonl"
-    assert len(log.read_text().splitlines()) == 2
+    log = tmp_path / "-" / "relevant" / "outcomes.jsonl"
+    # the three baselines are always decided beside what was asked for
+    assert len(log.read_text().splitlines()) == 3 * 2
     assert main([*args, "--obs", "3", "--out", str(tmp_path), "--resume"]) == 0
     out = capsys.readouterr().out
-    assert "resuming: 2 decisions" in out and "| classical (oracle) | all | 3 |" in out
-    assert len(log.read_text().splitlines()) == 3
+    assert "resuming: 6 decisions" in out
+    assert "| classical (oracle) | all | relevant | 100% (44–100) n=3 |" in out
+    assert "| heuristic (null: h_add, no LLM) | all |" in out
+    assert len(log.read_text().splitlines()) == 3 * 3
+
+
+def test_bench_ablation_resume_over_other_settings_says_what_differs(tmp_path, capsys):
+    import json
+
+    args = ["bench", "ablation", "--configs", "heuristic", "--tasks", "place_box"]
+    args += ["--objects", "relevant", "--obs", "1", "--out", str(tmp_path)]
+    assert main(args) == 0
+    log = tmp_path / "-" / "relevant" / "outcomes.jsonl"
+    recs = [json.loads(x) for x in log.read_text().splitlines()]
+    log.write_text("".join(json.dumps({**r, "config_hash": "x"}) + "\n" for r in recs))
+    capsys.readouterr()
+    assert main([*args, "--resume"]) == 2
+    err = capsys.readouterr().err
+    assert "config_hash 'x' (this run:" in err and "Traceback" not in err
+    assert len(log.read_text().splitlines()) == len(recs)  # nothing lost
 
 
 def test_bench_ablation_unknown_configuration_is_one_clear_line(tmp_path, capsys):

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 import re
 import subprocess
 import sys
@@ -45,7 +46,10 @@ def test_readme_main_job_runs_a_whole_task(tmp_path):
         text=True,
         timeout=900,
     )
-    assert proc.returncode in (0, 1), proc.stderr  # 1: the episode ran but did not succeed
-    assert "trace:" in proc.stdout and "Traceback" not in proc.stderr
+    assert "Traceback" not in proc.stderr, proc.stderr
+    assert proc.returncode == 0, f"the main job's episode failed:\n{proc.stdout}\n{proc.stderr}"
+    assert "SUCCESS" in proc.stdout and "trace:" in proc.stdout
     lines = trace.read_text().splitlines()
     assert '"kind": "episode"' in lines[0] and '"kind": "result"' in lines[-1]
+    result = json.loads(lines[-1])
+    assert result["success"] and result["goal_reached"] and result["ended_by"] == "stop"

@@ -194,30 +194,39 @@ def cmd_bench_ablation(args: argparse.Namespace, out: Console) -> int:
 
     from ialp.bench.ablation import (
         ABLATION_CONFIGS,
+        NULL_CONFIGS,
         OutcomeLog,
         markdown_table,
         run_ablation,
         write_ablation,
     )
+    from ialp.planner.core import NULL_VARIANTS
 
-    configs = args.configs or list(ABLATION_CONFIGS)
+    configs = list(args.configs or ABLATION_CONFIGS)
     for c in configs:
         if c not in ABLATION_CONFIGS:
             raise UnknownNameError("ablation configuration", c, ABLATION_CONFIGS)
-    needs_llm = any(
-        ABLATION_CONFIGS[c].variant != "classical" for c in configs if c in ABLATION_CONFIGS
+    # every LLM row is read against the baselines decided on the same sets
+    configs = [*(c for c in NULL_CONFIGS if c not in configs), *configs]
+    needs_llm = args.objects == "instruction" or any(
+        ABLATION_CONFIGS[c].variant not in NULL_VARIANTS for c in configs
     )
+    if args.tasks:
+        from ialp.tasks import iter_tasks
+
+        iter_tasks(args.tasks)  # unknown task names fail before the model loads
     backend = make_llm(args) if needs_llm else None
     model = "-" if backend is None else f"{backend.name}:{backend.model}"
-    out_dir = Path(args.out) / model.replace(":", "_").replace("/", "_")
-    log = OutcomeLog(out_dir / "outcomes.jsonl", model=model, seed=args.seed)
-    done = log.load(args.obs) if args.resume else []
-    log.start(done)
-    n_tasks = len(args.tasks) if args.tasks else 5
-    total = len(configs) * n_tasks * args.obs
-    if done:
-        out.print(f"resuming: {len(done)} decisions already in {log.path}")
+    out_dir = Path(args.out) / model.replace(":", "_").replace("/", "_") / args.objects
+    log = OutcomeLog(out_dir / "outcomes.jsonl", model=model, seed=args.seed, space=args.objects)
     try:
+        done = log.load(args.obs) if args.resume else []
+        log.start(done)
+        n_tasks = len(args.tasks) if args.tasks else 5
+        total = len(configs) * n_tasks * args.obs
+        if done:
+            out.print(f"resuming: {len(done)} decisions already in {log.path}")
+        spaces: dict[str, Any] = {}
         with Progress(console=out) as progress:
             bar = progress.add_task("ablation", total=total)
             rows, outcomes = run_ablation(
@@ -226,14 +235,18 @@ def cmd_bench_ablation(args: argparse.Namespace, out: Console) -> int:
                 tasks=args.tasks or None,
                 n_obs=args.obs,
                 seed=args.seed,
+                space=args.objects,
                 progress=lambda desc, k: progress.update(bar, advance=k, description=desc),
                 done=done,
                 on_outcome=log.append,
+                spaces_out=spaces,
             )
     finally:
         if backend is not None:
             backend.close()
-    paths = write_ablation(rows, outcomes, out_dir, model=model, seed=args.seed)
+    paths = write_ablation(
+        rows, outcomes, out_dir, model=model, seed=args.seed, space=args.objects, spaces=spaces
+    )
     out.print(markdown_table([r for r in rows if r.task == "all" or args.per_task], model=model))
     for k, p in paths.items():
         out.print(f"{k}: {p}")
@@ -275,7 +288,14 @@ def cmd_bench_goals(args: argparse.Namespace, out: Console) -> int:
 
 
 def cmd_bench_episodes(args: argparse.Namespace, out: Console) -> int:
-    from ialp.bench.episodes import run_episodes, write_episodes
+    from dataclasses import replace
+
+    from ialp.bench.episodes import (
+        EPISODE_BASELINES,
+        compare_markdown,
+        run_episodes,
+        write_episodes,
+    )
 
     cfg = planner_from(args)
     backend = make_llm(args)  # augmentation needs it for every variant
@@ -295,12 +315,33 @@ def cmd_bench_episodes(args: argparse.Namespace, out: Console) -> int:
             console=out,
             goal=goal_method(args),
         )
+        baselines = []
+        for name in EPISODE_BASELINES if args.baselines else ():
+            if name == cfg.variant:
+                continue
+            baselines.append(
+                run_episodes(
+                    backend,
+                    replace(cfg, variant=name),
+                    tasks=args.tasks or None,
+                    episodes=args.episodes,
+                    skill_failure=args.skill_failure,
+                    percept_noise=args.percept_noise,
+                    seed=args.seed,
+                    max_steps=args.max_steps,
+                    faithful=args.faithful,
+                    console=out,
+                    goal=goal_method(args),
+                )
+            )
     finally:
         if backend is not None:
             backend.close()
     out_dir = Path(args.out) / model.replace(":", "_").replace("/", "_")
-    paths = write_episodes(report, out_dir, model=model)
+    paths = write_episodes(report, out_dir, model=model, baselines=baselines)
     out.print(report.markdown(model=model))
+    if baselines:
+        out.print(compare_markdown([report, *baselines], model=model))
     for k, p in paths.items():
         out.print(f"{k}: {p}")
     return 0
@@ -334,10 +375,18 @@ def register(sub: argparse._SubParsersAction, bsub: argparse._SubParsersAction) 
     b.add_argument("--out", default="runs/bench", help="output folder")
     b.add_argument("--per-task", action="store_true", help="print per-task rows too")
     b.add_argument(
+        "--objects",
+        choices=["instruction", "all", "relevant"],
+        default="instruction",
+        help="the problem's objects: those the augmentation extracts from the instruction "
+        "(default, the paper's), every object of the room, or the gold goal's and reference "
+        "plan's (drawn from the judge's data, for comparison only)",
+    )
+    b.add_argument(
         "--resume",
         action="store_true",
-        help="keep the decisions already in OUT's outcomes.jsonl (same model and seed) and "
-        "make only the missing ones; the table covers both",
+        help="keep the decisions already in OUT's outcomes.jsonl (same model, seed, objects, "
+        "configuration and code) and make only the missing ones; the table covers both",
     )
     add_llm_options(b)
     b.set_defaults(func=cmd_bench_ablation)
@@ -354,6 +403,13 @@ def register(sub: argparse._SubParsersAction, bsub: argparse._SubParsersAction) 
         "--compare-faithful",
         action="store_true",
         help="also run --faithful on one episode per task and print the time/token ratio",
+    )
+    b.add_argument(
+        "--baselines",
+        action=argparse.BooleanOptionalAction,
+        default=True,
+        help="also run the uniform, heuristic and classical planners on the same episodes "
+        "(default: on)",
     )
     add_llm_options(b)
     add_planner_options(b)

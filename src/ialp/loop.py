@@ -18,7 +18,7 @@ from ialp.pddl.logic import holds
 from ialp.planner.core import Decision
 from ialp.tasks import Task
 from ialp.trace import StepRecord, TraceWriter
-from ialp.world.base import Observation, SkillResult, World
+from ialp.world.base import Observation, SkillResult, World, privileged
 
 __all__ = ["EpisodeResult", "Planner", "run_episode"]
 
@@ -151,6 +151,7 @@ def run_episode(
                         },
                         llm_calls=decision.llm_calls,
                         augment=decision.augment,
+                        privileged=privileged(world),
                     )
                 )
             if on_step:

@@ -33,6 +33,9 @@ class StepRecord:
     tokens: Mapping[str, int]
     llm_calls: int
     augment: Mapping[str, Any] = field(default_factory=dict)
+    #: What the world knows and the robot does not (true refusal reason, injected faults,
+    #: flipped percepts): written for judging and debugging, never given to the planner.
+    privileged: Mapping[str, Any] = field(default_factory=dict)
 
     def to_dict(self) -> dict[str, Any]:
         return {
@@ -47,6 +50,7 @@ class StepRecord:
             "timings": dict(self.timings),
             "tokens": dict(self.tokens),
             "llm_calls": self.llm_calls,
+            "privileged": dict(self.privileged),
         }
 
 

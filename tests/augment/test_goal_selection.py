@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import pytest
-from augment_fixtures import smollm2  # noqa: F401  (fixture)
+from augment_fixtures import minilm, smollm2  # noqa: F401  (fixtures)
 
 from ialp.augment.goal import (
     PREDICATE_GLOSSES,
@@ -15,7 +15,7 @@ from ialp.augment.goal import (
 from ialp.errors import ConfigError, UnknownNameError
 from ialp.llm.types import Scored, TokenLogprob
 from ialp.pddl import Atom, room_domain
-from ialp.pddl.logic import And, Not, Or, atoms_of
+from ialp.pddl.logic import And, Not, Or
 from ialp.pddl.text import parse_goal
 from ialp.tasks import get_task
 
@@ -102,15 +102,24 @@ def test_candidates_already_true_are_left_out_and_unknown_methods_refused():
 
 
 @pytest.mark.integration
-@pytest.mark.parametrize("name", ["place_box", "insert_book", "lift_bucket"])
-def test_real_model_finds_the_goal_of_the_tasks(smollm2, name):  # noqa: F811
-    """With the embedded model and the task's own objects the default method finds the goals
-    of the three put-on tasks (it misses the two carry tasks' "(at ...)": see the README;
-    ``ialp bench goals`` measures it over 32 instructions)."""
+@pytest.mark.parametrize("name", ["place_box", "lift_bucket"])
+def test_real_model_finds_the_goal_from_what_the_robot_knows(smollm2, minilm, name):  # noqa: F811
+    """The default method, given only what the augmentation itself knows at the first step —
+    the objects it extracted from the instruction and matched, and what was *sensed* (never
+    the world's true state, nor the gold goal's objects) — finds the goals of the two tasks it
+    finds in the episodes (the README's goal table; ``ialp bench goals`` measures more)."""
+    from ialp.augment.augmenter import AugmentConfig, Augmenter
+    from ialp.pddl.logic import equivalent
+    from ialp.world import SymbolicWorld
+
     task = get_task(name)
-    objs = task.relevant_objects()
-    sel = select_goal(smollm2, task.instruction, task.domain, objs, exclude=task.init)
-    assert set(atoms_of(sel.goal)) == set(atoms_of(task.goal)), sel.to_dict()
+    obs = SymbolicWorld().reset(task)
+    aug = Augmenter(smollm2, task.domain, AugmentConfig(), matcher=minilm)
+    aug.reset(task.instruction, obs)
+    built = aug.build(obs)
+    assert built.context is not None, built.goal_error
+    sel = built.record["goal_selection"]
+    assert equivalent(built.context.goal, task.goal), sel
 
 
 def test_augment_config_takes_glosses_for_a_domain_of_ones_own():

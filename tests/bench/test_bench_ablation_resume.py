@@ -14,11 +14,16 @@ def _alerting() -> ScriptedBackend:
 
 
 def test_outcomes_stream_and_resume_skips_decided_sets(tmp_path):
-    log = OutcomeLog(tmp_path / "outcomes.jsonl", model="m", seed=0)
+    log = OutcomeLog(tmp_path / "outcomes.jsonl", model="m", seed=0, space="relevant")
     log.start([])
     be = _alerting()
     _, first = run_ablation(
-        be, configs=["ialp"], tasks=["take_jacket"], n_obs=2, on_outcome=log.append
+        be,
+        configs=["ialp"],
+        tasks=["take_jacket"],
+        n_obs=2,
+        on_outcome=log.append,
+        space="relevant",
     )
     lines = log.path.read_text().splitlines()
     assert len(lines) == 2 and json.loads(lines[0])["seed"] == 0
@@ -31,6 +36,7 @@ def test_outcomes_stream_and_resume_skips_decided_sets(tmp_path):
         configs=["ialp", "classical"],
         tasks=["take_jacket"],
         n_obs=3,
+        space="relevant",
         done=done,
         on_outcome=lambda o: seen.append(o.index),
     )
@@ -42,8 +48,10 @@ def test_outcomes_stream_and_resume_skips_decided_sets(tmp_path):
 
 
 def test_load_keeps_only_sets_inside_the_requested_count(tmp_path):
-    log = OutcomeLog(tmp_path / "o.jsonl", model="m", seed=0)
-    _, outcomes = run_ablation(None, configs=["classical"], tasks=["place_box"], n_obs=4)
+    log = OutcomeLog(tmp_path / "o.jsonl", model="m", seed=0, space="relevant")
+    _, outcomes = run_ablation(
+        None, configs=["classical"], tasks=["place_box"], n_obs=4, space="relevant"
+    )
     log.start(outcomes)
     assert len(log.load(4)) == 4 and len(log.load(2)) == 2
 
@@ -59,14 +67,51 @@ def test_load_rejects_foreign_lines(tmp_path, line, match):
     p = tmp_path / "o.jsonl"
     p.write_text(line + "\n")
     with pytest.raises(IalpError, match=match):
-        OutcomeLog(p, model="m", seed=0).load(20)
+        OutcomeLog(p, model="m", seed=0, space="relevant").load(20)
 
 
 def test_load_refuses_another_model_or_seed(tmp_path):
     p = tmp_path / "o.jsonl"
-    _, outcomes = run_ablation(None, configs=["classical"], tasks=["place_box"], n_obs=1)
-    OutcomeLog(p, model="a", seed=0).start(outcomes)
-    with pytest.raises(IalpError, match="model 'a' and seed 0"):
-        OutcomeLog(p, model="b", seed=0).load(20)
-    with pytest.raises(IalpError, match="seed 1"):
-        OutcomeLog(p, model="a", seed=1).load(20)
+    _, outcomes = run_ablation(
+        None, configs=["classical"], tasks=["place_box"], n_obs=1, space="relevant"
+    )
+    OutcomeLog(p, model="a", seed=0, space="relevant").start(outcomes)
+    with pytest.raises(IalpError, match=r"model 'a' \(this run: 'b'\)"):
+        OutcomeLog(p, model="b", seed=0, space="relevant").load(20)
+    with pytest.raises(IalpError, match=r"seed 0 \(this run: 1\)"):
+        OutcomeLog(p, model="a", seed=1, space="relevant").load(20)
+    with pytest.raises(IalpError, match=r"space 'relevant' \(this run: 'all'\)"):
+        OutcomeLog(p, model="a", seed=0, space="all").load(20)
+
+
+def _rewrite(path, **changes):
+    lines = [json.loads(x) for x in path.read_text().splitlines()]
+    path.write_text("".join(json.dumps({**rec, **changes}) + "\n" for rec in lines))
+
+
+def test_load_refuses_another_configuration_or_code_and_says_what_differs(tmp_path):
+    p = tmp_path / "o.jsonl"
+    _, outcomes = run_ablation(
+        None, configs=["heuristic"], tasks=["place_box"], n_obs=2, space="relevant"
+    )
+    log = OutcomeLog(p, model="a", seed=0, space="relevant")
+    log.start(outcomes)
+    assert len(log.load(2)) == 2
+    _rewrite(p, config_hash="0123456789abcdef")  # e.g. a changed K or a changed default
+    with pytest.raises(IalpError, match="config_hash '0123456789abcdef'"):
+        log.load(2)
+    log.start(outcomes)
+    _rewrite(p, code_hash="fedcba9876543210")
+    with pytest.raises(IalpError, match="ialp's code changed"):
+        log.load(2)
+
+
+def test_config_hash_sees_every_field():
+    from dataclasses import replace
+
+    from ialp.bench.ablation import ABLATION_CONFIGS, config_hash
+
+    base = ABLATION_CONFIGS["ialp"]
+    assert config_hash(base, "all") == config_hash(replace(base), "all")
+    assert config_hash(base, "all") != config_hash(replace(base, k=5), "all")
+    assert config_hash(base, "all") != config_hash(base, "relevant")

@@ -9,11 +9,13 @@ from rich.console import Console
 
 from conftest import needs_llama
 from ialp.bench.llm import (
-    KNOWN_ACTIONS,
+    BENCH_TASK,
+    action_grammar_text,
     bench_llm_command,
     bench_table,
     bench_text,
     default_targets,
+    known_actions,
     planner_prompt,
     run_llm_bench,
 )
@@ -24,17 +26,33 @@ from ialp.llm.scripted import ScriptedBackend
 def _scripted_make(name, **kw):
     if name == "broken":
         raise BackendUnavailable("broken backend: pip install nothing")
-    return ScriptedBackend(lambda prompt, n: [KNOWN_ACTIONS[i % 5] for i in range(n)], model="s")
+    acts = known_actions()
+    return ScriptedBackend(lambda prompt, n: [acts[i % 5] for i in range(n)], model="s")
 
 
-def test_planner_prompt_is_realistic():
-    system, user = planner_prompt(0)
-    for word in ("(:action move", "(:action scan", "(:action grasp", "(:action place"):
-        assert word in system.content
-    assert user.content.count(" - ") >= 4 and "pillbox" in user.content
+def test_planner_prompt_is_the_planners_own_over_the_room_task():
+    from ialp.pddl.writer import write_problem
+    from ialp.planner.examples import worked_examples
+    from ialp.planner.prompts import PlannerPrompt
+    from ialp.tasks import get_task
+
+    task = get_task(BENCH_TASK)
+    expected = PlannerPrompt(task.domain, "compact", tuple(worked_examples(task.name, 2))).step(
+        task.instruction,
+        "none yet",
+        write_problem(task.domain, task.objects, task.init, task.goal, name="current"),
+    )
+    assert planner_prompt(0) == expected
+    system, user = expected
+    assert "(domain room)" in system.content and "(:action insert" in system.content
+    assert all(o.name in user.content for o in task.objects)  # all 14 objects
     assert planner_prompt(1)[0] == system  # the stable prefix does not change between steps
-    assert planner_prompt(1)[1] != user
-    assert len(KNOWN_ACTIONS) == len(set(KNOWN_ACTIONS)) == 20
+    step1 = planner_prompt(1)[1]
+    assert step1 != user and "(move drawer) succeeded" in step1.content
+    acts = known_actions()
+    assert len(acts) == len(set(acts)) == 20
+    assert "(scan drawer)" in acts  # at the drawer: the gate-passing actions come first
+    assert "pill_box" in action_grammar_text() and "root" in action_grammar_text()
 
 
 def test_bench_figures_and_errors_with_a_double():

@@ -3,15 +3,13 @@
 from __future__ import annotations
 
 import random
-import re
 
 import pytest
-from hypothesis import assume, example, given, settings
+from hypothesis import example, given, settings
 from hypothesis import strategies as st
 
 from ialp.errors import ActionError, IalpError, ParseError
 from ialp.pddl import GroundAction, parse_action, room_domain, semantics_for
-from ialp.pddl.text import strip_wrappers
 from ialp.tasks import get_task
 
 ROOM = room_domain()
@@ -244,29 +242,19 @@ def only_action_errors(text: str) -> None:
 @settings(max_examples=3000)
 @given(near_misses())
 def test_near_misses_raise_only_action_error_or_parse_to_a_valid_action(text):
-    assume(_has_a_word(text))
     only_action_errors(text)
 
 
 @settings(max_examples=3000)
 @given(st.text(max_size=60))
 def test_arbitrary_text_raises_only_action_error(text):
-    assume(_has_a_word(text))
     only_action_errors(text)
 
 
 @settings(max_examples=1000)
 @given(st.text(alphabet="()`'\",.;: \n\tgraspmoveplacebox_-", max_size=40))
 def test_arbitrary_action_like_text_raises_only_action_error(text):
-    assume(_has_a_word(text))
     only_action_errors(text)
-
-
-def _has_a_word(text: str) -> bool:
-    """False exactly for the inputs of the known IndexError bug: after the wrappers and a
-    trailing period are removed, only whitespace, parentheses and commas are left."""
-    t = strip_wrappers(text).rstrip(".").strip()
-    return re.search(r"[^\s(),]", t) is not None
 
 
 @settings(max_examples=300)

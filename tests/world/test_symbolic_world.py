@@ -48,14 +48,42 @@ def test_percepts_report_grounding_and_sensors_never_on_in():
     assert obs.percept("on", ("paper_box", "wooden_table")) is None
 
 
-def test_infeasible_skill_is_refused_with_reason_and_changes_nothing():
+def test_infeasible_skill_is_refused_with_what_the_skill_senses_and_changes_nothing():
     t = get_task("place_box")
     w = SymbolicWorld()
     w.reset(t)
     before = w.true_state()
     r = w.execute(GroundAction("grasp", ("paper_box",)))
-    assert not r.ok and "(at paper_box) is false" in r.reason
+    assert not r.ok and r.failure == "too_far" and r.about == ("paper_box",)
+    assert r.reason == "too_far: the robot is not at paper box"
+    assert "(" not in r.reason  # no precondition text, no atom of the true state
+    # the real cause is kept for the trace only
+    assert w.privileged()["refused"].startswith("(at paper_box) is false")
+    assert w.privileged()["injected"] is False
     assert w.true_state() == before
+
+
+def test_scan_of_something_in_a_closed_drawer_says_not_seen_and_not_where_it_is():
+    t = get_task("take_pillbox")
+    w = SymbolicWorld()
+    w.reset(t)
+    assert w.execute(GroundAction("move", ("pill_box",))).ok is False  # no path: not found
+    w.execute(GroundAction("move", ("drawer",)))
+    r = w.execute(GroundAction("scan", ("pill_box",)))
+    assert not r.ok and r.failure in ("not_seen", "too_far")
+    assert "drawer" not in r.reason
+
+
+def test_injected_failures_look_like_real_ones():
+    t = get_task("place_box")
+    w = SymbolicWorld(SymbolicWorldConfig(skill_failure=1.0))
+    w.reset(t)
+    r = w.execute(GroundAction("move", ("paper_box",)))
+    assert not r.ok and r.failure == "blocked" and "inject" not in r.reason
+    assert w.privileged() == {"flipped_percepts": [], "injected": True, "p": 1.0}
+    assert set(r.to_dict()) == {
+        "action", "ok", "failure", "about", "reason", "durations", "modelled", "ends_episode"
+    }  # fmt: skip
 
 
 def test_failures_and_noise_are_seeded():
@@ -65,14 +93,28 @@ def test_failures_and_noise_are_seeded():
     def run(seed):
         w = SymbolicWorld(cfg)
         w.reset(t, seed=seed)
-        flips = [p.evidence.get("noise") for p in w.observe().percepts]
+        obs = w.observe()
+        flips = w.privileged()["flipped_percepts"]
+        assert all("noise" not in p.evidence for p in obs.percepts)  # the robot cannot know
         oks = [w.execute(GroundAction("move", ("paper_box",))).ok for _ in range(6)]
         return flips, oks
 
     assert run(3) == run(3)
     flips, oks = run(3)
-    assert "flipped" in flips and False in oks
+    assert flips and False in oks
     assert run(3) != run(4)
+
+
+def test_skill_results_refuse_free_text_and_foreign_objects():
+    from ialp.world import SkillResult
+
+    a = GroundAction("grasp", ("book",))
+    with pytest.raises(UnknownNameError, match="not_seen"):
+        SkillResult(a, False, "the book is in the drawer")
+    with pytest.raises(ConfigError, match="needs a failure code"):
+        SkillResult(a, False)
+    with pytest.raises(ConfigError, match="only name the action's arguments"):
+        SkillResult(a, False, "not_seen", ("drawer",))
 
 
 def test_config_is_validated():

@@ -1,53 +1,91 @@
 """The paper's ablation: random observation sets, one decision each, per planner variant.
 
 For each task, ``n_obs`` observation sets are drawn (seeded): every type-correct atom of every
-predicate over the task's own objects is True with probability 0.5, as in the paper. Each
-planner configuration decides one action per set from the gold goal. Measured:
+predicate over the problem's objects is True with probability 0.5, as in the paper. Each
+planner configuration decides one action per set from the gold goal. The problem's objects (the
+*observation space*) are chosen by ``space``:
+
+* ``instruction`` (default, the paper's): the objects the augmentation extracts from the
+  instruction with the LLM and matches to the room's objects (the same steps as ``ialp run``),
+  plus the gold goal's own objects where they were missed (the goal is handed to the planner,
+  so its objects come with it; how many were added is recorded);
+* ``all``: every object of the room (harder: more actions, longer prompts);
+* ``relevant``: the objects of the gold goal and the reference plan and their supports — drawn
+  from the judge's data, kept for comparison with earlier figures only.
+
+Every LLM configuration is read against three baselines decided on the same sets: ``uniform``
+(a seeded random gate-passing action), ``heuristic`` (no LLM: ``stop`` when the gate offers it,
+else the gate-passing action with the lowest h_add) and ``classical`` (the oracle). Measured:
 
 * executable rate — the paper's measure: the chosen action can be executed in the set: its
   preconditions hold (``alert`` has none, so it always can) and it is ``stop`` only where the
   goal holds. An always-alerting planner scores 100% here, which is why the next two exist;
 * optimal rate — over the sets where the goal is reachable, the chosen action is among the
   oracle's optimal next actions;
+* optimal where the goal does not hold yet — the same over the solvable sets in which the goal
+  is not already true: there ``stop`` is wrong and a real choice has to be made (with p = 0.5
+  about half of the solvable sets already satisfy the goal, where the gate offers ``stop``);
 * correct-alert rate — over the sets where the goal is unreachable, the planner alerted.
+
+Every rate is reported with its n and a 95% Wilson interval.
 """
 
 from __future__ import annotations
 
 import csv
+import hashlib
 import io
 import json
 import random
 import statistics
 from collections.abc import Callable, Sequence
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, replace
+from importlib import resources
 from pathlib import Path
+from typing import Any
 
+from ialp.bench.stats import wilson
+from ialp.errors import ConfigError, IalpError, UnknownNameError
 from ialp.llm import Backend
-from ialp.pddl.logic import holds
-from ialp.pddl.model import GroundAction, State
+from ialp.pddl.logic import atoms_of, holds
+from ialp.pddl.model import GroundAction, State, TypedObject
 from ialp.pddl.oracle import Oracle
 from ialp.pddl.semantics import semantics_for
-from ialp.planner.core import ActionSelector, PlannerConfig, PlanningContext, planner_config
+from ialp.planner.core import (
+    NULL_VARIANTS,
+    ActionSelector,
+    PlannerConfig,
+    PlanningContext,
+    planner_config,
+)
 from ialp.planner.examples import worked_examples
 from ialp.tasks import Task, iter_tasks
 
 __all__ = [
     "ABLATION_CONFIGS",
+    "NULL_CONFIGS",
+    "SPACES",
     "AblationRow",
     "Outcome",
     "OutcomeLog",
+    "code_hash",
+    "config_hash",
     "observation_sets",
+    "observation_space",
     "run_ablation",
     "write_ablation",
 ]
 
+SPACES = ("instruction", "all", "relevant")
+#: The baselines decided beside every LLM configuration.
+NULL_CONFIGS = ("uniform", "heuristic", "classical")
+
 
 def _configs() -> dict[str, PlannerConfig]:
     paper = planner_config("paper")
-    from dataclasses import replace
-
     return {
+        "uniform": replace(paper, variant="uniform"),
+        "heuristic": replace(paper, variant="heuristic"),
         "ialp": paper,
         "no-feasibility": replace(paper, variant="no-feasibility"),
         "no-optimal-selection": replace(paper, variant="no-optimal-selection"),
@@ -59,6 +97,7 @@ def _configs() -> dict[str, PlannerConfig]:
         "ialp+constrained+examples+saycan": replace(
             paper, constrained=True, examples=2, score="saycan"
         ),
+        "llm": planner_config("llm"),
         "default": planner_config("default"),
     }
 
@@ -67,9 +106,52 @@ def _configs() -> dict[str, PlannerConfig]:
 ABLATION_CONFIGS: dict[str, PlannerConfig] = _configs()
 
 
-def observation_sets(task: Task, n: int, seed: int = 0) -> list[State]:
-    """``n`` random states over the task's objects, every atom True with probability 0.5."""
-    objects = task.relevant_objects()
+def observation_space(
+    task: Task,
+    space: str = "instruction",
+    *,
+    backend: Backend | None = None,
+    matcher: Any = None,
+    seed: int = 0,
+) -> tuple[tuple[TypedObject, ...], dict[str, Any]]:
+    """The problem's objects for ``task`` in observation space ``space`` (module docstring),
+    and a record of how they were found."""
+    if space not in SPACES:
+        raise UnknownNameError("observation space", space, SPACES)
+    if space == "all":
+        return task.objects, {"space": "all"}
+    if space == "relevant":
+        return task.relevant_objects(), {"space": "relevant", "source": "judge's data"}
+    if backend is None:
+        raise ConfigError("the instruction observation space needs an LLM (object extraction)")
+    from ialp.augment.objects import extract_objects, ground_objects, instruction_objects
+
+    extraction = extract_objects(backend, task.instruction, seed=seed)
+    names: list[str] = []
+    if extraction.ok:
+        roles = ground_objects(extraction, task.objects, matcher)
+        names += [o.name for o in roles.objects]
+    named, _ = instruction_objects(task.instruction, task.objects, matcher)
+    names += [o.name for o in named]
+    found = set(names)
+    goal_names = {a for atom in atoms_of(task.goal) for a in atom.args}
+    added = sorted(goal_names - found)
+    keep = found | goal_names
+    objects = tuple(o for o in task.objects if o.name in keep)
+    return objects, {
+        "space": "instruction",
+        "extracted": extraction.text,
+        "matched": sorted(found),
+        "goal_objects_added": added,
+    }
+
+
+def observation_sets(
+    task: Task, n: int, seed: int = 0, objects: Sequence[TypedObject] | None = None
+) -> list[State]:
+    """``n`` random states over ``objects`` (default: the task's relevant objects), every
+    type-correct atom with distinct arguments True with probability 0.5."""
+    objects = task.relevant_objects() if objects is None else tuple(objects)
     sem = semantics_for(task.domain, tuple(sorted(set(objects))))
     atoms = [a for a in sem.atoms_possible() if len(set(a.args)) == len(a.args)]
     atoms.sort()
@@ -78,6 +160,34 @@ def observation_sets(task: Task, n: int, seed: int = 0) -> list[State]:
         rng = random.Random(f"{seed}:{task.name}:{i}")
         out.append(State.of(a for a in atoms if rng.random() < 0.5))
     return out
+
+
+def code_hash() -> str:
+    """A hash of ialp's own source and data files: decisions made by other code differ."""
+    h = hashlib.sha256()
+    root = resources.files("ialp")
+    files: list[tuple[str, bytes]] = []
+
+    def walk(node: Any, prefix: str) -> None:
+        for child in node.iterdir():
+            name = f"{prefix}{child.name}"
+            if child.is_dir():
+                if child.name != "__pycache__":
+                    walk(child, name + "/")
+            elif child.name.endswith((".py", ".pddl", ".toml")):
+                files.append((name, child.read_bytes()))
+
+    walk(root, "")
+    for name, data in sorted(files):
+        h.update(name.encode() + b"\0" + data + b"\0")
+    return h.hexdigest()[:16]
+
+
+def config_hash(config: PlannerConfig, space: str) -> str:
+    """A hash of everything that decides an outcome besides the code: the configuration's
+    every field and the observation space."""
+    text = json.dumps({**asdict(config), "space": space}, sort_keys=True)
+    return hashlib.sha256(text.encode()).hexdigest()[:16]
 
 
 @dataclass(frozen=True)
@@ -95,29 +205,47 @@ class Outcome:
     llm_calls: int
     seconds: float
     rounds: int
+    goal_holds: bool = False
+    space: str = "relevant"
 
 
 @dataclass(frozen=True)
 class AblationRow:
+    """One row of the table. Each rate is over its own n (``solvable``, ``open``,
+    ``unsolvable``) and comes with a 95% Wilson interval (``*_ci``)."""
+
     config: str
     label: str
     task: str
+    space: str
     n: int
     executable: float
     optimal: float | None
+    optimal_open: float | None
     correct_alert: float | None
     solvable: int
+    open: int
+    unsolvable: int
     llm_calls: float
     seconds: float
+    executable_ci: tuple[float, float] = (0.0, 1.0)
+    optimal_ci: tuple[float, float] = (0.0, 1.0)
+    optimal_open_ci: tuple[float, float] = (0.0, 1.0)
+    correct_alert_ci: tuple[float, float] = (0.0, 1.0)
 
 
-def _executable(task: Task, state: State, action: GroundAction) -> bool:
+def _executable(
+    task: Task, objects: Sequence[TypedObject], state: State, action: GroundAction
+) -> bool:
     if action.name == "alert":
         return True
     if action.name == "stop":
         return holds(task.goal, state.atoms)
-    sem = semantics_for(task.domain, tuple(sorted(set(task.relevant_objects()))))
-    return sem.is_applicable(state, action)
+    sem = semantics_for(task.domain, tuple(sorted(set(objects))))
+    try:
+        return sem.is_applicable(state, action)
+    except IalpError:  # an action over objects outside the problem
+        return False
 
 
 def run_ablation(
@@ -127,28 +255,41 @@ def run_ablation(
     tasks: Sequence[str] | None = None,
     n_obs: int = 20,
     seed: int = 0,
+    space: str = "instruction",
+    matcher: Any = None,
     progress: Callable[[str, int], None] | None = None,
     done: Sequence[Outcome] = (),
     on_outcome: Callable[[Outcome], None] | None = None,
+    spaces_out: dict[str, dict[str, Any]] | None = None,
 ) -> tuple[list[AblationRow], list[Outcome]]:
     """Run the ablation; ``progress(description, advance)`` is called after each decision.
 
-    ``done`` holds outcomes of an earlier run with the same seed (see :class:`OutcomeLog`):
-    their decisions are not made again, and the summary covers them and the new ones (so runs
-    of different configurations can be merged). ``on_outcome`` sees each new outcome as soon as
-    it is decided.
+    ``done`` holds outcomes of an earlier run with the same model, seed, space, code and
+    configurations (see :class:`OutcomeLog`): their decisions are not made again, and the
+    summary covers them and the new ones. ``on_outcome`` sees each new outcome as soon as it
+    is decided. ``spaces_out`` receives each task's observation-space record.
     """
     names = list(configs or ABLATION_CONFIGS)
     for n in names:
         if n not in ABLATION_CONFIGS:
-            from ialp.errors import UnknownNameError
-
             raise UnknownNameError("ablation configuration", n, ABLATION_CONFIGS)
+    if space not in SPACES:
+        raise UnknownNameError("observation space", space, SPACES)
     task_list = iter_tasks(tasks)
-    sets = {t.name: observation_sets(t, n_obs, seed) for t in task_list}
+    if space == "instruction" and matcher is None:
+        from ialp.augment.embed import ObjectMatcher, default_embedder
+
+        matcher = ObjectMatcher(default_embedder("minilm"))
+    objects: dict[str, tuple[TypedObject, ...]] = {}
+    for t in task_list:
+        objs, record = observation_space(t, space, backend=backend, matcher=matcher, seed=seed)
+        objects[t.name] = objs
+        if spaces_out is not None:
+            spaces_out[t.name] = {**record, "objects": [o.name for o in objs]}
+    sets = {t.name: observation_sets(t, n_obs, seed, objects[t.name]) for t in task_list}
     judged = {}
     for t in task_list:
-        oracle = Oracle(t.domain, t.relevant_objects())
+        oracle = Oracle(t.domain, objects[t.name])
         judged[t.name] = [oracle.optimal_next_actions(s, t.goal) for s in sets[t.name]]
     outcomes: list[Outcome] = list(done)
     known = {(o.config, o.task, o.index) for o in outcomes}
@@ -162,12 +303,12 @@ def run_ablation(
                 progress(f"{name} / {t.name} (resumed)", n_obs - len(todo))
             examples = worked_examples(t.name, cfg.examples)
             sel = ActionSelector(
-                backend if cfg.variant != "classical" else None, cfg, examples=examples
+                backend if cfg.variant not in NULL_VARIANTS else None, cfg, examples=examples
             )
             for i in todo:
                 state = sets[t.name][i]
                 ctx = PlanningContext(
-                    t.instruction, t.domain, t.relevant_objects(), state, t.goal, "none yet"
+                    t.instruction, t.domain, objects[t.name], state, t.goal, "none yet"
                 )
                 d = sel.decide(ctx)
                 nxt = judged[t.name][i]
@@ -176,13 +317,15 @@ def run_ablation(
                     task=t.name,
                     index=i,
                     action=str(d.action),
-                    executable=_executable(t, state, d.action),
+                    executable=_executable(t, objects[t.name], state, d.action),
                     solvable=nxt.solvable,
                     optimal=nxt.solvable and d.action in nxt.actions,
                     alert=d.alert,
                     llm_calls=d.llm_calls,
                     seconds=d.seconds,
                     rounds=d.rounds,
+                    goal_holds=holds(t.goal, state.atoms),
+                    space=space,
                 )
                 outcomes.append(outcome)
                 if on_outcome:
@@ -195,19 +338,30 @@ def run_ablation(
 class OutcomeLog:
     """``outcomes.jsonl`` written as decisions are made, so an interrupted run can resume.
 
-    Each line carries the model and seed it was made with; :meth:`load` refuses a file made
-    with another model or seed, since its decisions would not be comparable.
+    Each line carries what made the decision: the model, the seed, the observation space, a
+    hash of the configuration's every field (:func:`config_hash`) and a hash of ialp's code
+    (:func:`code_hash`). :meth:`load` refuses a file whose lines differ in any of these from
+    this run, and says which: decisions made under other settings are not comparable.
     """
 
-    def __init__(self, path: Path, *, model: str, seed: int) -> None:
+    def __init__(self, path: Path, *, model: str, seed: int, space: str = "instruction") -> None:
         self.path = path
         self.model = model
         self.seed = seed
+        self.space = space
+        self.code = code_hash()
+
+    def _expected(self, config: str) -> dict[str, Any]:
+        return {
+            "model": self.model,
+            "seed": self.seed,
+            "space": self.space,
+            "code_hash": self.code,
+            "config_hash": config_hash(ABLATION_CONFIGS[config], self.space),
+        }
 
     def load(self, n_obs: int) -> list[Outcome]:
         """Outcomes already in the file for observation sets ``0..n_obs-1``."""
-        from ialp.errors import IalpError
-
         if not self.path.exists():
             return []
         out = []
@@ -217,20 +371,28 @@ class OutcomeLog:
                 continue
             try:
                 rec = json.loads(line)
-                model, seed = rec.get("model"), rec.get("seed", 0)
                 outcome = Outcome(**{k: v for k, v in rec.items() if k in fields})
             except (json.JSONDecodeError, TypeError) as e:
                 raise IalpError(f"{self.path}:{lineno}: not an ablation outcome ({e})") from e
-            if model != self.model or seed != self.seed:
-                raise IalpError(
-                    f"{self.path}:{lineno} was made with model {model!r} and seed {seed}; "
-                    f"this run uses {self.model!r} and seed {self.seed}: use another --out "
-                    "or the same model and seed"
-                )
             if outcome.config not in ABLATION_CONFIGS:
                 raise IalpError(
                     f"{self.path}:{lineno}: unknown configuration {outcome.config!r} "
                     f"(known: {', '.join(ABLATION_CONFIGS)})"
+                )
+            want = self._expected(outcome.config)
+            differ = [
+                f"{k} {rec.get(k)!r} (this run: {v!r})" for k, v in want.items() if rec.get(k) != v
+            ]
+            if differ:
+                what = "; ".join(differ)
+                hint = (
+                    " — ialp's code changed since, so its decisions are not comparable"
+                    if any(d.startswith("code_hash") for d in differ)
+                    else ""
+                )
+                raise IalpError(
+                    f"{self.path}:{lineno} ({outcome.config}) was made with other settings: "
+                    f"{what}{hint}. Use another --out, or drop --resume to start afresh"
                 )
             if outcome.index < n_obs:
                 out.append(outcome)
@@ -249,7 +411,7 @@ class OutcomeLog:
             fh.flush()
 
     def _line(self, o: Outcome) -> str:
-        return json.dumps({**asdict(o), "model": self.model, "seed": self.seed}) + "\n"
+        return json.dumps({**asdict(o), **self._expected(o.config)}) + "\n"
 
 
 def summarize(outcomes: Sequence[Outcome]) -> list[AblationRow]:
@@ -257,22 +419,43 @@ def summarize(outcomes: Sequence[Outcome]) -> list[AblationRow]:
     configs = list(dict.fromkeys(o.config for o in outcomes))
     tasks = sorted({o.task for o in outcomes})
     keys = [(c, t) for c in configs for t in (*tasks, "all")]
+
+    def rate(hits: Sequence[bool]) -> tuple[float | None, tuple[float, float]]:
+        if not hits:
+            return None, (0.0, 1.0)
+        return sum(hits) / len(hits), wilson(sum(hits), len(hits))
+
     for config, task in keys:
         sel = [o for o in outcomes if o.config == config and (task == "all" or o.task == task)]
+        if not sel:
+            continue
         solv = [o for o in sel if o.solvable]
+        open_ = [o for o in solv if not o.goal_holds]
         unsolv = [o for o in sel if not o.solvable]
+        ex, ex_ci = rate([o.executable for o in sel])
+        opt, opt_ci = rate([o.optimal for o in solv])
+        oo, oo_ci = rate([o.optimal for o in open_])
+        ca, ca_ci = rate([o.alert for o in unsolv])
         rows.append(
             AblationRow(
                 config=config,
                 label=ABLATION_CONFIGS[config].label(),
                 task=task,
+                space=sel[0].space,
                 n=len(sel),
-                executable=sum(o.executable for o in sel) / len(sel),
-                optimal=(sum(o.optimal for o in solv) / len(solv)) if solv else None,
-                correct_alert=(sum(o.alert for o in unsolv) / len(unsolv)) if unsolv else None,
+                executable=ex or 0.0,
+                optimal=opt,
+                optimal_open=oo,
+                correct_alert=ca,
                 solvable=len(solv),
+                open=len(open_),
+                unsolvable=len(unsolv),
                 llm_calls=statistics.fmean(o.llm_calls for o in sel),
                 seconds=statistics.median(o.seconds for o in sel),
+                executable_ci=ex_ci,
+                optimal_ci=opt_ci,
+                optimal_open_ci=oo_ci,
+                correct_alert_ci=ca_ci,
             )
         )
     return rows
@@ -282,16 +465,30 @@ def _pct(x: float | None) -> str:
     return "-" if x is None else f"{100 * x:.0f}%"
 
 
+def _cell(x: float | None, n: int, ci: tuple[float, float]) -> str:
+    if x is None:
+        return "- (n=0)"
+    return f"{100 * x:.0f}% ({100 * ci[0]:.0f}–{100 * ci[1]:.0f}) n={n}"
+
+
 def markdown_table(rows: Sequence[AblationRow], *, model: str = "") -> str:
     head = (
-        "| configuration | task | n | executable | optimal | correct alert | "
-        "LLM calls | median s |\n|---|---|---|---|---|---|---|---|"
+        "| configuration | task | space | executable | optimal (solvable) | "
+        "optimal (goal not yet true) | correct alert (unsolvable) | LLM calls | median s |\n"
+        "|---|---|---|---|---|---|---|---|---|"
     )
-    lines = [f"Ablation{f' ({model})' if model else ''}", "", head]
+    lines = [
+        f"Ablation{f' ({model})' if model else ''}: rate (95% Wilson interval) n=decisions",
+        "",
+        head,
+    ]
     for r in rows:
         lines.append(
-            f"| {r.label} | {r.task} | {r.n} | {_pct(r.executable)} | {_pct(r.optimal)} | "
-            f"{_pct(r.correct_alert)} | {r.llm_calls:.2f} | {r.seconds:.2f} |"
+            f"| {r.label} | {r.task} | {r.space} | {_cell(r.executable, r.n, r.executable_ci)} | "
+            f"{_cell(r.optimal, r.solvable, r.optimal_ci)} | "
+            f"{_cell(r.optimal_open, r.open, r.optimal_open_ci)} | "
+            f"{_cell(r.correct_alert, r.unsolvable, r.correct_alert_ci)} | "
+            f"{r.llm_calls:.2f} | {r.seconds:.2f} |"
         )
     return "\n".join(lines) + "\n"
 
@@ -303,15 +500,20 @@ def write_ablation(
     *,
     model: str,
     seed: int = 0,
+    space: str = "instruction",
+    spaces: dict[str, dict[str, Any]] | None = None,
 ) -> dict[str, Path]:
-    """Write ``ablation.md``, ``ablation.csv``, ``outcomes.jsonl`` and ``ablation.png``."""
+    """Write ``ablation.md``, ``ablation.csv``, ``outcomes.jsonl``, ``ablation.png`` and
+    ``spaces.json`` (the objects of each task's observation space and how they were found)."""
     out_dir.mkdir(parents=True, exist_ok=True)
     paths = {
         "markdown": out_dir / "ablation.md",
         "csv": out_dir / "ablation.csv",
         "outcomes": out_dir / "outcomes.jsonl",
         "plot": out_dir / "ablation.png",
+        "spaces": out_dir / "spaces.json",
     }
+    paths["spaces"].write_text(json.dumps(spaces or {}, indent=1), encoding="utf-8")
     paths["markdown"].write_text(markdown_table(rows, model=model), encoding="utf-8")
     buf = io.StringIO()
     w = csv.DictWriter(buf, fieldnames=[*asdict(rows[0]).keys(), "model"])
@@ -319,7 +521,7 @@ def write_ablation(
     for r in rows:
         w.writerow({**asdict(r), "model": model})
     paths["csv"].write_text(buf.getvalue(), encoding="utf-8")
-    OutcomeLog(paths["outcomes"], model=model, seed=seed).start(outcomes)
+    OutcomeLog(paths["outcomes"], model=model, seed=seed, space=space).start(outcomes)
     plot_ablation(rows, paths["plot"], model=model)
     return paths
 
@@ -338,7 +540,7 @@ def plot_ablation(rows: Sequence[AblationRow], path: Path, *, model: str = "") -
     fig, axes = plt.subplots(1, 2, figsize=(max(10, 1.6 * len(tasks) * 2), 4.2), sharey=True)
     for ax, metric, title in (
         (axes[0], "executable", "executable action rate (paper's measure)"),
-        (axes[1], "optimal", "optimal action rate (reachable goals)"),
+        (axes[1], "optimal_open", "optimal action rate (goal not yet true)"),
     ):
         for j, c in enumerate(configs):
             vals = []

@@ -4,7 +4,6 @@ LLM calls, tokens and time per step, and a time table shaped like the paper's.""
 from __future__ import annotations
 
 import json
-import math
 import statistics
 from collections.abc import Sequence
 from dataclasses import asdict, dataclass, field
@@ -15,6 +14,7 @@ from rich.console import Console
 from rich.progress import Progress
 
 from ialp.augment.augmenter import AugmentConfig
+from ialp.bench.stats import wilson
 from ialp.llm import Backend
 from ialp.loop import EpisodeResult, run_episode
 from ialp.planner.agent import IALPPlanner
@@ -22,18 +22,18 @@ from ialp.planner.core import PlannerConfig
 from ialp.tasks import iter_tasks
 from ialp.world.symbolic import SymbolicWorld, SymbolicWorldConfig
 
-__all__ = ["EpisodesReport", "run_episodes", "wilson", "write_episodes"]
+__all__ = [
+    "EPISODE_BASELINES",
+    "EpisodesReport",
+    "compare_markdown",
+    "run_episodes",
+    "wilson",
+    "write_episodes",
+]
 
-
-def wilson(successes: int, n: int, z: float = 1.96) -> tuple[float, float]:
-    """Wilson score interval for a binomial proportion (95% by default)."""
-    if n == 0:
-        return (0.0, 1.0)
-    p = successes / n
-    denom = 1 + z * z / n
-    centre = (p + z * z / (2 * n)) / denom
-    half = z * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / denom
-    return (max(0.0, centre - half), min(1.0, centre + half))
+#: The planners every episode figure is read against: the same augmentation (the LLM finds
+#: the goal and the relations), then no LLM in the choice of action.
+EPISODE_BASELINES = ("uniform", "heuristic", "classical")
 
 
 @dataclass
@@ -192,13 +192,50 @@ def run_episodes(
     return report
 
 
-def write_episodes(report: EpisodesReport, out_dir: Path, *, model: str) -> dict[str, Path]:
+def compare_markdown(reports: Sequence[EpisodesReport], *, model: str = "") -> str:
+    """One row per planner over all tasks: the LLM planner beside its baselines."""
+    lines = [
+        f"Episodes by planner (LLM {model}; every planner's goal and relations come from the "
+        "same augmentation):",
+        "",
+        "| planner | episodes | success (95% CI) | succeeded tasks | steps | LLM calls/step | "
+        "planning s/step (median) |",
+        "|---|---|---|---|---|---|---|",
+    ]
+    for rep in reports:
+        rows = rep.rows()
+        if not rows:
+            continue
+        r = rows[-1]
+        won = sorted({x.task for x in rep.results if x.success})
+        lines.append(
+            f"| {rep.config} | {r['episodes']} | {round(r['success'] * r['episodes'])}/"
+            f"{r['episodes']}: {100 * r['success']:.0f}% ({100 * r['ci_low']:.0f}–"
+            f"{100 * r['ci_high']:.0f}%) | {', '.join(won) or '-'} | {r['steps']:.1f} | "
+            f"{r['llm_calls_per_step']:.2f} | {r['planning_s_per_step_median']:.2f} |"
+        )
+    return "\n".join(lines) + "\n"
+
+
+def write_episodes(
+    report: EpisodesReport,
+    out_dir: Path,
+    *,
+    model: str,
+    baselines: Sequence[EpisodesReport] = (),
+) -> dict[str, Path]:
     out_dir.mkdir(parents=True, exist_ok=True)
     paths = {"markdown": out_dir / "episodes.md", "results": out_dir / "episodes.jsonl"}
-    paths["markdown"].write_text(report.markdown(model=model), encoding="utf-8")
+    text = report.markdown(model=model)
+    if baselines:
+        text += "\n" + compare_markdown([report, *baselines], model=model)
+    paths["markdown"].write_text(text, encoding="utf-8")
     with paths["results"].open("w", encoding="utf-8") as fh:
-        for r in report.results:
-            fh.write(json.dumps({**asdict(r), "mode": "default", "model": model}) + "\n")
+        for rep, mode in ((report, "default"), *((b, "baseline") for b in baselines)):
+            for r in rep.results:
+                rec = {**asdict(r), "mode": mode, "planner": rep.config, "model": model}
+                fh.write(json.dumps(rec) + "\n")
         for r in report.faithful:
-            fh.write(json.dumps({**asdict(r), "mode": "faithful", "model": model}) + "\n")
+            rec = {**asdict(r), "mode": "faithful", "planner": report.config, "model": model}
+            fh.write(json.dumps(rec) + "\n")
     return paths

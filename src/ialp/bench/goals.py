@@ -4,9 +4,11 @@ Each item of ``bench/data/goals.toml`` is an instruction over the room of the fi
 the goal it asks for. For each goal method (:data:`ialp.augment.goal.GOAL_METHODS`) the real
 augmentation runs on the symbolic world's first observation: the LLM extracts the objects, the
 matcher grounds them, and the goal is generated (``generate``) or chosen by scoring
-(``score``, ``score-pmi``). A goal is correct when its atoms equal the gold goal's atoms. The
-items are split into those written while the methods were compared (``dev``) and those
-written afterwards (``held-out``), and the table reports both.
+(``score``, ``score-pmi``). A goal is correct when it means the same as the gold goal: both
+hold in exactly the same states (:func:`ialp.pddl.logic.equivalent`). An item may change the
+scene's initial state (``init_add``/``init_remove``), so that closing, letting go and the like
+can be asked for. The items are split into those anyone looked at while choosing a method
+(``dev``) and those written beforehand and kept apart (``held-out``); the table reports both.
 """
 
 from __future__ import annotations
@@ -24,7 +26,8 @@ from ialp.augment.augmenter import AugmentConfig, Augmenter
 from ialp.augment.goal import GOAL_METHODS
 from ialp.errors import ConfigError, IalpError, UnknownNameError
 from ialp.llm import Backend
-from ialp.pddl.logic import Formula, atoms_of, holds
+from ialp.pddl.logic import Atom, Formula, equivalent, holds
+from ialp.pddl.model import State
 from ialp.pddl.text import parse_goal
 from ialp.tasks import Task, get_task
 from ialp.world.symbolic import SymbolicWorld
@@ -46,6 +49,7 @@ class GoalItem:
     split: str
     instruction: str
     goal: Formula
+    init: State | None = None  # the scene's initial state changed by init_add / init_remove
 
 
 @dataclass(frozen=True)
@@ -79,6 +83,22 @@ def load_goal_items(path: Path | None = None) -> tuple[Task, list[GoalItem]]:
         raise ConfigError(f"{where}: not valid TOML ({e})") from e
     scene = get_task(str(data.get("scene", "")))
     items = []
+
+    def atoms(i: int, key: str, raw: dict) -> list[Atom]:
+        values = raw.get(key, [])
+        if not isinstance(values, list) or not all(isinstance(v, str) for v in values):
+            raise ConfigError(f"{where}: item {i}: {key!r} must be a list of atoms as strings")
+        out = []
+        for v in values:
+            try:
+                f = parse_goal(v, scene.domain, scene.objects)
+            except IalpError as e:
+                raise ConfigError(f"{where}: item {i}: {key}: {e}") from e
+            if not isinstance(f, Atom):
+                raise ConfigError(f"{where}: item {i}: {key}: {v!r} is not a single atom")
+            out.append(f)
+        return out
+
     for i, raw in enumerate(data.get("item", []), 1):
         split = raw.get("split")
         if split not in SPLITS:
@@ -90,11 +110,30 @@ def load_goal_items(path: Path | None = None) -> tuple[Task, list[GoalItem]]:
             goal = parse_goal(str(raw.get("goal", "")), scene.domain, scene.objects)
         except IalpError as e:
             raise ConfigError(f"{where}: item {i}: goal: {e}") from e
-        if holds(goal, scene.init.atoms):
+        unknown = set(raw) - {"split", "instruction", "goal", "init_add", "init_remove"}
+        if unknown:
+            raise ConfigError(
+                f"{where}: item {i}: unknown field(s) {', '.join(sorted(unknown))}; accepted: "
+                "split, instruction, goal, init_add, init_remove"
+            )
+        add, remove = atoms(i, "init_add", raw), atoms(i, "init_remove", raw)
+        init = None
+        if add or remove:
+            init = State.of((scene.init.atoms - set(remove)) | set(add))
+        if holds(goal, (init or scene.init).atoms):
             raise ConfigError(f"{where}: item {i}: the goal {goal} already holds in the scene")
-        items.append(GoalItem(split, instruction.strip(), goal))
+        items.append(GoalItem(split, instruction.strip(), goal, init))
     if not items:
         raise ConfigError(f"{where}: no [[item]] entries")
+    dev = [it for it in items if it.split == "dev"]
+    for it in items:
+        if it.split == "held-out":
+            same = next((d for d in dev if equivalent(d.goal, it.goal)), None)
+            if same is not None:
+                raise ConfigError(
+                    f"{where}: held-out item {it.instruction!r} has the gold goal of the dev "
+                    f"item {same.instruction!r}: a held-out goal must be new"
+                )
     return scene, items
 
 
@@ -117,6 +156,8 @@ def run_goal_bench(
     for method in methods:
         for item in items:
             task = replace(scene, instruction=item.instruction, goal=item.goal)
+            if item.init is not None:
+                task = replace(task, init=item.init)
             world = SymbolicWorld()
             obs = world.reset(task)
             aug = Augmenter(backend, scene.domain, AugmentConfig(goal=method), matcher=matcher)
@@ -125,7 +166,7 @@ def run_goal_bench(
             built = aug.build(obs)
             seconds = time.perf_counter() - t0
             goal = aug.ep.goal
-            correct = goal is not None and set(atoms_of(goal)) == set(atoms_of(item.goal))
+            correct = goal is not None and equivalent(goal, item.goal)
             out.append(
                 GoalOutcome(
                     method=method,

@@ -14,10 +14,12 @@
   served from the cache;
 * ``score_s``: time to score 20 known candidate actions after the cached prompt.
 
-The planner prompt is a chat: a system turn (role, rules, a PDDL room domain with
-move/scan/grasp/place) and a user turn (the instruction, the PDDL problem with 14 objects and
-the current state, the last action); about 1,500 tokens. The parts that stay the same from
-step to step come first, the way a planner prompt should be laid out for the prefix cache.
+The prompt is the planner's own (:class:`ialp.planner.prompts.PlannerPrompt`, as the default
+preset writes it: role, the room domain, the example problem and two worked examples, then the
+instruction, the last action and the PDDL problem of *Take pillbox* with all 14 objects); the
+candidates are sampled under the planner's action grammar over those objects, and the scored
+actions are the ones exhaustive selection would score at that step (the gate-passing actions
+first). Step 1 is the state after ``(move drawer)``: the static prefix is shared.
 """
 
 from __future__ import annotations
@@ -37,9 +39,11 @@ from ialp.llm import MODELS, Backend, Message, make_backend
 __all__ = [
     "TARGETS",
     "LLMBenchResult",
+    "action_grammar_text",
     "bench_llm_command",
     "bench_table",
     "default_targets",
+    "known_actions",
     "planner_prompt",
     "run_llm_bench",
 ]
@@ -49,178 +53,61 @@ log = logging.getLogger(__name__)
 #: Printed targets for the default embedded model on a 2-core CPU (not enforced).
 TARGETS = {"k_cached_s": 1.5, "score_s": 1.0, "rss_mib": 1024.0}
 
-SYSTEM = """\
-You are the task planner of a mobile robot with one arm that works in a flat. At every step \
-you get the planning domain, the current problem and the user's instruction, and you answer \
-with exactly one ground action: the single next step the robot should execute now.
+#: The task whose planner prompt is timed: the room domain with all 14 of its objects.
+BENCH_TASK = "take_pillbox"
+#: How many known actions are scored after the cached prompt.
+N_SCORED = 20
 
-How to answer:
-- Write the action as a PDDL term on one line, for example (move robot hallway kitchen). Use \
-only action names from the domain and object names from the problem, with the parameters in \
-the order the domain declares them. Do not explain, do not list several actions.
-- An action is executable only if every one of its preconditions holds in the current state. \
-Facts that are missing from :init are false. Prefer an executable action that brings the \
-goal closer; never repeat an action that has just failed.
-- The state is perceived, not assumed: an item can only be grasped once it has been detected \
-by a scan of the room it is in, and it must be reachable from where the robot stands.
-- Rooms are connected as listed by the connected facts; the robot moves between adjacent \
-rooms only.
-- When the goal holds, the task is finished.
 
-Where the facts come from, so that you know how far to trust them:
-- robot-in and connected come from the map and the robot's own odometry; they are reliable.
-- item-on and furniture-in were stated by the user or seen earlier; an item may have been \
-moved since, which a new scan will reveal.
-- detected is set by the open-vocabulary segmenter on the latest camera frames of a scan.
-- reachable and graspable come from the grasp planner on the point cloud of the item; they \
-can turn false after the robot moves, in which case scanning again or approaching helps.
-- placeable means a flat, free area large enough for the held item was found on the surface.
+def _bench_situation() -> tuple[Any, Any, tuple[Any, Any]]:
+    """The task, the planner prompt builder, and its state at step 0 and after ``(move
+    drawer)``, built with the planner's own code (the default preset's two worked examples)."""
+    from ialp.pddl.model import GroundAction
+    from ialp.pddl.semantics import Semantics
+    from ialp.planner.examples import worked_examples
+    from ialp.planner.prompts import PlannerPrompt
+    from ialp.tasks import get_task
 
-The domain:
-(define (domain flat-rooms)
-  (:requirements :strips :typing :negative-preconditions)
-  (:types
-    room furniture - place
-    item
-    robot)
-  (:predicates
-    (robot-in ?r - robot ?room - room)        ; the robot stands in a room
-    (connected ?a - room ?b - room)           ; the robot can drive from a to b
-    (furniture-in ?f - furniture ?room - room); a piece of furniture belongs to a room
-    (item-on ?i - item ?f - furniture)        ; an item lies on a piece of furniture
-    (scanned ?room - room)                    ; the camera has looked around the room
-    (detected ?i - item)                      ; the segmenter found the item in a frame
-    (reachable ?i - item)                     ; a grasp pose is inside the arm's workspace
-    (graspable ?i - item)                     ; a grasp candidate falls on the item's mask
-    (placeable ?f - furniture)                ; a free top surface was found on the furniture
-    (holding ?r - robot ?i - item)            ; the gripper holds the item
-    (hand-free ?r - robot))                   ; the gripper is empty
-
-  ;; drive to an adjacent room
-  (:action move
-    :parameters (?r - robot ?from - room ?to - room)
-    :precondition (and (robot-in ?r ?from) (connected ?from ?to))
-    :effect (and (robot-in ?r ?to) (not (robot-in ?r ?from))))
-
-  ;; turn the head camera around the room and run detection on every frame
-  (:action scan
-    :parameters (?r - robot ?room - room)
-    :precondition (and (robot-in ?r ?room) (not (scanned ?room)))
-    :effect (and (scanned ?room)))
-
-  ;; pick an item up from a piece of furniture in the current room
-  (:action grasp
-    :parameters (?r - robot ?i - item ?f - furniture ?room - room)
-    :precondition (and (robot-in ?r ?room) (furniture-in ?f ?room) (item-on ?i ?f)
-                       (detected ?i) (reachable ?i) (graspable ?i) (hand-free ?r))
-    :effect (and (holding ?r ?i) (not (hand-free ?r)) (not (item-on ?i ?f))))
-
-  ;; put the held item down on a piece of furniture in the current room
-  (:action place
-    :parameters (?r - robot ?i - item ?f - furniture ?room - room)
-    :precondition (and (robot-in ?r ?room) (furniture-in ?f ?room) (holding ?r ?i)
-                       (placeable ?f))
-    :effect (and (item-on ?i ?f) (hand-free ?r) (not (holding ?r ?i)))))
-
-Two examples of good answers:
-- The robot is in the hallway, the mug is on the kitchen counter and the kitchen has not been \
-scanned yet. Answer: (move robot hallway kitchen)
-- The robot is in the kitchen, which has been scanned; the mug is detected, reachable and \
-graspable and the gripper is free. Answer: (grasp robot mug counter kitchen)
-"""
-
-PROBLEM_HEAD = """\
-(define (problem bring-pillbox)
-  (:domain flat-rooms)
-  (:objects
-    robot - robot
-    hallway kitchen living_room bedroom - room
-    counter dining_table sofa coffee_table nightstand wardrobe - furniture
-    pillbox water_bottle book - item)
-  (:init
-    (connected hallway kitchen) (connected kitchen hallway)
-    (connected hallway living_room) (connected living_room hallway)
-    (connected hallway bedroom) (connected bedroom hallway)
-    (furniture-in counter kitchen) (furniture-in dining_table kitchen)
-    (furniture-in sofa living_room) (furniture-in coffee_table living_room)
-    (furniture-in nightstand bedroom) (furniture-in wardrobe bedroom)
-    (item-on pillbox nightstand) (item-on water_bottle counter) (item-on book coffee_table)
-    (placeable coffee_table) (placeable dining_table)
-    (hand-free robot)
-"""
-
-STEP_STATE = (
-    """\
-    (robot-in robot hallway))
-  (:goal (and (item-on pillbox coffee_table))))
-""",
-    """\
-    (robot-in robot bedroom))
-  (:goal (and (item-on pillbox coffee_table))))
-""",
-)
-
-INSTRUCTION = (
-    "Instruction: my pills are somewhere in the bedroom; please bring the pillbox to the "
-    "coffee table in the living room so I can take them after dinner."
-)
-LAST_ACTION = (
-    "Last action: none (first step).",
-    "Last action: (move robot hallway bedroom) - succeeded.",
-)
-
-ACTIONS_GBNF = r"""
-root ::= "(" act ")"
-act ::= (
-    "move robot " room " " room
-  | "scan robot " room
-  | "grasp robot " item " " furn " " room
-  | "place robot " item " " furn " " room)
-room ::= "hallway" | "kitchen" | "living_room" | "bedroom"
-furn ::= "counter" | "dining_table" | "sofa" | "coffee_table" | "nightstand" | "wardrobe"
-item ::= "pillbox" | "water_bottle" | "book"
-"""
-
-KNOWN_ACTIONS = (
-    "(move robot bedroom hallway)",
-    "(move robot hallway kitchen)",
-    "(move robot hallway living_room)",
-    "(move robot kitchen hallway)",
-    "(move robot living_room hallway)",
-    "(scan robot bedroom)",
-    "(scan robot kitchen)",
-    "(scan robot living_room)",
-    "(grasp robot pillbox nightstand bedroom)",
-    "(grasp robot book coffee_table living_room)",
-    "(grasp robot water_bottle counter kitchen)",
-    "(grasp robot pillbox wardrobe bedroom)",
-    "(place robot pillbox coffee_table living_room)",
-    "(place robot pillbox nightstand bedroom)",
-    "(place robot pillbox dining_table kitchen)",
-    "(place robot book sofa living_room)",
-    "(place robot water_bottle coffee_table living_room)",
-    "(move robot bedroom kitchen)",
-    "(scan robot hallway)",
-    "(grasp robot book nightstand bedroom)",
-)
+    task = get_task(BENCH_TASK)
+    prompt = PlannerPrompt(task.domain, "compact", tuple(worked_examples(task.name, 2)))
+    sem = Semantics(task.domain, task.objects)
+    after = sem.apply(task.init, GroundAction("move", ("drawer",)))
+    return task, prompt, (task.init, after)
 
 
 def planner_prompt(step: int = 0) -> tuple[Message, ...]:
-    """The benchmark's planner chat at step 0 (start) or 1 (after moving to the bedroom)."""
+    """The planner's real chat for the room task at step 0 (start) or 1 (after ``(move
+    drawer)``), as :class:`ialp.planner.prompts.PlannerPrompt` writes it."""
+    from ialp.pddl.writer import write_problem
+
     if step not in (0, 1):
         raise ValueError("step is 0 or 1")
-    # what does not change between steps comes first, so that a step only evaluates the
-    # state that changed and what follows it
-    user = (
-        INSTRUCTION
-        + "\n\nThe problem, with the current state in :init:\n"
-        + PROBLEM_HEAD
-        + STEP_STATE[step]
-        + "\n"
-        + LAST_ACTION[step]
-        + "\nNext action?"
-    )
-    return (Message("system", SYSTEM), Message("user", user))
+    task, prompt, states = _bench_situation()
+    problem = write_problem(task.domain, task.objects, states[step], task.goal, name="current")
+    last = "none yet" if step == 0 else "(move drawer) succeeded"
+    return prompt.step(task.instruction, last, problem)
+
+
+def action_grammar_text() -> str:
+    """The planner's grammar of well-formed actions over the task's objects."""
+    from ialp.planner.grammar import action_grammar
+    from ialp.tasks import get_task
+
+    task = get_task(BENCH_TASK)
+    return action_grammar(task.domain, task.objects)
+
+
+def known_actions(n: int = N_SCORED) -> tuple[str, ...]:
+    """``n`` ground actions to score at step 1: those the gate lets through first, then
+    others in the domain's order (what exhaustive selection scores)."""
+    from ialp.pddl.semantics import Semantics
+    from ialp.planner.gate import FeasibilityGate
+
+    task, _, states = _bench_situation()
+    sem = Semantics(task.domain, task.objects)
+    passing = FeasibilityGate(sem).passing(states[1], task.goal)
+    rest = [a for a in sem.ground_actions if a not in passing]
+    return tuple(str(a) for a in [*passing, *rest][:n])
 
 
 @dataclass(frozen=True)
@@ -240,7 +127,7 @@ class LLMBenchResult:
     k_cached_s: float | None = None
     cache_speedup: float | None = None
     cached_share: float | None = None
-    score_n: int = len(KNOWN_ACTIONS)
+    score_n: int = N_SCORED
     score_s: float | None = None
     candidates: tuple[tuple[str, float], ...] = ()
     error: str | None = None
@@ -296,24 +183,25 @@ def _bench_one(target: str, k: int, seed: int, make: Callable[..., Backend]) -> 
     try:
         clear = getattr(backend, "clear_cache", None)
         step0, step1 = planner_prompt(0), planner_prompt(1)
+        grammar, scored_actions = action_grammar_text(), list(known_actions())
         # prompt throughput from an empty cache
         if clear is not None:
             clear()
         else:
             notes.append("no cache control: the endpoint may cache across calls")
-        scored, t_prompt = _timed(lambda: backend.score(step0, [KNOWN_ACTIONS[0]]))
+        scored, t_prompt = _timed(lambda: backend.score(step0, scored_actions[:1]))
         prompt_tokens = scored[0].prefix_tokens or None
         prompt_tok_s = prompt_tokens / t_prompt if prompt_tokens else None
         # K candidates, cold then at the next step (stable prefix cached)
         if clear is not None:
             clear()
-        gen = dict(n=k, max_tokens=24, temperature=1.0, grammar=ACTIONS_GBNF, seed=seed)
+        gen = dict(n=k, max_tokens=24, temperature=1.0, grammar=grammar, seed=seed)
         _, k_cold = _timed(lambda: backend.generate(step0, **gen))
         cands, k_cached = _timed(lambda: backend.generate(step1, **gen))
         c0 = cands[0]
         cached_share = c0.cached_tokens / c0.prompt_tokens if c0.prompt_tokens else None
         # scoring 20 known actions after the cached prompt
-        _, score_s = _timed(lambda: backend.score(step1, list(KNOWN_ACTIONS)))
+        _, score_s = _timed(lambda: backend.score(step1, scored_actions))
         # free generation speed on the cached prompt
         free = backend.generate(step1, n=1, max_tokens=48, temperature=0.8, seed=seed)[0]
         gen_tok_s = free.completion_tokens / free.latency_s if free.latency_s > 0 else None

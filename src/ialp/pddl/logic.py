@@ -33,6 +33,7 @@ __all__ = [
     "atoms_of",
     "compile_formula",
     "conjuncts",
+    "equivalent",
     "ground",
     "ground_effects",
     "holds",
@@ -331,6 +332,24 @@ def atoms_of(f: Formula) -> set[Atom]:
     if isinstance(f, Forall | Exists):
         return atoms_of(f.body)
     return set()
+
+
+def equivalent(a: Formula, b: Formula, *, max_atoms: int = 18) -> bool:
+    """Whether two ground formulas hold in exactly the same states (by meaning, not form).
+
+    Decided over every truth assignment to the atoms either mentions; ``(and p q)`` equals
+    ``(and q p)``, ``(not (not p))`` equals ``p``, and ``(not p)`` differs from ``p``. Raises
+    ``ValueError`` for formulas with variables or more than ``max_atoms`` atoms together."""
+    atoms = sorted(atoms_of(a) | atoms_of(b))
+    if any(is_variable(t) for atom in atoms for t in atom.args):
+        raise ValueError("equivalent() compares ground formulas only")
+    if len(atoms) > max_atoms:
+        raise ValueError(f"{len(atoms)} atoms are too many to compare (at most {max_atoms})")
+    for mask in range(1 << len(atoms)):
+        true = frozenset(x for i, x in enumerate(atoms) if mask >> i & 1)
+        if holds(a, true) != holds(b, true):
+            return False
+    return True
 
 
 def compile_formula(f: Formula) -> Callable[[frozenset[Atom]], bool]:

@@ -8,8 +8,10 @@ augmentation into the ``get_action(observation)`` / ``update(result)`` pair.
 
 from __future__ import annotations
 
+import hashlib
 import logging
 import math
+import random
 import re
 import time
 from collections.abc import Sequence
@@ -25,6 +27,7 @@ from ialp.pddl.oracle import Oracle
 from ialp.pddl.semantics import semantics_for
 from ialp.pddl.text import parse_action
 from ialp.pddl.writer import write_problem
+from ialp.planner.gate import SPECIAL as SPECIAL_ACTIONS
 from ialp.planner.gate import FeasibilityGate
 from ialp.planner.grammar import action_grammar
 from ialp.planner.heuristic import h_add
@@ -32,6 +35,7 @@ from ialp.planner.prompts import PlannerPrompt, WorkedExample, feedback_message
 
 __all__ = [
     "GROUNDING_PREDICATES",
+    "NULL_VARIANTS",
     "PRESETS",
     "VARIANTS",
     "ActionSelector",
@@ -46,7 +50,16 @@ log = logging.getLogger(__name__)
 
 #: The paper's feasibility (grounding) predicates, hidden from the LLM by ``no-feasibility``.
 GROUNDING_PREDICATES = frozenset({"at", "find", "detected", "graspable", "reachable", "placeable"})
-VARIANTS = ("ialp", "no-feasibility", "no-optimal-selection", "classical")
+VARIANTS = (
+    "ialp",
+    "no-feasibility",
+    "no-optimal-selection",
+    "classical",
+    "uniform",
+    "heuristic",
+)
+#: Variants that choose without an LLM (baselines every LLM figure is read against).
+NULL_VARIANTS = ("classical", "uniform", "heuristic")
 ALERT_PENALTY = 3.0  # h_add units: alerting is worse than an action that stands still
 DEAD_END_GAP = 10.0  # h_add units for a successor from which the goal is relaxed-unreachable
 SELECTIONS = ("sample", "exhaustive")
@@ -59,7 +72,11 @@ class PlannerConfig:
 
     * ``variant``: ``ialp`` (the paper's method), ``no-feasibility`` (grounding predicates
       removed from the problem), ``no-optimal-selection`` (first sample instead of argmax),
-      ``classical`` (the oracle: an LLM+P-style baseline);
+      ``classical`` (the oracle: an LLM+P-style baseline), and two nulls that use no LLM:
+      ``uniform`` (a seeded uniform choice among the actions the gate lets through, ``alert``
+      included) and ``heuristic`` (``stop`` when the gate offers it, else the gate-passing
+      action with the lowest h_add after it, ties broken uniformly; ``alert`` when the goal
+      is relaxed-unreachable);
     * ``selection``: ``sample`` K completions (the paper) or ``exhaustive``: score every action
       the gate lets through with ``Backend.score`` after the cached prefix;
     * ``constrained``: sample under a grammar of well-formed actions over the known objects;
@@ -104,6 +121,10 @@ class PlannerConfig:
         parts = [self.variant]
         if self.variant == "classical":
             return "classical (oracle)"
+        if self.variant == "uniform":
+            return "uniform (null: random gate-passing action)"
+        if self.variant == "heuristic":
+            return "heuristic (null: h_add, no LLM)"
         if self.selection == "exhaustive":
             parts.append("exhaustive")
         elif self.k != 4:
@@ -124,6 +145,8 @@ class PlannerConfig:
 PRESETS: dict[str, PlannerConfig] = {
     "paper": PlannerConfig(),
     "default": PlannerConfig(selection="exhaustive", examples=2, score="saycan"),
+    # the best measured configuration in which the LLM chooses the action
+    "llm": PlannerConfig(selection="exhaustive", examples=2, score="saycan"),
 }
 
 
@@ -162,7 +185,7 @@ class Candidate:
     action: GroundAction | None
     logprob: float
     n_tokens: int
-    origin: str  # "sample" | "score" | "oracle"
+    origin: str  # "sample" | "score" | "oracle" | "null"
     round: int
     verdict: str  # ok | unparseable | infeasible | stop-before-goal | no-op | not-asked
     reason: str = ""
@@ -285,7 +308,7 @@ class ActionSelector:
         *,
         examples: Sequence[WorkedExample] = (),
     ):
-        if backend is None and config.variant != "classical":
+        if backend is None and config.variant not in NULL_VARIANTS:
             raise ConfigError(f"planner variant {config.variant!r} needs an LLM backend")
         self.backend = backend
         self.config = config
@@ -299,6 +322,8 @@ class ActionSelector:
         self._calls += 1
         if cfg.variant == "classical":
             return self._classical(ctx, t0)
+        if cfg.variant in ("uniform", "heuristic"):
+            return self._null(ctx, t0)
         hidden = GROUNDING_PREDICATES if cfg.variant == "no-feasibility" else frozenset()
         problem = ctx.problem_text(hidden)
         sem = semantics_for(ctx.domain, tuple(sorted(set(ctx.objects))))
@@ -482,6 +507,46 @@ class ActionSelector:
         )
 
     # --- baselines and bookkeeping ---
+    def _null(self, ctx: PlanningContext, t0: float) -> Decision:
+        """The ``uniform`` and ``heuristic`` baselines: the same gate, no LLM."""
+        cfg = self.config
+        problem = ctx.problem_text()
+        sem = semantics_for(ctx.domain, tuple(sorted(set(ctx.objects))))
+        gate = FeasibilityGate(sem, True, cfg.stop_needs_goal, cfg.reject_noop)
+        options = gate.passing(ctx.state, ctx.goal, ctx.blocked, ctx.revisits)
+        # seeded by the decision's own input, so a resumed benchmark makes the same choice
+        digest = hashlib.blake2b(
+            f"{cfg.seed}|{ctx.last}|{problem}".encode(), digest_size=8
+        ).digest()
+        rng = random.Random(int.from_bytes(digest, "little"))
+        hs: dict[GroundAction, float] = {}
+        if cfg.variant == "uniform":
+            action = rng.choice(options)
+            why = f"uniform choice among {len(options)} gate-passing action(s) (null baseline)"
+        else:
+            stop = GroundAction("stop")
+            movers = [a for a in options if a.name not in SPECIAL_ACTIONS]
+            for a in movers:
+                hs[a] = h_add(sem, sem.apply(ctx.state, a, check=False), ctx.goal)
+            best = min(hs.values(), default=math.inf)
+            if stop in options:
+                action, why = stop, "the gate offers stop: the goal holds (null baseline)"
+            elif math.isinf(best) or math.isinf(h_add(sem, ctx.state, ctx.goal)):
+                action, why = GroundAction("alert"), "h_add is infinite: goal unreachable"
+            else:
+                ties = [a for a in movers if hs[a] == best]
+                action = rng.choice(ties)
+                why = f"lowest h_add after the action ({best:g}) among {len(ties)} tie(s)"
+        cands = [
+            Candidate(
+                str(a), a, 0.0, 0, "null", 0, "ok",
+                score=-hs.get(a, 0.0) if not math.isinf(hs.get(a, 0.0)) else -math.inf,
+                components={"h": hs[a]} if a in hs else {},
+            )
+            for a in options
+        ]  # fmt: skip
+        return self._finish(action, why, cands, 1, problem, _Usage(), t0)
+
     def _classical(self, ctx: PlanningContext, t0: float) -> Decision:
         oracle = Oracle(ctx.domain, ctx.objects)
         problem = ctx.problem_text()

@@ -23,12 +23,15 @@ if TYPE_CHECKING:
     from ialp.tasks import Task
 
 __all__ = [
+    "FAILURES",
     "WORLDS",
     "CameraFrame",
     "Observation",
     "Percept",
     "SkillResult",
     "World",
+    "describe_failure",
+    "privileged",
 ]
 
 
@@ -84,23 +87,91 @@ class Percept:
         return (self.predicate, self.args)
 
 
+#: What a skill can report about why it failed: only what the skill itself sensed while
+#: trying (its camera, gripper, joints, path planner), never the world's ground truth and never
+#: whether a failure was injected. ``about`` names objects among the action's own arguments.
+FAILURES: Mapping[str, str] = {
+    "not_seen": "the skill's camera did not find {0}",
+    "not_in_reach": "the arm could not reach {0} from where the robot stands",
+    "too_far": "the robot is not at {0}",
+    "not_graspable": "no grasp was found on {0}",
+    "grasp_slipped": "the gripper closed but {0} slipped out",
+    "gripper_empty": "the gripper holds nothing to put down",
+    "gripper_full": "the gripper already holds something",
+    "no_path": "no path to {0} was found",
+    "blocked": "the motion towards {0} was stopped: something was in the way",
+    "no_free_surface": "no free place was found on {0}",
+    "already_there": "the robot is already at {0}",
+    "already_seen": "{0} is already in view",
+    "already_open": "{0} is already open",
+    "already_closed": "{0} is already closed",
+    "not_understood": "the robot has no skill for this action",
+}
+
+
+def describe_failure(failure: str, about: tuple[str, ...] = ()) -> str:
+    """The canonical text of a failure code (what the planner reads)."""
+    if failure not in FAILURES:
+        from ialp.errors import UnknownNameError
+
+        raise UnknownNameError("skill failure", failure, FAILURES)
+    template = FAILURES[failure]
+    if "{0}" in template:
+        return template.format(about[0].replace("_", " ") if about else "the object")
+    return template
+
+
 @dataclass(frozen=True)
 class SkillResult:
-    """What executing one ground action did. ``durations`` are seconds by phase
-    (``navigation``, ``manipulation``, ``perception``); ``modelled`` says they come from a
-    model of the skill (the symbolic world) rather than a clock on a robot or simulator."""
+    """What executing one ground action did, as the robot knows it.
+
+    ``failure`` is a code of :data:`FAILURES` (``""`` when ``ok``) and ``about`` the objects
+    it concerns (among the action's arguments). ``reason`` is derived from them and is all the
+    text a planner reads: a world never puts free text here, so nothing it knows privately
+    (the true state, injected faults) can travel to the planner. What the world knows beyond
+    that goes to :meth:`World.privileged` and from there only into the trace. ``durations``
+    are seconds by phase (``navigation``, ``manipulation``, ``perception``); ``modelled`` says
+    they come from a model of the skill (the symbolic world) rather than a clock.
+    """
 
     action: GroundAction
     ok: bool
-    reason: str = ""
+    failure: str = ""
+    about: tuple[str, ...] = ()
     durations: Mapping[str, float] = field(default_factory=dict)
     modelled: bool = False
     ends_episode: bool = False
+
+    def __post_init__(self) -> None:
+        from ialp.errors import ConfigError
+
+        if self.ok and self.failure:
+            raise ConfigError(f"a successful skill result has a failure ({self.failure!r})")
+        if not self.ok and not self.failure:
+            raise ConfigError(
+                f"a failed skill result needs a failure code; accepted: {', '.join(FAILURES)}"
+            )
+        if self.failure:
+            describe_failure(self.failure, self.about)  # unknown codes fail here
+        stray = [a for a in self.about if a not in self.action.args]
+        if stray:
+            raise ConfigError(
+                f"a skill result of {self.action} may only name the action's arguments, "
+                f"not {', '.join(stray)}"
+            )
+
+    @property
+    def reason(self) -> str:
+        if self.ok:
+            return f"{self.action.name} requested" if self.ends_episode else "done"
+        return f"{self.failure}: {describe_failure(self.failure, self.about)}"
 
     def to_dict(self) -> dict[str, Any]:
         return {
             "action": str(self.action),
             "ok": self.ok,
+            "failure": self.failure,
+            "about": list(self.about),
             "reason": self.reason,
             "durations": dict(self.durations),
             "modelled": self.modelled,
@@ -158,6 +229,16 @@ class World(Protocol):
         ...
 
     def close(self) -> None: ...
+
+
+def privileged(world: object) -> dict[str, Any]:
+    """What ``world`` knows about its last step that the robot does not (the true reason of a
+    refusal, injected faults, flipped percepts), for the trace's ``privileged`` field only.
+
+    Worlds may implement ``privileged() -> Mapping``; a real robot has nothing to say here.
+    The loop never passes it to the planner."""
+    fn = getattr(world, "privileged", None)
+    return dict(fn()) if callable(fn) else {}
 
 
 WORLDS: Registry[World] = Registry("world")

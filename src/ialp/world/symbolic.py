@@ -6,6 +6,13 @@ true state, flipped with probability ``percept_noise``; its gripper and joint se
 ``holding`` and ``opened``. A skill runs only when its preconditions truly hold, and then still
 fails with probability ``skill_failure``. Durations are modelled (a fixed number of seconds per
 skill, see :data:`NOMINAL_SECONDS`), and every result says so.
+
+What the robot hears back is what its skill could sense (a code of
+:data:`ialp.world.base.FAILURES` about the action's own arguments): a refused grasp of an
+undetected object says ``not_seen``, an injected grasp failure says ``grasp_slipped``, exactly
+as a real slip would. The precondition that really failed, whether the failure was injected and
+which percepts were flipped are kept apart in :meth:`SymbolicWorld.privileged`, which only the
+trace reads.
 """
 
 from __future__ import annotations
@@ -13,15 +20,23 @@ from __future__ import annotations
 import random
 from collections.abc import Mapping
 from dataclasses import dataclass, field
+from typing import Any
 
 from ialp.errors import ConfigError
-from ialp.pddl.logic import Atom
+from ialp.pddl.logic import And, Atom, Formula, Not, Or
 from ialp.pddl.model import GroundAction, State
 from ialp.pddl.semantics import Semantics, describe_unmet
 from ialp.tasks import Task
 from ialp.world.base import WORLDS, Observation, Percept, SkillResult
 
-__all__ = ["GROUNDING", "NOMINAL_SECONDS", "SENSED", "SymbolicWorld", "SymbolicWorldConfig"]
+__all__ = [
+    "GROUNDING",
+    "NOMINAL_SECONDS",
+    "SENSED",
+    "SymbolicWorld",
+    "SymbolicWorldConfig",
+    "sensed_failure",
+]
 
 #: Grounding predicates and the perception mechanism that computes each (as in the paper).
 GROUNDING: Mapping[str, str] = {
@@ -49,6 +64,55 @@ NOMINAL_SECONDS: Mapping[str, tuple[str, float]] = {
     "reach": ("manipulation", 10.0),
     "adjust": ("navigation", 6.0),
 }
+
+
+#: The failure a skill senses when a precondition on this predicate does not hold
+#: (positive: the atom is false; negated: the atom is true).
+_FAILURE_OF: Mapping[tuple[str, bool], str] = {
+    ("find", True): "no_path",
+    ("at", True): "too_far",
+    ("at", False): "already_there",
+    ("detected", True): "not_seen",
+    ("detected", False): "already_seen",
+    ("graspable", True): "not_graspable",
+    ("reachable", True): "not_in_reach",
+    ("reachable", False): "already_seen",
+    ("placeable", True): "no_free_surface",
+    ("holding", True): "gripper_empty",
+    ("holding", False): "gripper_full",
+    ("opened", True): "already_closed",
+    ("opened", False): "already_open",
+}
+#: What an injected (random) failure of each skill looks like: a fault the skill can sense.
+_INJECTED: Mapping[str, str] = {
+    "move": "blocked",
+    "adjust": "blocked",
+    "scan": "not_seen",
+    "grasp": "grasp_slipped",
+    "pull": "grasp_slipped",
+    "rotate": "grasp_slipped",
+    "push": "blocked",
+    "reach": "not_in_reach",
+    "place": "no_free_surface",
+    "insert": "no_free_surface",
+    "lift": "no_free_surface",
+}
+
+
+def sensed_failure(unmet: Formula) -> str:
+    """The failure code a skill would sense for one unmet precondition.
+
+    An implication or disjunction (``scan`` of something inside a closed drawer) is sensed as
+    ``not_seen``: the camera simply does not find the object, and nothing says where it is."""
+    if isinstance(unmet, Atom):
+        return _FAILURE_OF.get((unmet.predicate, True), "blocked")
+    if isinstance(unmet, Not) and isinstance(unmet.arg, Atom):
+        return _FAILURE_OF.get((unmet.arg.predicate, False), "blocked")
+    if isinstance(unmet, And) and unmet.args:
+        return sensed_failure(unmet.args[0])
+    if isinstance(unmet, Or):
+        return "not_seen"
+    return "blocked"
 
 
 @dataclass(frozen=True)
@@ -85,6 +149,8 @@ class SymbolicWorld:
         self._step = 0
         self._visited: list[str] = []
         self._last: SkillResult | None = None
+        self._private: dict[str, Any] = {}
+        self._private_obs: dict[str, Any] = {}
 
     # --- World protocol ---
     def reset(self, task: Task, *, seed: int | None = None) -> Observation:
@@ -95,11 +161,13 @@ class SymbolicWorld:
         self._step = 0
         self._visited = []
         self._last = None
+        self._private = {}
         return self.observe()
 
     def observe(self) -> Observation:
         task = self._require()
         percepts = []
+        flipped_atoms: list[str] = []
         noisy = set(self.config.noisy_predicates)
         for atom in self._perceivable(task):
             truth = atom in self._state
@@ -111,10 +179,11 @@ class SymbolicWorld:
             mech = GROUNDING.get(atom.predicate) or SENSED[atom.predicate]
             evidence: dict[str, object] = {"simulated": True}
             if flipped:
-                evidence["noise"] = "flipped"
+                flipped_atoms.append(str(atom))
             if atom.predicate == "at":
                 evidence["visited"] = list(self._visited[-3:])
             percepts.append(Percept(atom.predicate, atom.args, value, mech, evidence))
+        self._private_obs = {"flipped_percepts": flipped_atoms}
         return Observation(
             step=self._step,
             objects=task.objects,
@@ -130,37 +199,47 @@ class SymbolicWorld:
         if sem is None:  # pragma: no cover - set together with the task
             raise ConfigError("the symbolic world has no task: call reset(task) first")
         self._step += 1
+        self._private = {}
         if action.name in ("stop", "alert"):
-            res = SkillResult(action, True, f"{action.name} requested", ends_episode=True)
+            res = SkillResult(action, True, ends_episode=True)
             self._last = res
             return res
         phase, seconds = NOMINAL_SECONDS.get(action.name, ("manipulation", 10.0))
         try:
             check = sem.check(self._state, action)
         except Exception as e:  # an action the world cannot even ground
-            res = SkillResult(action, False, f"not an action of this world: {e}", modelled=True)
+            self._private = {"refused": f"not an action of this world: {e}"}
+            res = SkillResult(action, False, "not_understood", modelled=True)
             self._last = res
             return res
+        about = action.args[:1]
         if not check.ok:
-            why = "; ".join(describe_unmet(u) for u in check.unmet)
+            self._private = {
+                "refused": "; ".join(describe_unmet(u) for u in check.unmet),
+                "injected": False,
+            }
             res = SkillResult(
-                action, False, f"skill refused: {why}", {phase: seconds * 0.1}, modelled=True
-            )
+                action, False, sensed_failure(check.unmet[0]), about,
+                {phase: seconds * 0.1}, modelled=True,
+            )  # fmt: skip
         elif self.config.skill_failure and self._rng.random() < self.config.skill_failure:
+            self._private = {"injected": True, "p": self.config.skill_failure}
             res = SkillResult(
-                action,
-                False,
-                f"skill failed (injected failure, p={self.config.skill_failure})",
-                {phase: seconds},
-                modelled=True,
-            )
+                action, False, _INJECTED.get(action.name, "blocked"), about,
+                {phase: seconds}, modelled=True,
+            )  # fmt: skip
         else:
             self._state = sem.apply(self._state, action)
             if action.name == "move":
                 self._visited.append(action.args[0])
-            res = SkillResult(action, True, "done", {phase: seconds}, modelled=True)
+            res = SkillResult(action, True, durations={phase: seconds}, modelled=True)
         self._last = res
         return res
+
+    def privileged(self) -> dict[str, Any]:
+        """Ground truth about the last observation and execution, for the trace only (see the
+        module docstring)."""
+        return {**self._private_obs, **self._private}
 
     def true_state(self) -> State:
         return self._state
