@@ -56,7 +56,7 @@ def test_bench_ablation_resumes_and_merges_configurations(tmp_path, capsys):
     out = capsys.readouterr().out
     assert "resuming: 6 decisions" in out
     assert "| classical (oracle) | all | relevant | 100% (44–100) n=3 |" in out
-    assert "| heuristic (null: h_add, no LLM) | all |" in out
+    assert "| heuristic (h_add, no LLM) | all |" in out
     assert len(log.read_text().splitlines()) == 3 * 3
 
 

@@ -145,10 +145,14 @@ def cmd_run(args: argparse.Namespace, out: Console) -> int:
 
     def on_step(step: int, d: Any, r: Any) -> None:
         top = sorted(d.candidates, key=lambda c: c.score if c.passed else -1e9, reverse=True)[:3]
-        cands = ", ".join(
-            f"{c.action or c.text.strip()[:24]} {c.prob:.2f} {'ok' if c.passed else c.verdict}"
-            for c in top
-        )
+        def show(c: Any) -> str:
+            name = c.action or c.text.strip()[:24]
+            if c.origin == "null":  # no LLM: the heuristic's value, not a probability
+                h = c.components.get("h")
+                return f"{name} h={h:g}" if h is not None else f"{name}"
+            return f"{name} {c.prob:.2f} {'ok' if c.passed else c.verdict}"
+
+        cands = ", ".join(show(c) for c in top)
         outcome = "[green]ok[/green]" if r.ok else f"[red]{r.reason}[/red]"
         if d.action.name in ("stop", "alert"):
             outcome = d.reason

@@ -64,3 +64,47 @@ def test_bench_runs_every_method_and_writes_the_table(tmp_path):
     assert len(paths["outcomes"].read_text().splitlines()) == 4
     with pytest.raises(UnknownNameError):
         run_goal_bench(be, methods=["pmi"], items_path=p)
+
+
+def test_a_held_out_goal_that_a_dev_item_has_is_refused(tmp_path):
+    p = tmp_path / "items.toml"
+    p.write_text(ITEMS.replace("(holding book)", "(on book bookshelf)"))
+    with pytest.raises(ConfigError, match="held-out .* has the gold goal of the dev item"):
+        load_goal_items(p)
+
+
+def test_items_can_change_the_scene_to_ask_for_closing_or_letting_go(tmp_path):
+    p = tmp_path / "items.toml"
+    p.write_text(
+        ITEMS + '[[item]]\nsplit = "dev"\ninstruction = "Close the drawer."\n'
+        'init_add = ["(opened drawer)"]\ngoal = "(not (opened drawer))"\n'
+    )
+    scene, items = load_goal_items(p)
+    closing = items[-1]
+    assert "(opened drawer)" not in {str(a) for a in scene.init.atoms}
+    assert "(opened drawer)" in {str(a) for a in closing.init.atoms}
+    p.write_text(
+        ITEMS.replace(
+            'goal = "(holding book)"', 'init_add = ["(holdin book)"]\ngoal = "(holding book)"'
+        )
+    )
+    with pytest.raises(ConfigError, match="init_add"):
+        load_goal_items(p)
+    p.write_text(ITEMS.replace('goal = "(holding book)"', 'goal = "(holding book)"\ninit = []'))
+    with pytest.raises(ConfigError, match="unknown field"):
+        load_goal_items(p)
+
+
+def test_goals_are_judged_by_meaning_not_by_atoms(tmp_path):
+    """A goal with the gold goal's atoms but another meaning is wrong."""
+    from ialp.pddl.logic import equivalent
+    from ialp.pddl.text import parse_goal
+
+    scene, _ = load_goal_items()
+
+    def g(text):
+        return parse_goal(text, scene.domain, scene.objects)
+
+    assert not equivalent(g("(not (on book bookshelf))"), g("(on book bookshelf)"))
+    assert equivalent(g("(and (at user) (holding book))"), g("(and (holding book) (at user))"))
+    assert not equivalent(g("(holding book)"), g("(and (holding book) (at user))"))

@@ -133,3 +133,16 @@ def test_arbitrary_goal_text_raises_only_parse_error(text):
         assert isinstance(e, IalpError) and str(e)
         return
     holds(g, frozenset())  # whatever parses is ground and evaluable
+
+
+def test_equivalence_is_by_meaning():
+    from ialp.pddl.logic import And, Atom, Not, Or, equivalent
+
+    p, q = Atom("opened", ("door",)), Atom("at", ("door",))
+    assert equivalent(And((p, q)), And((q, p)))
+    assert equivalent(Not(Not(p)), p)
+    assert equivalent(Not(And((p, q))), Or((Not(p), Not(q))))  # De Morgan
+    assert not equivalent(Not(p), p)
+    assert not equivalent(Or((p, q)), And((p, q)))
+    with pytest.raises(ValueError, match="ground"):
+        equivalent(Atom("at", ("?x",)), p)

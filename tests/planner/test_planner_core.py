@@ -183,7 +183,8 @@ def test_config_errors_name_what_is_accepted():
 
 def test_labels_say_what_differs_from_the_paper():
     assert planner_config("paper").label() == "ialp"
-    assert "saycan-product" in planner_config("default").label()
+    assert "saycan-product" in planner_config("llm").label()
+    assert planner_config("default").label() == "heuristic (h_add, no LLM)"
     assert planner_config("paper", variant="classical").label() == "classical (oracle)"
 
 

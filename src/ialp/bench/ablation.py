@@ -98,11 +98,11 @@ def _configs() -> dict[str, PlannerConfig]:
             paper, constrained=True, examples=2, score="saycan"
         ),
         "llm": planner_config("llm"),
-        "default": planner_config("default"),
     }
 
 
-#: Configurations of the ablation, by name (``default`` is ``ialp run``'s default planner).
+#: Configurations of the ablation, by name. ``ialp run``'s default planner is ``heuristic``
+#: (see :data:`ialp.planner.core.PRESETS`); ``llm`` is the preset of that name.
 ABLATION_CONFIGS: dict[str, PlannerConfig] = _configs()
 
 

@@ -122,9 +122,9 @@ class PlannerConfig:
         if self.variant == "classical":
             return "classical (oracle)"
         if self.variant == "uniform":
-            return "uniform (null: random gate-passing action)"
+            return "uniform (random gate-passing action)"
         if self.variant == "heuristic":
-            return "heuristic (null: h_add, no LLM)"
+            return "heuristic (h_add, no LLM)"
         if self.selection == "exhaustive":
             parts.append("exhaustive")
         elif self.k != 4:
@@ -140,12 +140,15 @@ class PlannerConfig:
         return " + ".join(parts)
 
 
-#: Named planner configurations. ``paper`` is the method as published; ``default`` is the
-#: best combination measured with the embedded models (see README, "Planning benchmark").
+#: Named planner configurations. ``paper`` is the method as published. ``default`` is the best
+#: configuration measured against the null baselines with the embedded models (README,
+#: "Figures"): none in which a 135M/270M model chooses the action beats the h_add heuristic, so
+#: by default the heuristic chooses and the LLM supplies the goal and the relations. ``llm`` is
+#: the best measured configuration in which the LLM chooses (exhaustive scoring of the
+#: gate-passing actions, two worked examples, the SayCan-style product with goal progress).
 PRESETS: dict[str, PlannerConfig] = {
     "paper": PlannerConfig(),
-    "default": PlannerConfig(selection="exhaustive", examples=2, score="saycan"),
-    # the best measured configuration in which the LLM chooses the action
+    "default": PlannerConfig(variant="heuristic"),
     "llm": PlannerConfig(selection="exhaustive", examples=2, score="saycan"),
 }
 
@@ -522,7 +525,7 @@ class ActionSelector:
         hs: dict[GroundAction, float] = {}
         if cfg.variant == "uniform":
             action = rng.choice(options)
-            why = f"uniform choice among {len(options)} gate-passing action(s) (null baseline)"
+            why = f"uniform choice among {len(options)} gate-passing action(s)"
         else:
             stop = GroundAction("stop")
             movers = [a for a in options if a.name not in SPECIAL_ACTIONS]
@@ -530,7 +533,7 @@ class ActionSelector:
                 hs[a] = h_add(sem, sem.apply(ctx.state, a, check=False), ctx.goal)
             best = min(hs.values(), default=math.inf)
             if stop in options:
-                action, why = stop, "the gate offers stop: the goal holds (null baseline)"
+                action, why = stop, "the gate offers stop: the goal holds"
             elif math.isinf(best) or math.isinf(h_add(sem, ctx.state, ctx.goal)):
                 action, why = GroundAction("alert"), "h_add is infinite: goal unreachable"
             else:
