@@ -145,6 +145,7 @@ def cmd_run(args: argparse.Namespace, out: Console) -> int:
 
     def on_step(step: int, d: Any, r: Any) -> None:
         top = sorted(d.candidates, key=lambda c: c.score if c.passed else -1e9, reverse=True)[:3]
+
         def show(c: Any) -> str:
             name = c.action or c.text.strip()[:24]
             if c.origin == "null":  # no LLM: the heuristic's value, not a probability

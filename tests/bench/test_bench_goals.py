@@ -69,7 +69,7 @@ def test_bench_runs_every_method_and_writes_the_table(tmp_path):
 def test_a_held_out_goal_that_a_dev_item_has_is_refused(tmp_path):
     p = tmp_path / "items.toml"
     p.write_text(ITEMS.replace("(holding book)", "(on book bookshelf)"))
-    with pytest.raises(ConfigError, match="held-out .* has the gold goal of the dev item"):
+    with pytest.raises(ConfigError, match=r"held-out .* has the gold goal of the dev item"):
         load_goal_items(p)
 
 

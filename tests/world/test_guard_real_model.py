@@ -8,14 +8,14 @@ from pathlib import Path
 import pytest
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "augment"))
-from augment_fixtures import minilm, smollm2  # noqa: E402, F401  (fixtures)
+from augment_fixtures import minilm, smollm2  # noqa: F401  (fixtures)
 
-from ialp.augment.augmenter import AugmentConfig  # noqa: E402
-from ialp.planner.agent import IALPPlanner  # noqa: E402
-from ialp.planner.core import planner_config  # noqa: E402
-from ialp.tasks import get_task  # noqa: E402
-from ialp.world import SymbolicWorld, SymbolicWorldConfig  # noqa: E402
-from ialp.world.guard import audit_planning  # noqa: E402
+from ialp.augment.augmenter import AugmentConfig
+from ialp.planner.agent import IALPPlanner
+from ialp.planner.core import planner_config
+from ialp.tasks import get_task
+from ialp.world import SymbolicWorld, SymbolicWorldConfig
+from ialp.world.guard import audit_planning
 
 
 @pytest.mark.integration
