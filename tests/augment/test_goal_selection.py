@@ -24,6 +24,18 @@ TASK = get_task("take_pillbox")
 OBJS = tuple(o for o in TASK.objects if o.name in ("pill_box", "drawer", "user"))
 
 
+def _sensed():
+    """What the robot senses at the start (the symbolic world's percepts), never its truth."""
+    from ialp.pddl.model import State
+    from ialp.world import SymbolicWorld
+
+    obs = SymbolicWorld().reset(TASK)
+    return State.of(Atom(p.predicate, p.args) for p in obs.percepts if p.value)
+
+
+SENSED = _sensed()
+
+
 def test_gloss_reads_atoms_conjunctions_and_the_speaker():
     carry = And((Atom("holding", ("pill_box",)), Atom("at", ("user",))))
     assert gloss_goal(carry) == "the robot holds the pill box and the robot is with you"
@@ -80,7 +92,7 @@ def test_pmi_prefers_what_the_instruction_adds_over_what_is_likely_anyway():
         {_sentence(short): -5.0, _sentence(carry): -8.0},  # the short one is likelier...
         {_sentence(short): -6.0, _sentence(carry): -14.0},  # ...but the instruction adds less
     )
-    sel = select_goal(be, "Take the pill box to me.", DOMAIN, OBJS, exclude=TASK.init)
+    sel = select_goal(be, "Take the pill box to me.", DOMAIN, OBJS, exclude=SENSED)
     assert str(sel.goal) == carry and be.calls == [True, False]
     rec = sel.to_dict()
     assert rec["method"] == "score-pmi" and rec["candidates"][0]["text"] == carry
@@ -95,7 +107,7 @@ def test_candidates_already_true_are_left_out_and_unknown_methods_refused():
     texts = goal_candidates(DOMAIN, OBJS)
     assert "(reachable drawer)" in texts  # holds initially: excluded below
     be = _TableBackend({}, {})
-    sel = select_goal(be, "Take the pill box to me.", DOMAIN, OBJS, exclude=TASK.init)
+    sel = select_goal(be, "Take the pill box to me.", DOMAIN, OBJS, exclude=SENSED)
     assert "(reachable drawer)" not in [c[0] for c in sel.candidates]
     with pytest.raises(UnknownNameError, match="score-pmi"):
         select_goal(be, "x", DOMAIN, OBJS, method="pmi")

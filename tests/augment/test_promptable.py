@@ -19,11 +19,12 @@ from ialp.augment.promptable import (
     sense_or_ask,
 )
 from ialp.errors import BackendError, ConfigError
+from ialp.facts import Fact
 from ialp.llm import make_backend
 from ialp.llm.scripted import ScriptedBackend
 from ialp.pddl import Atom
 from ialp.tasks import get_task
-from ialp.world.base import CameraFrame, Observation, Percept
+from ialp.world.base import CameraFrame, Observation
 
 TASK = get_task("place_box")
 HISTORY = ["(move paper_box): succeeded", "(scan paper_box): succeeded"]
@@ -42,8 +43,10 @@ class NoChatScoring(ScriptedBackend):
 def observation(*, frame: bool = False, holding: bool | None = True) -> Observation:
     percepts = []
     if holding is not None:
-        percepts.append(Percept("holding", ("paper_box",), holding, "gripper", {"force": 3.5}))
-    percepts.append(Percept("opened", ("drawer",), False, "joint-encoder"))
+        percepts.append(
+            Fact(Atom("holding", ("paper_box",)), holding, "world-sensor:gripper", {"force": 3.5})
+        )
+    percepts.append(Fact(Atom("opened", ("drawer",)), False, "world-sensor:joint-encoder"))
     frames = ()
     if frame:
         rgb = np.zeros((8, 8, 3), dtype=np.uint8)

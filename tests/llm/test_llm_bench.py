@@ -86,7 +86,7 @@ def test_default_targets():
 def test_bench_runs_on_the_embedded_model():
     (r,) = run_llm_bench(["llama-cpp:smollm2-135m"], k=4)
     assert r.error is None, r.error
-    assert 1200 <= r.prompt_tokens <= 1800
+    assert 2100 <= r.prompt_tokens <= 2700  # the planner prompt of the room task, 14 objects
     assert r.cached_share > 0.8 and r.k_cached_s < r.k_cold_s
     assert len(r.candidates) == 4 and all(c[0].startswith("(") for c in r.candidates)
     assert r.rss_mib < 1024

@@ -19,15 +19,15 @@ from collections.abc import Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
-from ialp.augment.facts import Fact, state_of
+from ialp.augment.context import PlanningContext
 from ialp.augment.predicates import PREDICATES, PredicateContext
 from ialp.errors import ConfigError, IalpError, UnknownNameError
+from ialp.facts import Fact, state_of
 from ialp.llm import Backend
+from ialp.observation import Observation, SkillResult
 from ialp.pddl.logic import Atom, Formula, atoms_of, holds
 from ialp.pddl.model import Domain, GroundAction, TypedObject
 from ialp.pddl.semantics import semantics_for
-from ialp.planner.core import PlanningContext
-from ialp.world.base import Observation, SkillResult
 
 __all__ = ["AugmentConfig", "Augmented", "Augmenter"]
 
@@ -328,9 +328,11 @@ class Augmenter:
         if self.config.goal_not_done and not ep.history and holds(goal, state.atoms):
             facts = self._not_done_yet(goal, facts, record)
             state = state_of(facts)
+        confidence = {f.atom: f.confidence for f in facts if f.confidence < 1.0}
         ctx = PlanningContext(
-            ep.instruction, self.domain, ep.objects, state, goal, ep.last or "none yet"
-        )
+            ep.instruction, self.domain, ep.objects, state, goal, ep.last or "none yet",
+            confidence=confidence,
+        )  # fmt: skip
         record["objects"] = [str(o) for o in ep.objects]
         record["goal"] = str(ep.goal)
         record["seconds"] = time.perf_counter() - t0

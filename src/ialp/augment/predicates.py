@@ -9,14 +9,14 @@ by predicate name, so a domain with new predicates only needs new plugins, not a
 
 from __future__ import annotations
 
-from collections.abc import Mapping
-from dataclasses import dataclass, field
-from typing import Any, Literal, Protocol, runtime_checkable
+from dataclasses import dataclass
 
-from ialp.augment.facts import Fact
+from ialp.augment.plugin import Kind, Predicate, PredicateContext
+from ialp.augment.promptable import RelationPredicate, SensedOrVisionPredicate
+from ialp.facts import Fact
+from ialp.observation import Observation
 from ialp.pddl.logic import Atom
 from ialp.registry import Registry
-from ialp.world.base import Observation
 
 __all__ = [
     "PREDICATES",
@@ -25,36 +25,10 @@ __all__ = [
     "PredicateContext",
 ]
 
-Kind = Literal["promptable", "grounding"]
-
-
-@dataclass
-class PredicateContext:
-    """What a predicate plugin may use beyond the observation (shared within one step)."""
-
-    instruction: str = ""
-    history: list[str] = field(default_factory=list)
-    backend: Any = None  # ialp.llm Backend for promptable predicates
-    vlm: Any = None  # a vision-capable Backend, when configured
-    belief: Mapping[Atom, Fact] = field(default_factory=dict)
-    options: dict[str, Any] = field(default_factory=dict)
-
-
-@runtime_checkable
-class Predicate(Protocol):
-    """One predicate of the library."""
-
-    name: str
-    kind: Kind
-
-    def evaluate(
-        self, observation: Observation, args: tuple[str, ...], context: PredicateContext
-    ) -> Fact: ...
-
 
 @dataclass(frozen=True)
 class PerceptPredicate:
-    """A predicate read from the robot's perception outputs (:class:`~ialp.world.Percept`).
+    """A predicate read from the robot's perception outputs (``Observation.percepts``).
 
     The world's perception stack computes these (a voxel map and A* for ``find``, a segmenter
     for ``detected``, a grasp sampler for ``graspable``...); this plugin turns the latest
@@ -74,23 +48,17 @@ class PerceptPredicate:
         if p is None:
             return Fact(atom, False, f"{self.source_prefix}:none", {"note": "no percept"})
         evidence = {"mechanism": p.mechanism, **dict(p.evidence)}
-        if p.confidence != 1.0:
-            evidence["confidence"] = p.confidence
-        return Fact(atom, p.value, f"{self.source_prefix}:{p.mechanism}", evidence)
+        return Fact(atom, p.value, f"{self.source_prefix}:{p.mechanism}", evidence, p.confidence)
 
 
 PREDICATES: Registry[Predicate] = Registry("predicate")
 
 
 def _relation(name: str) -> Predicate:
-    from ialp.augment.promptable import RelationPredicate
-
     return RelationPredicate(name)  # type: ignore[return-value]
 
 
 def _sensed(name: str) -> Predicate:
-    from ialp.augment.promptable import SensedOrVisionPredicate
-
     return SensedOrVisionPredicate(name)  # type: ignore[return-value]
 
 

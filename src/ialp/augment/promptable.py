@@ -31,12 +31,12 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any, Literal
 
-from ialp.augment.facts import Fact
-from ialp.augment.predicates import PredicateContext
+from ialp.augment.plugin import PredicateContext
 from ialp.errors import BackendError, ConfigError
+from ialp.facts import Fact
 from ialp.llm import Backend, Completion, Message, Scored
+from ialp.observation import CameraFrame, Observation
 from ialp.pddl.logic import Atom
-from ialp.world.base import CameraFrame, Observation
 
 __all__ = [
     "RELATIONS",
@@ -320,9 +320,7 @@ def _sensor_fact(observation: Observation, atom: Atom, note: dict[str, Any]) -> 
     if p is None:
         return Fact(atom, False, "world-sensor:none", {**note, "note": "no sensor reading"})
     evidence = {"mechanism": p.mechanism, **dict(p.evidence), **note}
-    if p.confidence != 1.0:
-        evidence["confidence"] = p.confidence
-    return Fact(atom, p.value, f"world-sensor:{p.mechanism}", evidence)
+    return Fact(atom, p.value, f"world-sensor:{p.mechanism}", evidence, p.confidence)
 
 
 def sense_or_ask(

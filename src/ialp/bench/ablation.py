@@ -44,6 +44,7 @@ from importlib import resources
 from pathlib import Path
 from typing import Any
 
+from ialp.augment.context import PlanningContext
 from ialp.bench.stats import wilson
 from ialp.errors import ConfigError, IalpError, UnknownNameError
 from ialp.llm import Backend
@@ -55,7 +56,6 @@ from ialp.planner.core import (
     NULL_VARIANTS,
     ActionSelector,
     PlannerConfig,
-    PlanningContext,
     planner_config,
 )
 from ialp.planner.examples import worked_examples

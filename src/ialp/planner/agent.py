@@ -12,10 +12,10 @@ from dataclasses import replace
 
 from ialp.augment.augmenter import AugmentConfig, Augmenter
 from ialp.llm import Backend
+from ialp.observation import Observation, SkillResult
 from ialp.pddl.model import Domain, GroundAction, State
 from ialp.planner.core import ActionSelector, Decision, PlannerConfig, PlanningContext
 from ialp.planner.examples import worked_examples
-from ialp.world.base import Observation, SkillResult
 
 __all__ = ["IALPPlanner"]
 

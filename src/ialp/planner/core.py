@@ -18,15 +18,15 @@ from collections.abc import Sequence
 from dataclasses import dataclass, field, replace
 from typing import Any
 
+from ialp.augment.context import PlanningContext
 from ialp.errors import ConfigError, IalpError, UnknownNameError
 from ialp.llm import Backend, Completion, Message
 from ialp.llm.base import derive_seed
-from ialp.pddl.logic import Formula
-from ialp.pddl.model import Domain, GroundAction, State, TypedObject
+from ialp.pddl.logic import atoms_of
+from ialp.pddl.model import Domain, GroundAction, TypedObject
 from ialp.pddl.oracle import Oracle
 from ialp.pddl.semantics import semantics_for
 from ialp.pddl.text import parse_action
-from ialp.pddl.writer import write_problem
 from ialp.planner.gate import SPECIAL as SPECIAL_ACTIONS
 from ialp.planner.gate import FeasibilityGate
 from ialp.planner.grammar import action_grammar
@@ -82,8 +82,10 @@ class PlannerConfig:
     * ``constrained``: sample under a grammar of well-formed actions over the known objects;
     * ``examples``: number of in-context worked examples (oracle-made, from other tasks);
     * ``score``: ``logprob`` (sum, the paper), ``mean-logprob`` (length-normalised) or
-      ``saycan`` (LLM probability × feasibility × goal progress, SayCan's product form;
-      progress is ``exp(-progress_weight × (h_add after the action − the best h_add among the
+      ``saycan`` (LLM probability × feasibility × goal progress, SayCan's product form:
+      feasibility is the product of the confidences of the true facts the action's
+      precondition mentions, 1.0 unless perception reports a confidence; progress is
+      ``exp(-progress_weight × (h_add after the action − the best h_add among the
       candidates))``, so the LLM decides among the actions a classical heuristic ranks best).
     """
 
@@ -160,24 +162,6 @@ def planner_config(preset: str = "default", **overrides: Any) -> PlannerConfig:
         return replace(PRESETS[preset], **overrides)
     except TypeError as e:
         raise ConfigError(f"unknown planner option: {e}") from None
-
-
-@dataclass(frozen=True)
-class PlanningContext:
-    """What one decision is made from (the planner's belief, never the world's truth)."""
-
-    instruction: str
-    domain: Domain
-    objects: tuple[TypedObject, ...]
-    state: State
-    goal: Formula
-    last: str = ""
-    blocked: frozenset[GroundAction] = frozenset()  # failed repeatedly: the gate refuses them
-    revisits: frozenset[GroundAction] = frozenset()  # done before from this state: a cycle
-
-    def problem_text(self, hidden: frozenset[str] = frozenset()) -> str:
-        state = self.state.without(hidden) if hidden else self.state
-        return write_problem(self.domain, self.objects, state, self.goal, name="current")
 
 
 @dataclass(frozen=True)
@@ -501,13 +485,27 @@ class ActionSelector:
         h = hs.get(c.action, math.inf) if c.action is not None else math.inf
         gap = DEAD_END_GAP if math.isinf(h) else h - (0.0 if math.isinf(best) else best)
         progress = math.exp(-cfg.progress_weight * max(0.0, gap))
-        feas = 1.0  # the gate passed it; perception confidences would multiply in here
+        feas = self._feasibility(ctx, c.action)
         total = c.logprob + math.log(feas) + math.log(progress)
         return replace(
             c,
             score=total,
             components={"p_llm": c.prob, "feasibility": feas, "progress": progress, "h": h},
         )
+
+    @staticmethod
+    def _feasibility(ctx: PlanningContext, action: GroundAction | None) -> float:
+        """The product of the confidences of the true atoms the action's precondition
+        mentions (1.0 for facts without one, and for ``stop``/``alert``)."""
+        if action is None or action.name in SPECIAL_ACTIONS or not ctx.confidence:
+            return 1.0
+        sem = semantics_for(ctx.domain, tuple(sorted(set(ctx.objects))))
+        pre = sem.info(action).precondition
+        feas = 1.0
+        for atom in atoms_of(pre):
+            if atom in ctx.state.atoms:
+                feas *= ctx.confidence.get(atom, 1.0)
+        return max(feas, 1e-12)
 
     # --- baselines and bookkeeping ---
     def _null(self, ctx: PlanningContext, t0: float) -> Decision:

@@ -23,11 +23,12 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from ialp.errors import ConfigError
+from ialp.facts import Fact
 from ialp.pddl.logic import And, Atom, Formula, Not, Or
 from ialp.pddl.model import GroundAction, State
 from ialp.pddl.semantics import Semantics, describe_unmet
 from ialp.tasks import Task
-from ialp.world.base import WORLDS, Observation, Percept, SkillResult
+from ialp.world.base import WORLDS, Observation, SkillResult
 
 __all__ = [
     "GROUNDING",
@@ -176,13 +177,16 @@ class SymbolicWorld:
             noise = self.config.percept_noise
             if atom.predicate in noisy and noise > 0 and self._rng.random() < noise:
                 value, flipped = not truth, True
-            mech = GROUNDING.get(atom.predicate) or SENSED[atom.predicate]
+            if atom.predicate in GROUNDING:
+                source = f"perception:{GROUNDING[atom.predicate]}"
+            else:
+                source = f"world-sensor:{SENSED[atom.predicate]}"
             evidence: dict[str, object] = {"simulated": True}
             if flipped:
                 flipped_atoms.append(str(atom))
             if atom.predicate == "at":
                 evidence["visited"] = list(self._visited[-3:])
-            percepts.append(Percept(atom.predicate, atom.args, value, mech, evidence))
+            percepts.append(Fact(atom, value, source, evidence))
         self._private_obs = {"flipped_percepts": flipped_atoms}
         return Observation(
             step=self._step,

@@ -1,0 +1,49 @@
+#!/usr/bin/env bash
+# Re-measure every figure of the README's "Figures" section (after scripts/install.sh).
+#
+# Each command prints its table and writes Markdown, CSV/JSONL and plots under runs/bench/.
+# Interrupted ablations continue with --resume (the outcomes of another configuration, model,
+# seed, observation space or code version are refused, and the message says which differs).
+# On 2 CPU cores the whole set takes several hours; the sampling variants of the paper (about
+# 9 s per decision with smollm2) dominate. Pass stage names to run only some:
+#   bash scripts/figures.sh llm ablation-instruction ablation-relevant ablation-all episodes goals
+set -euo pipefail
+cd "$(dirname "${BASH_SOURCE[0]}")/.."
+I="${IALP:-.venv/bin/ialp}"
+MODELS=(smollm2-135m gemma3-270m)
+PAPER=(ialp no-feasibility no-optimal-selection)
+LLM=(ialp+exhaustive llm)
+stages=("$@")
+[[ ${#stages[@]} -eq 0 ]] && stages=(llm ablation-instruction ablation-relevant ablation-all episodes goals)
+
+for stage in "${stages[@]}"; do
+  case "$stage" in
+    llm)
+      "$I" bench llm ;;
+    ablation-instruction)  # the paper's observation space: objects from the instruction
+      for m in "${MODELS[@]}"; do
+        "$I" bench ablation --model "$m" --configs "${LLM[@]}" "${PAPER[@]}" --resume
+      done ;;
+    ablation-relevant)  # the objects of the gold goal and the reference plan (judge's data)
+      for m in "${MODELS[@]}"; do
+        "$I" bench ablation --model "$m" --objects relevant --configs "${LLM[@]}" --resume
+      done ;;
+    ablation-all)  # every object of the room; prompts of ~5,000 tokens need a larger context
+      for m in "${MODELS[@]}"; do
+        "$I" bench ablation --model "$m" --objects all --configs llm --resume \
+          --llm-option n_ctx=8192
+      done ;;
+    episodes)  # the default planner beside the uniform, heuristic and classical baselines
+      for m in "${MODELS[@]}"; do
+        "$I" bench episodes --model "$m" --episodes 2
+        "$I" bench episodes --model "$m" --episodes 2 --planner llm --no-baselines \
+          --out runs/bench/episodes-llm
+      done ;;
+    goals)
+      for m in "${MODELS[@]}"; do "$I" bench goals --model "$m"; done ;;
+    *)
+      echo "unknown stage '$stage'; accepted: llm ablation-instruction ablation-relevant" \
+        "ablation-all episodes goals" >&2
+      exit 2 ;;
+  esac
+done
