@@ -105,3 +105,21 @@ def test_unknown_goal_method_is_refused_by_the_parser(capsys):
     with pytest.raises(SystemExit) as e:
         main(["run", "place_box", "--goal", "pmi"])
     assert e.value.code == 2 and "score-pmi" in capsys.readouterr().err
+
+
+def test_world_options_reach_the_world_and_bad_ones_are_one_clear_line(capsys):
+    from ialp.cli import build_parser
+    from ialp.cli_loop import make_world
+
+    args = build_parser().parse_args(
+        ["run", "place_box", "--world-option", "percept_noise=0.2", "--skill-failure", "0.3"]
+    )
+    world = make_world(args)
+    assert world.config.percept_noise == 0.2 and world.config.skill_failure == 0.3
+    assert make_world(build_parser().parse_args(["run", "place_box"])).config.skill_failure == 0
+    assert main(["run", "place_box", "--world-option", "gravity=9.8"]) == 2
+    err = capsys.readouterr().err
+    assert "unknown option(s) gravity" in err and "skill_failure" in err
+    assert "Traceback" not in err
+    assert main(["run", "place_box", "--world-option", "gravity"]) == 2
+    assert "expects KEY=VALUE" in capsys.readouterr().err

@@ -43,15 +43,34 @@ def _parse_value(v: str) -> Any:
     return v
 
 
+def _options(items: list[str], flag: str) -> dict[str, Any]:
+    out: dict[str, Any] = {}
+    for item in items:
+        if "=" not in item:
+            raise ConfigError(f"{flag} expects KEY=VALUE, got {item!r}")
+        k, v = item.split("=", 1)
+        out[k.strip()] = _parse_value(v.strip())
+    return out
+
+
+def make_world(args: argparse.Namespace) -> Any:
+    """The world named by ``--world`` with its ``--world-option`` settings; the symbolic
+    world's ``--skill-failure``/``--percept-noise`` are options of that world (another world
+    that has no such option refuses them, saying which it accepts)."""
+    from ialp.world import WORLDS
+
+    opts = _options(args.world_option, "--world-option")
+    for key in ("skill_failure", "percept_noise"):
+        value = getattr(args, key, None)
+        if value is not None:
+            opts[key] = value
+    return WORLDS.make(args.world, **opts)
+
+
 def make_llm(args: argparse.Namespace) -> Any:
     from ialp.llm import make_backend
 
-    overrides: dict[str, Any] = {}
-    for item in args.llm_option:
-        if "=" not in item:
-            raise ConfigError(f"--llm-option expects KEY=VALUE, got {item!r}")
-        k, v = item.split("=", 1)
-        overrides[k.strip()] = _parse_value(v.strip())
+    overrides = _options(args.llm_option, "--llm-option")
     if args.model:
         overrides["model"] = args.model
     if args.base_url:
@@ -115,13 +134,10 @@ def cmd_run(args: argparse.Namespace, out: Console) -> int:
     from ialp.loop import run_episode
     from ialp.planner.agent import IALPPlanner
     from ialp.tasks import get_task
-    from ialp.world import WORLDS
 
     task = get_task(args.task)
     cfg = planner_from(args)
-    world = WORLDS.make(
-        args.world, skill_failure=args.skill_failure, percept_noise=args.percept_noise
-    )
+    world = make_world(args)
     trace = Path(args.trace) if args.trace else _default_trace(task.name)
     with out.status("loading the LLM..."):
         # the classical variant still uses the LLM to augment the instruction (LLM+P style)
@@ -363,8 +379,19 @@ def register(sub: argparse._SubParsersAction, bsub: argparse._SubParsersAction) 
     s = sub.add_parser("run", help="run a whole task in a world with the LLM planner")
     s.add_argument("task", help="task name (see `ialp tasks`) or a task .toml file")
     s.add_argument("--world", default="symbolic", help="world to run in (default: symbolic)")
-    s.add_argument("--skill-failure", type=float, default=0.0, help="skill failure probability")
-    s.add_argument("--percept-noise", type=float, default=0.0, help="percept flip probability")
+    s.add_argument(
+        "--world-option",
+        metavar="KEY=VALUE",
+        action="append",
+        default=[],
+        help="an option of the chosen world (repeatable), e.g. skill_failure=0.1",
+    )
+    s.add_argument(
+        "--skill-failure", type=float, help="symbolic world: skill failure probability (0)"
+    )
+    s.add_argument(
+        "--percept-noise", type=float, help="symbolic world: percept flip probability (0)"
+    )
     s.add_argument("--max-steps", type=int, default=25)
     s.add_argument("--seed", type=int, default=0)
     s.add_argument("--trace", help="trace file (default: runs/TASK-TIME.jsonl)")

@@ -8,6 +8,8 @@ registers their own the same way. Looking up an unknown name fails with "did you
 
 from __future__ import annotations
 
+import importlib
+import inspect
 import re
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field
@@ -24,17 +26,45 @@ _NAME = re.compile(r"^[a-z][a-z0-9_.:-]*$")
 
 @dataclass(frozen=True)
 class Spec(Generic[T]):
-    """How to build one registered plugin."""
+    """How to build one registered plugin.
+
+    ``factory`` is a callable, or a ``"module:attribute"`` string imported only when the plugin
+    is first made (a simulator's heavy dependencies are not loaded by ``ialp --help``)."""
 
     name: str
-    factory: Callable[..., T]
+    factory: Callable[..., T] | str
     summary: str = ""
     defaults: dict[str, Any] = field(default_factory=dict)
     tags: tuple[str, ...] = ()
 
+    def load(self) -> Callable[..., T]:
+        """The factory itself (imported now if it was given as ``"module:attribute"``)."""
+        if not isinstance(self.factory, str):
+            return self.factory
+        module, _, attr = self.factory.partition(":")
+        try:
+            return getattr(importlib.import_module(module), attr)  # type: ignore[no-any-return]
+        except (ImportError, AttributeError) as e:
+            raise ConfigError(f"cannot load {self.name!r} from {self.factory!r}: {e}") from e
+
     def make(self, **kwargs: Any) -> T:
-        """Build the plugin: the spec's defaults overridden by ``kwargs``."""
-        return self.factory(**{**self.defaults, **kwargs})
+        """Build the plugin: the spec's defaults overridden by ``kwargs``. An option the
+        factory does not take is a clear error naming the ones it accepts."""
+        factory = self.load()
+        options = {**self.defaults, **kwargs}
+        try:
+            params = inspect.signature(factory).parameters
+        except (TypeError, ValueError):  # pragma: no cover - builtins without a signature
+            params = {}
+        takes_any = any(p.kind is inspect.Parameter.VAR_KEYWORD for p in params.values())
+        if params and not takes_any:
+            unknown = sorted(set(options) - set(params))
+            if unknown:
+                accepted = ", ".join(n for n in params if not n.startswith("_")) or "none"
+                raise ConfigError(
+                    f"{self.name}: unknown option(s) {', '.join(unknown)}; accepted: {accepted}"
+                )
+        return factory(**options)
 
 
 class Registry(Generic[T]):
@@ -47,7 +77,7 @@ class Registry(Generic[T]):
     def register(
         self,
         name: str,
-        factory: Callable[..., T],
+        factory: Callable[..., T] | str,
         *,
         summary: str = "",
         defaults: dict[str, Any] | None = None,

@@ -128,3 +128,55 @@ def test_config_is_validated():
 
 def test_atoms_are_values():
     assert Atom("at", ("x",)) == Atom("at", ("x",))
+
+
+def test_every_registered_world_passes_the_contract_check():
+    from ialp.world.check import check_world
+
+    for spec in WORLDS:
+        for task in ("place_box", "take_pillbox"):
+            check_world(WORLDS.make(spec.name), get_task(task))
+
+
+def test_the_contract_check_names_what_a_broken_world_does_wrong():
+    from ialp.world.check import WorldCheckError, check_world
+
+    class Raises(SymbolicWorld):
+        def execute(self, action):
+            if action.name != "stop":
+                raise RuntimeError("gripper jammed")
+            return super().execute(action)
+
+    with pytest.raises(WorldCheckError, match="raised RuntimeError: gripper jammed"):
+        check_world(Raises(), get_task("place_box"))
+
+    class IgnoresTheSeed(SymbolicWorld):
+        resets = 0
+
+        def reset(self, task, *, seed=None, scene=None, options=None):
+            IgnoresTheSeed.resets += 1
+            return super().reset(task, seed=IgnoresTheSeed.resets)
+
+    with pytest.raises(WorldCheckError, match="same seed gave different observations"):
+        check_world(IgnoresTheSeed(SymbolicWorldConfig(percept_noise=0.5)), get_task("place_box"))
+    with pytest.raises(WorldCheckError, match="is not a World"):
+        check_world(object(), get_task("place_box"))
+
+
+def test_world_options_and_scenes_are_checked():
+    t = get_task("place_box")
+    w = WORLDS.make("symbolic", skill_failure=0.2)
+    assert w.config.skill_failure == 0.2
+    w.reset(t, options={"skill_failure": 1.0})
+    assert w.config.skill_failure == 1.0
+    assert not w.execute(GroundAction("move", ("paper_box",))).ok
+    w.reset(t)  # options last one episode
+    assert w.config.skill_failure == 0.2
+    with pytest.raises(ConfigError, match=r"unknown option.*accepted: skill_failure"):
+        w.reset(t, options={"skil_failure": 0.1})
+    with pytest.raises(ConfigError, match=r"unknown option.*accepted: skill_failure"):
+        WORLDS.make("symbolic", friction=0.3)
+    with pytest.raises(ConfigError, match="no scenes"):
+        w.reset(t, scene="kitchen")
+    with pytest.raises(ConfigError, match="probability"):
+        w.reset(t, options={"percept_noise": 2.0})

@@ -14,6 +14,14 @@ from ialp.world.base import (
 )
 from ialp.world.symbolic import SymbolicWorld, SymbolicWorldConfig
 
+# The worlds shipped with ialp, registered in this one place; factories are imported lazily,
+# so a world with heavy dependencies costs nothing until it is made.
+WORLDS.register(
+    "symbolic",
+    "ialp.world.symbolic:make_symbolic_world",
+    summary="the domain's semantics as physics, with seeded skill failures and percept noise",
+)
+
 __all__ = [
     "FAILURES",
     "WORLDS",

@@ -12,6 +12,7 @@ planner's reach.
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from typing import TYPE_CHECKING, Any, Protocol, runtime_checkable
 
 from ialp.observation import FAILURES, CameraFrame, Observation, SkillResult, describe_failure
@@ -39,8 +40,20 @@ class World(Protocol):
 
     name: str
 
-    def reset(self, task: Task, *, seed: int | None = None) -> Observation:
-        """Start ``task`` from its initial situation and return the first observation."""
+    def reset(
+        self,
+        task: Task,
+        *,
+        seed: int | None = None,
+        scene: str | None = None,
+        options: Mapping[str, Any] | None = None,
+    ) -> Observation:
+        """Start ``task`` from its initial situation and return the first observation.
+
+        ``scene`` names the scene to load where the world has several (a simulator's rooms;
+        ``None``: the task's own); ``options`` are this world's per-episode settings (the
+        symbolic world's failure and noise probabilities, a simulator's camera size...). A
+        world refuses a scene or an option it does not know with a clear error."""
         ...
 
     def observe(self) -> Observation:

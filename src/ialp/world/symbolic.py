@@ -28,7 +28,7 @@ from ialp.pddl.logic import And, Atom, Formula, Not, Or
 from ialp.pddl.model import GroundAction, State
 from ialp.pddl.semantics import Semantics, describe_unmet
 from ialp.tasks import Task
-from ialp.world.base import WORLDS, Observation, SkillResult
+from ialp.world.base import Observation, SkillResult
 
 __all__ = [
     "GROUNDING",
@@ -36,6 +36,7 @@ __all__ = [
     "SENSED",
     "SymbolicWorld",
     "SymbolicWorldConfig",
+    "make_symbolic_world",
     "sensed_failure",
 ]
 
@@ -143,6 +144,7 @@ class SymbolicWorld:
     name: str = "symbolic"
 
     def __post_init__(self) -> None:
+        self._base_config = self.config  # options of one reset do not outlive the episode
         self._task: Task | None = None
         self._state = State()
         self._sem: Semantics | None = None
@@ -154,7 +156,23 @@ class SymbolicWorld:
         self._private_obs: dict[str, Any] = {}
 
     # --- World protocol ---
-    def reset(self, task: Task, *, seed: int | None = None) -> Observation:
+    def reset(
+        self,
+        task: Task,
+        *,
+        seed: int | None = None,
+        scene: str | None = None,
+        options: Mapping[str, Any] | None = None,
+    ) -> Observation:
+        """Start ``task``; ``options`` override this world's :class:`SymbolicWorldConfig`
+        fields for the episode (``skill_failure``, ``percept_noise``, ``noisy_predicates``).
+        The symbolic world has no scenes: it is the task's own initial state."""
+        if scene is not None:
+            raise ConfigError(
+                f"the symbolic world has no scenes (got {scene!r}): it runs the task's own "
+                "initial state"
+            )
+        self.config = _config_with(self._base_config, options) if options else self._base_config
         self._task = task
         self._state = task.init
         self._sem = Semantics(task.domain, task.objects)
@@ -270,12 +288,37 @@ class SymbolicWorld:
         return out
 
 
-def _make_symbolic(**kwargs: object) -> SymbolicWorld:
-    return SymbolicWorld(SymbolicWorldConfig(**kwargs))  # type: ignore[arg-type]
+def _config_with(config: SymbolicWorldConfig, options: Mapping[str, Any]) -> SymbolicWorldConfig:
+    from dataclasses import fields, replace
+
+    accepted = [f.name for f in fields(SymbolicWorldConfig)]
+    unknown = sorted(set(options) - set(accepted))
+    if unknown:
+        raise ConfigError(
+            f"symbolic world: unknown option(s) {', '.join(unknown)}; accepted: "
+            + ", ".join(accepted)
+        )
+    opts = dict(options)
+    if isinstance(opts.get("noisy_predicates"), str):
+        opts["noisy_predicates"] = tuple(
+            x.strip() for x in opts["noisy_predicates"].split(",") if x.strip()
+        )
+    for key in ("skill_failure", "percept_noise"):
+        if key in opts and not isinstance(opts[key], int | float):
+            raise ConfigError(f"symbolic world: {key} must be a number, got {opts[key]!r}")
+    return replace(config, **opts)
 
 
-WORLDS.register(
-    "symbolic",
-    _make_symbolic,
-    summary="the domain's semantics as physics, with seeded skill failures and percept noise",
-)
+def make_symbolic_world(
+    skill_failure: float = 0.0,
+    percept_noise: float = 0.0,
+    noisy_predicates: tuple[str, ...] | str = tuple(GROUNDING),
+) -> SymbolicWorld:
+    """The registry's factory (``WORLDS.make("symbolic", skill_failure=0.1)``)."""
+    base = SymbolicWorldConfig()
+    opts: dict[str, Any] = {
+        "skill_failure": skill_failure,
+        "percept_noise": percept_noise,
+        "noisy_predicates": noisy_predicates,
+    }
+    return SymbolicWorld(_config_with(base, opts))
