@@ -6,7 +6,6 @@ import pytest
 from augment_fixtures import smollm2  # noqa: F401  (fixture)
 
 from ialp.augment.checks import (
-    GROUNDING_PREDICATES,
     check_grammar,
     check_prompt,
     default_checks,
@@ -145,7 +144,7 @@ def test_default_checks_for_place_box():
     checks = default_checks(DOMAIN, roles.objects, roles)
     grounding = [
         Atom(p, (o,))
-        for p in GROUNDING_PREDICATES
+        for p in DOMAIN.with_role("grounding")
         for o in ("paper_box", "wooden_table", "black_table")
     ]
     assert checks == (

@@ -10,7 +10,6 @@ from ialp.errors import ConfigError, UnknownNameError
 from ialp.llm.scripted import ScriptedBackend
 from ialp.pddl import Atom, GroundAction, State, semantics_for
 from ialp.planner.core import (
-    GROUNDING_PREDICATES,
     ActionSelector,
     PlannerConfig,
     PlanningContext,
@@ -111,7 +110,7 @@ def test_no_feasibility_hides_grounding_predicates_and_checks_only_form(task):
     d = ActionSelector(be, planner_config("paper", k=1, variant="no-feasibility")).decide(ctx)
     assert d.action == GroundAction("grasp", ("paper_box",))  # not executable, not checked
     init = d.problem.split("(:init")[1].split("(:goal")[0]
-    for pred in GROUNDING_PREDICATES:
+    for pred in task.domain.with_role("grounding"):
         assert f"({pred} " not in init
     assert "(on paper_box wooden_table)" in init
 

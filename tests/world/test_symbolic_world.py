@@ -120,8 +120,8 @@ def test_skill_results_refuse_free_text_and_foreign_objects():
 def test_config_is_validated():
     with pytest.raises(ConfigError, match="probability"):
         SymbolicWorldConfig(skill_failure=1.5)
-    with pytest.raises(ConfigError, match="accepted"):
-        SymbolicWorldConfig(noisy_predicates=("on",))
+    with pytest.raises(ConfigError, match=r"not a perceived predicate.*accepted: at, find"):
+        SymbolicWorld(SymbolicWorldConfig(noisy_predicates=("on",))).reset(get_task("place_box"))
     with pytest.raises(ConfigError, match="reset"):
         SymbolicWorld().observe()
 

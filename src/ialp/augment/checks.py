@@ -7,8 +7,10 @@ read as atoms and checked against the domain (predicate, arity, known objects, t
 valid atoms are kept and every other line is recorded with the reason, never dropped.
 
 :func:`default_checks` is the deterministic alternative that needs no LLM: every grounding
-predicate over the task objects, ``on``/``in`` of the object with its related and other
-objects, ``holding`` of the object and ``opened`` of the openable task objects.
+predicate over the task objects, the domain's binary promptable predicates (the room's
+``on``/``in``) of the object with its related and other objects, and its sensed unary
+predicates (``holding``, ``opened``) of every task object they fit. The roles come from the
+domain's metadata (:mod:`ialp.pddl.roles`).
 """
 
 from __future__ import annotations
@@ -30,7 +32,6 @@ from ialp.pddl.parser import parse_formula
 from ialp.pddl.text import strip_wrappers
 
 __all__ = [
-    "GROUNDING_PREDICATES",
     "CheckSelection",
     "InvalidCheck",
     "check_grammar",
@@ -40,15 +41,6 @@ __all__ = [
     "select_checks",
 ]
 
-#: The grounding predicates of the room domain (answered by perception, see DESIGN.md §1).
-GROUNDING_PREDICATES: tuple[str, ...] = (
-    "at",
-    "find",
-    "detected",
-    "graspable",
-    "reachable",
-    "placeable",
-)
 
 PROMPT = """You decide what a robot has to check to know the current state of its task. \
 Using the predicates and objects below, list every fact that must be checked so that the \
@@ -328,11 +320,12 @@ def default_checks(
 ) -> tuple[Atom, ...]:
     """A deterministic set of checks (no LLM), in a fixed order without duplicates:
 
-    1. every grounding predicate (default :data:`GROUNDING_PREDICATES` present in the
-       domain) over ``objects``, every type-correct argument tuple;
-    2. ``on``/``in`` of the object with the related object, then with each other object;
-    3. ``holding`` of the object;
-    4. ``opened`` of each object that can be opened.
+    1. every grounding predicate (default: the domain's, :meth:`Domain.with_role`) over
+       ``objects``, every type-correct argument tuple;
+    2. each binary promptable predicate (the room's ``on``/``in``) of the object with the
+       related object, then with each other object;
+    3. each unary sensed predicate (``holding``, ``opened``) of the object, then of every
+       other object it fits.
 
     ``grounding_only=True`` stops after 1. An atom whose types do not fit the predicate is
     not a check (e.g. ``opened`` of a table). The roles come from ``extraction``: best a
@@ -342,7 +335,7 @@ def default_checks(
     """
     objs = list(dict.fromkeys(objects))
     obj, partners = _roles(extraction, objs)
-    names = list(GROUNDING_PREDICATES if grounding is None else grounding)
+    names = list(domain.with_role("grounding") if grounding is None else grounding)
     if grounding is not None:
         for n in names:
             domain.predicate(n)  # UnknownNameError with did-you-mean
@@ -360,13 +353,17 @@ def default_checks(
             add(_typed_atom(domain, name, args))
     if grounding_only:
         return tuple(out)
+    relations = [p for p in domain.with_role("promptable") if len(domain.predicates[p]) == 2]
+    sensed = [p for p in domain.with_role("sensed") if len(domain.predicates[p]) == 1]
     if obj is not None:
         for partner in partners:
             if partner == obj:
                 continue
-            for rel in ("on", "in"):
+            for rel in relations:
                 add(_typed_atom(domain, rel, (obj, partner)))
-        add(_typed_atom(domain, "holding", (obj,)))
-    for o in objs:
-        add(_typed_atom(domain, "opened", (o,)))
+        for pred in sensed[:1]:  # the room: holding of the object first, as the paper asks
+            add(_typed_atom(domain, pred, (obj,)))
+    for pred in sensed[1:]:
+        for o in objs:
+            add(_typed_atom(domain, pred, (o,)))
     return tuple(out)

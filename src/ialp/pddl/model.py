@@ -19,10 +19,12 @@ from ialp.pddl.logic import (
 )
 
 __all__ = [
+    "ROLES",
     "ROOT_TYPE",
     "ActionSchema",
     "Domain",
     "GroundAction",
+    "PredicateRole",
     "Problem",
     "State",
     "TypedObject",
@@ -117,9 +119,39 @@ class ActionSchema:
         )
 
 
+#: Where the planner's side learns a predicate's value (see :class:`PredicateRole`).
+ROLES = ("grounding", "sensed", "promptable")
+
+
+@dataclass(frozen=True)
+class PredicateRole:
+    """ialp's metadata about one predicate of a domain (from ``<domain>.roles.toml``).
+
+    * ``grounding``: computed by the robot's perception (a path planner for ``find``, a
+      segmenter for ``detected``...); ``mechanism`` names it;
+    * ``sensed``: read from the robot's own sensors (``mechanism``: ``gripper``,
+      ``joint-encoder``...); a vision-language model may answer it from the camera image;
+    * ``promptable``: answered by the LLM from the instruction and the actions so far.
+
+    ``gloss`` is an English reading with ``{0}``, ``{1}``... for the arguments (for goal
+    scoring); ``declared`` is False for a predicate the metadata does not mention (then
+    promptable by default).
+    """
+
+    predicate: str
+    role: str = "promptable"
+    mechanism: str = ""
+    gloss: str = ""
+    declared: bool = True
+
+
 @dataclass(frozen=True)
 class Domain:
-    """A typed PDDL domain. ``types`` maps each type to its parent (``object`` is the root)."""
+    """A typed PDDL domain. ``types`` maps each type to its parent (``object`` is the root).
+
+    ``roles`` is ialp's metadata about where each predicate's value comes from (read from a
+    ``<domain>.roles.toml`` file beside the ``.pddl``; see :mod:`ialp.pddl.roles`); a
+    predicate without one is promptable."""
 
     name: str
     requirements: tuple[str, ...] = ()
@@ -129,6 +161,19 @@ class Domain:
     actions: Mapping[str, ActionSchema] = field(default_factory=dict)
     source: str = field(default="", compare=False, repr=False)
     text: str = field(default="", compare=False, repr=False)
+    roles: Mapping[str, PredicateRole] = field(default_factory=dict, compare=False, repr=False)
+
+    # --- predicate roles ---
+    def role(self, predicate: str) -> PredicateRole:
+        """The role of ``predicate`` (promptable, undeclared, when the metadata is silent)."""
+        self.predicate(predicate)  # unknown names fail with "did you mean"
+        return self.roles.get(predicate) or PredicateRole(predicate, declared=False)
+
+    def with_role(self, role: str) -> tuple[str, ...]:
+        """The predicates of ``role``, in the domain's declaration order."""
+        if role not in ROLES:
+            raise UnknownNameError("predicate role", role, ROLES)
+        return tuple(p for p in self.predicates if self.role(p).role == role)
 
     def __hash__(self) -> int:
         return hash((self.name, tuple(self.actions), tuple(self.predicates)))

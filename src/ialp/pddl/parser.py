@@ -626,13 +626,16 @@ def parse_formula(
 
 
 def load_domain(path: str | Path) -> Domain:
-    """Read and parse a domain file."""
+    """Read and parse a domain file, with the predicate roles of ``NAME.roles.toml`` beside
+    it when there is one (:mod:`ialp.pddl.roles`)."""
+    from ialp.pddl.roles import attach_roles, roles_path
+
     p = Path(path)
     try:
         text = p.read_text(encoding="utf-8")
     except OSError as e:
         raise DomainError(f"cannot read domain file {p}: {e.strerror or e}") from None
-    return parse_domain(text, source=str(p))
+    return attach_roles(parse_domain(text, source=str(p)), roles_path(p))
 
 
 def load_problem(path: str | Path, domain: Domain) -> Problem:

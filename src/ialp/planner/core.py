@@ -34,7 +34,6 @@ from ialp.planner.heuristic import h_add
 from ialp.planner.prompts import PlannerPrompt, WorkedExample, feedback_message
 
 __all__ = [
-    "GROUNDING_PREDICATES",
     "NULL_VARIANTS",
     "PRESETS",
     "VARIANTS",
@@ -48,8 +47,6 @@ __all__ = [
 
 log = logging.getLogger(__name__)
 
-#: The paper's feasibility (grounding) predicates, hidden from the LLM by ``no-feasibility``.
-GROUNDING_PREDICATES = frozenset({"at", "find", "detected", "graspable", "reachable", "placeable"})
 VARIANTS = (
     "ialp",
     "no-feasibility",
@@ -311,7 +308,12 @@ class ActionSelector:
             return self._classical(ctx, t0)
         if cfg.variant in ("uniform", "heuristic"):
             return self._null(ctx, t0)
-        hidden = GROUNDING_PREDICATES if cfg.variant == "no-feasibility" else frozenset()
+        # the feasibility (grounding) predicates of the domain, hidden by ``no-feasibility``
+        hidden = (
+            frozenset(ctx.domain.with_role("grounding"))
+            if cfg.variant == "no-feasibility"
+            else frozenset()
+        )
         problem = ctx.problem_text(hidden)
         sem = semantics_for(ctx.domain, tuple(sorted(set(ctx.objects))))
         if cfg.variant == "no-feasibility":

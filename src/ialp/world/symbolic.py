@@ -20,6 +20,7 @@ from __future__ import annotations
 import random
 from collections.abc import Mapping
 from dataclasses import dataclass, field
+from itertools import product
 from typing import Any
 
 from ialp.errors import ConfigError
@@ -31,26 +32,12 @@ from ialp.tasks import Task
 from ialp.world.base import Observation, SkillResult
 
 __all__ = [
-    "GROUNDING",
     "NOMINAL_SECONDS",
-    "SENSED",
     "SymbolicWorld",
     "SymbolicWorldConfig",
     "make_symbolic_world",
     "sensed_failure",
 ]
-
-#: Grounding predicates and the perception mechanism that computes each (as in the paper).
-GROUNDING: Mapping[str, str] = {
-    "at": "visit-record",
-    "find": "voxel-map+a*",
-    "detected": "segmentation",
-    "graspable": "grasp-sampler",
-    "reachable": "reachability-map",
-    "placeable": "placement",
-}
-#: Predicates the robot's own sensors report (the fallback for holding/opened without a VLM).
-SENSED: Mapping[str, str] = {"holding": "gripper", "opened": "joint-encoder"}
 
 #: Modelled duration of each skill, seconds, by phase.
 NOMINAL_SECONDS: Mapping[str, tuple[str, float]] = {
@@ -119,21 +106,19 @@ def sensed_failure(unmet: Formula) -> str:
 
 @dataclass(frozen=True)
 class SymbolicWorldConfig:
+    """``noisy_predicates``: the perceived predicates whose percepts ``percept_noise`` may
+    flip (``None``: the domain's grounding predicates); checked against the task's domain at
+    :meth:`SymbolicWorld.reset`."""
+
     skill_failure: float = 0.0
     percept_noise: float = 0.0
-    noisy_predicates: tuple[str, ...] = tuple(GROUNDING)
+    noisy_predicates: tuple[str, ...] | None = None
 
     def __post_init__(self) -> None:
         for name in ("skill_failure", "percept_noise"):
             v = getattr(self, name)
             if not 0.0 <= v <= 1.0:
                 raise ConfigError(f"{name} must be a probability in [0, 1], got {v}")
-        for p in self.noisy_predicates:
-            if p not in GROUNDING and p not in SENSED:
-                raise ConfigError(
-                    f"noisy_predicates: {p!r} is not a perceived predicate; accepted: "
-                    + ", ".join([*GROUNDING, *SENSED])
-                )
 
 
 @dataclass
@@ -173,6 +158,7 @@ class SymbolicWorld:
                 "initial state"
             )
         self.config = _config_with(self._base_config, options) if options else self._base_config
+        self._check_noisy(task)
         self._task = task
         self._state = task.init
         self._sem = Semantics(task.domain, task.objects)
@@ -187,7 +173,11 @@ class SymbolicWorld:
         task = self._require()
         percepts = []
         flipped_atoms: list[str] = []
-        noisy = set(self.config.noisy_predicates)
+        noisy = set(
+            task.domain.with_role("grounding")
+            if self.config.noisy_predicates is None
+            else self.config.noisy_predicates
+        )
         for atom in self._perceivable(task):
             truth = atom in self._state
             value = truth
@@ -195,10 +185,9 @@ class SymbolicWorld:
             noise = self.config.percept_noise
             if atom.predicate in noisy and noise > 0 and self._rng.random() < noise:
                 value, flipped = not truth, True
-            if atom.predicate in GROUNDING:
-                source = f"perception:{GROUNDING[atom.predicate]}"
-            else:
-                source = f"world-sensor:{SENSED[atom.predicate]}"
+            role = task.domain.role(atom.predicate)
+            kind = "perception" if role.role == "grounding" else "world-sensor"
+            source = f"{kind}:{role.mechanism or atom.predicate}"
             evidence: dict[str, object] = {"simulated": True}
             if flipped:
                 flipped_atoms.append(str(atom))
@@ -275,16 +264,26 @@ class SymbolicWorld:
             raise ConfigError("the symbolic world has no task: call reset(task) first")
         return self._task
 
+    def _check_noisy(self, task: Task) -> None:
+        perceived = (*task.domain.with_role("grounding"), *task.domain.with_role("sensed"))
+        for p in self.config.noisy_predicates or ():
+            if p not in perceived:
+                raise ConfigError(
+                    f"noisy_predicates: {p!r} is not a perceived predicate of the domain "
+                    f"{task.domain.name}; accepted: {', '.join(perceived) or 'none'}"
+                )
+
     def _perceivable(self, task: Task) -> list[Atom]:
+        """Every type-correct atom (distinct arguments) of the domain's grounding and sensed
+        predicates over the task's objects, in the domain's order."""
         domain = task.domain
         pools = domain.objects_by_type(task.objects)
         out = []
-        for pred in (*GROUNDING, *SENSED):
-            params = domain.predicates.get(pred)
-            if params is None or len(params) != 1:
-                continue
-            for name in pools.get(params[0].type, ()):
-                out.append(Atom(pred, (name,)))
+        for pred in (*domain.with_role("grounding"), *domain.with_role("sensed")):
+            params = domain.predicates[pred]
+            for args in product(*(pools.get(p.type, ()) for p in params)):
+                if len(set(args)) == len(args):
+                    out.append(Atom(pred, tuple(args)))
         return out
 
 
@@ -312,7 +311,7 @@ def _config_with(config: SymbolicWorldConfig, options: Mapping[str, Any]) -> Sym
 def make_symbolic_world(
     skill_failure: float = 0.0,
     percept_noise: float = 0.0,
-    noisy_predicates: tuple[str, ...] | str = tuple(GROUNDING),
+    noisy_predicates: tuple[str, ...] | str | None = None,
 ) -> SymbolicWorld:
     """The registry's factory (``WORLDS.make("symbolic", skill_failure=0.1)``)."""
     base = SymbolicWorldConfig()
