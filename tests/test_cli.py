@@ -123,3 +123,14 @@ def test_world_options_reach_the_world_and_bad_ones_are_one_clear_line(capsys):
     assert "Traceback" not in err
     assert main(["run", "place_box", "--world-option", "gravity"]) == 2
     assert "expects KEY=VALUE" in capsys.readouterr().err
+
+
+def test_bench_ablation_summarizes_an_outcomes_file(tmp_path, capsys):
+    args = ["bench", "ablation", "--configs", "heuristic", "--tasks", "place_box"]
+    assert main([*args, "--objects", "relevant", "--obs", "2", "--out", str(tmp_path)]) == 0
+    log = tmp_path / "-" / "relevant" / "outcomes.jsonl"
+    capsys.readouterr()
+    assert main(["bench", "ablation", "--summarize", str(log)]) == 0
+    assert "| heuristic (h_add, no LLM) | all | relevant | 100% (" in capsys.readouterr().out
+    assert main(["bench", "ablation", "--summarize", str(tmp_path / "nope.jsonl")]) == 2
+    assert "cannot read" in capsys.readouterr().err

@@ -223,6 +223,12 @@ def cmd_bench_ablation(args: argparse.Namespace, out: Console) -> int:
     )
     from ialp.planner.core import NULL_VARIANTS
 
+    if args.summarize:
+        from ialp.bench.ablation import read_outcomes, summarize
+
+        rows = summarize(read_outcomes(Path(args.summarize)))
+        out.print(markdown_table([r for r in rows if r.task == "all" or args.per_task]))
+        return 0
     configs = list(args.configs or ABLATION_CONFIGS)
     for c in configs:
         if c not in ABLATION_CONFIGS:
@@ -406,6 +412,11 @@ def register(sub: argparse._SubParsersAction, bsub: argparse._SubParsersAction) 
     b.add_argument("--seed", type=int, default=0)
     b.add_argument("--out", default="runs/bench", help="output folder")
     b.add_argument("--per-task", action="store_true", help="print per-task rows too")
+    b.add_argument(
+        "--summarize",
+        metavar="OUTCOMES",
+        help="print the table of an outcomes.jsonl file (an interrupted run, say) and exit",
+    )
     b.add_argument(
         "--objects",
         choices=["instruction", "all", "relevant"],

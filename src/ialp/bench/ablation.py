@@ -72,6 +72,7 @@ __all__ = [
     "config_hash",
     "observation_sets",
     "observation_space",
+    "read_outcomes",
     "run_ablation",
     "write_ablation",
 ]
@@ -412,6 +413,32 @@ class OutcomeLog:
 
     def _line(self, o: Outcome) -> str:
         return json.dumps({**asdict(o), **self._expected(o.config)}) + "\n"
+
+
+def read_outcomes(path: Path) -> list[Outcome]:
+    """Every outcome of an ``outcomes.jsonl`` file, whatever made it (for reporting only:
+    nothing is merged or resumed, so no setting is checked)."""
+    fields = set(Outcome.__dataclass_fields__)
+    out = []
+    try:
+        lines = Path(path).read_text(encoding="utf-8").splitlines()
+    except OSError as e:
+        raise IalpError(f"cannot read {path}: {e.strerror or e}") from None
+    for lineno, line in enumerate(lines, 1):
+        if not line.strip():
+            continue
+        try:
+            rec = json.loads(line)
+            outcome = Outcome(**{k: v for k, v in rec.items() if k in fields})
+        except (json.JSONDecodeError, TypeError) as e:
+            raise IalpError(f"{path}:{lineno}: not an ablation outcome ({e})") from e
+        if outcome.config not in ABLATION_CONFIGS:
+            raise IalpError(
+                f"{path}:{lineno}: unknown configuration {outcome.config!r} "
+                f"(known: {', '.join(ABLATION_CONFIGS)})"
+            )
+        out.append(outcome)
+    return out
 
 
 def summarize(outcomes: Sequence[Outcome]) -> list[AblationRow]:
