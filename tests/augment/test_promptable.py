@@ -225,11 +225,29 @@ def test_parse_truth(text, value):
     assert parse_truth(text) is value
 
 
-def test_sensed_predicates_reject_other_atoms():
-    with pytest.raises(ConfigError, match="not 'on'"):
-        SensedOrVisionPredicate("on")
+def test_sensed_predicates_of_a_domain_of_ones_own_come_from_the_sensor():
+    # a VLM question exists for holding/opened only; any other sensed predicate is read from
+    # the robot's sensor percept (here: none, so false from "none")
+    fact = SensedOrVisionPredicate("carrying").evaluate(
+        observation(), ("paper_box",), PredicateContext(vlm=object())
+    )
+    assert fact.value is False and fact.source == "world-sensor:none"
     with pytest.raises(ConfigError, match="holding x"):
         sense_or_ask(observation(), [ON_BOX_TABLE])
+
+
+def test_yes_no_predicate_asks_the_llm_about_its_english_reading():
+    from ialp.augment.promptable import YesNoPredicate
+
+    be = ScriptedBackend([], logprobs={"yes": -0.2, "no": -2.0})
+    fact = YesNoPredicate("dirty", "{0} is dirty").evaluate(
+        observation(), ("paper_box",), PredicateContext("Wash the box.", [], backend=be)
+    )
+    assert fact.value is True and fact.source == "llm"
+    assert fact.evidence["question"] == "the paper box is dirty" and fact.confidence > 0.8
+    assert "Is this true now: the paper box is dirty?" in be.calls[0].prompt[0].content
+    with pytest.raises(ConfigError, match="needs an LLM"):
+        YesNoPredicate("dirty").evaluate(observation(), ("paper_box",), PredicateContext())
 
 
 # -- integration: the real SmolLM2 --------------------------------------------------------------

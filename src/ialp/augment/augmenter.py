@@ -13,8 +13,10 @@ mode, carried forward afterwards by the effects of the actions that succeeded (s
 
 from __future__ import annotations
 
+import logging
 import math
 import time
+from itertools import product
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from typing import Any
@@ -25,14 +27,13 @@ from ialp.errors import ConfigError, IalpError, UnknownNameError
 from ialp.facts import Fact, state_of
 from ialp.llm import Backend
 from ialp.observation import Observation, SkillResult
-from ialp.pddl.logic import Atom, Formula, atoms_of, holds
+from ialp.pddl.logic import Atom, Formula, Literal, atoms_of, holds
 from ialp.pddl.model import Domain, GroundAction, TypedObject
 from ialp.pddl.semantics import semantics_for
 
 __all__ = ["AugmentConfig", "Augmented", "Augmenter"]
 
-PROMPTABLE_TEXT = ("on", "in")
-PROMPTABLE_SENSED = ("holding", "opened")
+log = logging.getLogger(__name__)
 
 
 @dataclass(frozen=True)
@@ -144,6 +145,7 @@ class _Episode:
     last: str = ""
     asked_relations: bool = False
     goal_pending: bool = False
+    plugins: dict[str, Any] = field(default_factory=dict)
 
 
 class Augmenter:
@@ -244,10 +246,15 @@ class Augmenter:
         self, checks: Sequence[Atom], objects: Sequence[TypedObject]
     ) -> tuple[Atom, ...]:
         """Add what a robot always needs to know about its task objects, whatever roles the
-        LLM gave them: ``holding`` of every item, ``opened`` of every openable object, and
-        ``on``/``in`` of every item with every other task object."""
+        LLM gave them: the domain's unary sensed predicates (the room's ``holding`` of every
+        item, ``opened`` of every openable object), its binary promptable predicates (``on``
+        / ``in``) of every item with every other task object, and its unary promptable
+        predicates of every object they fit (a domain's own, e.g. ``dirty``)."""
         d = self.domain
         extra: list[Atom] = []
+        sensed = [p for p in d.with_role("sensed") if len(d.predicates[p]) == 1]
+        relations = [p for p in d.with_role("promptable") if len(d.predicates[p]) == 2]
+        unary_promptable = [p for p in d.with_role("promptable") if len(d.predicates[p]) == 1]
 
         def fits(pred: str, args: tuple[str, ...]) -> bool:
             params = d.predicates.get(pred)
@@ -261,21 +268,40 @@ class Augmenter:
         grasp = d.actions.get("grasp")
         item_type = grasp.params[0].type if grasp and grasp.params else "object"
         items = [o for o in objects if d.is_subtype(o.type, item_type)]
+        # what grasping makes true (the room's holding) is only asked of the items
+        grasped = {
+            e.atom.predicate
+            for e in (grasp.effects if grasp else ())
+            if isinstance(e, Literal) and e.positive
+        }
         for o in objects:
-            for pred in ("holding", "opened"):
-                if pred in PROMPTABLE_SENSED and fits(pred, (o.name,)):
-                    if pred == "holding" and o not in items:
+            for pred in sensed:
+                if fits(pred, (o.name,)):
+                    if pred in grasped and o not in items:
                         continue
                     extra.append(Atom(pred, (o.name,)))
         for i in items:
             for o in objects:
                 if o != i:
-                    for pred in PROMPTABLE_TEXT:
+                    for pred in relations:
                         if fits(pred, (i.name, o.name)):
                             extra.append(Atom(pred, (i.name, o.name)))
+        for o in objects:
+            for pred in unary_promptable:
+                if fits(pred, (o.name,)):
+                    extra.append(Atom(pred, (o.name,)))
+        # sensed predicates of other arities: every type-correct tuple (the world reports them)
+        for pred in d.with_role("sensed"):
+            n = len(d.predicates[pred])
+            if n == 1:
+                continue
+            for combo in product(objects, repeat=n):
+                args = tuple(o.name for o in combo)
+                if len(set(args)) == n and fits(pred, args):
+                    extra.append(Atom(pred, args))
         # relations are asked about items only: what a table stands on is not the task's
         item_names = {i.name for i in items}
-        kept = [a for a in checks if a.predicate not in PROMPTABLE_TEXT or a.args[0] in item_names]
+        kept = [a for a in checks if a.predicate not in relations or a.args[0] in item_names]
         return tuple(dict.fromkeys((*kept, *extra)))
 
     # --- per step ---
@@ -310,7 +336,11 @@ class Augmenter:
                 ep.objects,
                 exclude=observed,
                 method=self.config.goal,
-                glosses={**PREDICATE_GLOSSES, **dict(self.config.glosses)},
+                glosses={
+                    **PREDICATE_GLOSSES,
+                    **{p: r.gloss for p, r in self.domain.roles.items() if r.gloss},
+                    **dict(self.config.glosses),
+                },
             )
             for comps in sel.completion_groups():
                 usage.add(comps)
@@ -361,9 +391,44 @@ class Augmenter:
         record["overridden"] = overridden
         return out
 
-    def _facts(self, obs: Observation, usage: _Usage, record: dict[str, Any]) -> list[Fact]:
-        from ialp.augment.promptable import SensedOrVisionPredicate, ask_relations
+    def plugin(self, predicate: str) -> Any:
+        """The plugin that answers ``predicate``: the one registered under its name in
+        :data:`~ialp.augment.predicates.PREDICATES`, else the default for its role in the
+        domain's metadata (grounding: the perception percept; sensed: the robot's sensor or
+        a VLM; promptable: a yes/no question to the LLM). Made once per episode."""
+        plugins = self.ep.plugins
+        if predicate in plugins:
+            return plugins[predicate]
+        from ialp.augment.predicates import PerceptPredicate
+        from ialp.augment.promptable import SensedOrVisionPredicate, YesNoPredicate
 
+        role = self.domain.role(predicate)
+        if predicate in PREDICATES:
+            plugin: Any = PREDICATES.make(predicate)
+        elif role.role == "grounding":
+            plugin = PerceptPredicate(predicate)
+        elif role.role == "sensed":
+            plugin = SensedOrVisionPredicate(predicate)
+        else:
+            if not role.declared:
+                log.warning(
+                    "predicate %s of domain %s has no role in its metadata: asked of the LLM "
+                    "as a yes/no question (declare it in %s.roles.toml)",
+                    predicate,
+                    self.domain.name,
+                    self.domain.name,
+                )
+            plugin = YesNoPredicate(predicate, role.gloss)
+        setup = getattr(plugin, "setup", None)
+        if callable(setup):  # the plugin's lifecycle: once per episode
+            setup(self.domain, self.ep.objects)
+        plugins[predicate] = plugin
+        return plugin
+
+    def _facts(self, obs: Observation, usage: _Usage, record: dict[str, Any]) -> list[Fact]:
+        """Every check through its plugin: perceived and sensed ones every step, promptable
+        ones asked once (every step with ``faithful``) in batches — atoms of plugins with the
+        same ``batch`` key in one call per group — and carried forward by belief after."""
         ep = self.ep
         pctx = PredicateContext(
             instruction=ep.instruction,
@@ -373,30 +438,36 @@ class Augmenter:
             belief=dict(ep.belief),
         )
         facts: list[Fact] = []
-        relation_atoms: list[Atom] = []
+        asked: list[Atom] = []
         for atom in ep.checks:
-            if atom.predicate in PROMPTABLE_TEXT:
-                relation_atoms.append(atom)
-            elif atom.predicate in PROMPTABLE_SENSED:
-                plugin = SensedOrVisionPredicate(atom.predicate)
-                fact = plugin.evaluate(obs, atom.args, pctx)
-                usage.calls += int(fact.evidence.get("llm_calls", 0))
-                facts.append(fact)
-            elif atom.predicate in PREDICATES:
-                facts.append(PREDICATES.make(atom.predicate).evaluate(obs, atom.args, pctx))
-            else:
-                raise UnknownNameError("predicate plugin", atom.predicate, PREDICATES.names())
-        ask = self.config.faithful or not ep.asked_relations
-        if relation_atoms and ask:
-            rel = ask_relations(self.backend, ep.instruction, ep.history, relation_atoms)
-            for comps in rel.completion_groups():
-                usage.add(comps)
-            ep.belief = {f.atom: f for f in _exclusive_support(rel.facts)}
+            if self.domain.role(atom.predicate).role == "promptable":
+                asked.append(atom)
+                continue
+            fact = self.plugin(atom.predicate).evaluate(obs, atom.args, pctx)
+            usage.calls += int(fact.evidence.get("llm_calls", 0))
+            facts.append(fact)
+        if asked and (self.config.faithful or not ep.asked_relations):
+            groups: dict[Any, tuple[Any, list[Atom]]] = {}
+            for atom in asked:
+                plugin = self.plugin(atom.predicate)
+                key = getattr(plugin, "batch", None) or (id(plugin),)
+                groups.setdefault(key, (plugin, []))[1].append(atom)
+            answered: list[Fact] = []
+            for plugin, atoms in groups.values():
+                many = getattr(plugin, "evaluate_many", None)
+                if callable(many):
+                    batch = many(obs, atoms, pctx)
+                    for comps in batch.completion_groups():
+                        usage.add(comps)
+                    answered.extend(batch.facts)
+                else:
+                    answered.extend(plugin.evaluate(obs, a.args, pctx) for a in atoms)
+            ep.belief = {f.atom: f for f in _exclusive_support(answered)}
             ep.asked_relations = True
             record["relations"] = "asked"
         else:
             record["relations"] = "carried forward"
-        for a in relation_atoms:
+        for a in asked:
             facts.append(ep.belief.get(a) or Fact(a, False, "belief", {"note": "never asked"}))
         return facts
 
@@ -426,9 +497,12 @@ def _exclusive_support(facts: Sequence[Fact]) -> list[Fact]:
     make the others false. This compares the model's answers with each other rather than
     trusting each in isolation, which a small model's near-constant "on" needs."""
     by_subject: dict[str, list[Fact]] = {}
-    for f in facts:
-        by_subject.setdefault(f.atom.args[0], []).append(f)
     out: list[Fact] = []
+    for f in facts:
+        if "pair" not in f.evidence:  # not a support relation (a yes/no answer, a plugin's)
+            out.append(f)
+            continue
+        by_subject.setdefault(f.atom.args[0], []).append(f)
     for group in by_subject.values():
         best: Fact | None = None
         best_lp = -math.inf

@@ -45,7 +45,9 @@ __all__ = [
     "RelationPredicate",
     "SensedOrVisionPredicate",
     "StateBatch",
+    "YesNoPredicate",
     "ask_relations",
+    "ask_yes_no",
     "parse_truth",
     "relation_prompt",
     "sense_or_ask",
@@ -259,14 +261,99 @@ class RelationPredicate:
                 f"the promptable predicate {self.name} needs an LLM: set context.backend"
             )
         atom = Atom(self.name, tuple(args))
-        batch = ask_relations(
+        return self.evaluate_many(observation, [atom], context).facts[0]
+
+    #: atoms of plugins with the same batch key are answered together (one call per pair)
+    batch = "relations"
+
+    def evaluate_many(
+        self, observation: Observation, atoms: Sequence[Atom], context: PredicateContext
+    ) -> RelationBatch:
+        if context.backend is None:
+            raise ConfigError(
+                f"the promptable predicate {self.name} needs an LLM: set context.backend"
+            )
+        return ask_relations(
             context.backend,
             context.instruction,
             context.history,
-            [atom],
+            list(atoms),
             max_history=self.max_history,
         )
-        return batch.facts[0]
+
+
+# -- any other promptable predicate: a yes/no question -------------------------------------
+
+YES_NO_QUESTION = """
+Is this true now: {sentence}? Answer yes or no."""
+YES_NO_ANSWERS = ("yes", "no")
+
+
+def ask_yes_no(
+    backend: Backend,
+    instruction: str,
+    history: Sequence[str],
+    atoms: Sequence[Atom],
+    glosses: dict[str, str] | None = None,
+    *,
+    max_history: int = 20,
+) -> RelationBatch:
+    """Answer promptable atoms that have no prompt of their own (a domain's own predicates)
+    by scoring "yes" against "no" after the instruction, the actions so far and the atom's
+    English reading (the domain's ``gloss``, see :mod:`ialp.pddl.roles`)."""
+    from ialp.augment.goal import gloss_goal
+
+    if not isinstance(instruction, str) or not instruction.strip():
+        raise ConfigError("the instruction must be a non-empty string")
+    context = RELATION_CONTEXT.format(
+        instruction=instruction.strip(), history=_history_text(history, max_history)
+    )
+    facts, scored_all, groups = [], [], []
+    for atom in atoms:
+        sentence = gloss_goal(atom, glosses or {}, speaker=None)
+        prompt = (Message("user", context + YES_NO_QUESTION.format(sentence=sentence)),)
+        scored = backend.score(prompt, list(YES_NO_ANSWERS), include_end=True)
+        scored_all.extend(scored)
+        groups.append(tuple(scored))
+        probs = _normalise([x.logprob for x in scored])
+        value = probs[0] > probs[1]
+        facts.append(
+            Fact(
+                atom,
+                value,
+                "llm",
+                {"question": sentence, "p_true": probs[0], "method": "score"},
+                confidence=max(probs),
+            )
+        )
+    return RelationBatch(tuple(facts), len(atoms), tuple(scored_all), (), tuple(groups))
+
+
+@dataclass(frozen=True)
+class YesNoPredicate:
+    """A promptable predicate without a prompt of its own, asked as a yes/no question about
+    its English reading (:func:`ask_yes_no`); the default for a domain's own promptable
+    predicates."""
+
+    name: str
+    gloss: str = ""
+    kind: Literal["promptable", "grounding"] = "promptable"
+    batch = "yes-no"
+
+    def evaluate(
+        self, observation: Observation, args: tuple[str, ...], context: PredicateContext
+    ) -> Fact:
+        return self.evaluate_many(observation, [Atom(self.name, tuple(args))], context).facts[0]
+
+    def evaluate_many(
+        self, observation: Observation, atoms: Sequence[Atom], context: PredicateContext
+    ) -> RelationBatch:
+        if context.backend is None:
+            raise ConfigError(
+                f"the promptable predicate {self.name} needs an LLM: set context.backend"
+            )
+        glosses = {self.name: self.gloss} if self.gloss else {}
+        return ask_yes_no(context.backend, context.instruction, context.history, atoms, glosses)
 
 
 # -- holding / opened ------------------------------------------------------------------------
@@ -414,14 +501,13 @@ class SensedOrVisionPredicate:
     kind: Literal["promptable", "grounding"] = "promptable"
     camera: str | None = None
 
-    def __post_init__(self) -> None:
-        if self.name not in SENSED:
-            raise ConfigError(
-                f"SensedOrVisionPredicate answers {' and '.join(SENSED)}, not {self.name!r}"
-            )
-
     def evaluate(
         self, observation: Observation, args: tuple[str, ...], context: PredicateContext
     ) -> Fact:
+        """The VLM answers ``holding``/``opened`` (the predicates it has a question for);
+        every other sensed predicate, and these without a VLM or a frame, come from the
+        robot's sensor percept."""
         atom = Atom(self.name, tuple(args))
+        if self.name not in SENSED or len(atom.args) != 1:
+            return _sensor_fact(observation, atom, {})
         return sense_or_ask(observation, [atom], vlm=context.vlm, camera=self.camera).facts[0]
