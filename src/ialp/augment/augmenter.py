@@ -16,9 +16,9 @@ from __future__ import annotations
 import logging
 import math
 import time
-from itertools import product
 from collections.abc import Sequence
 from dataclasses import dataclass, field
+from itertools import product
 from typing import Any
 
 from ialp.augment.context import PlanningContext
