@@ -82,25 +82,6 @@ def test_bench_ablation_unknown_configuration_is_one_clear_line(tmp_path, capsys
     assert "ialp+exhaustive" in err and "Traceback" not in err
 
 
-@pytest.mark.parametrize(
-    ("argv", "method"),
-    [
-        ([], "score-pmi"),
-        (["--paper"], "generate"),
-        (["--planner", "paper"], "generate"),
-        (["--faithful"], "generate"),
-        (["--paper", "--goal", "score"], "score"),
-        (["--goal", "generate"], "generate"),
-    ],
-)
-def test_goal_method_follows_the_preset_unless_given(argv, method):
-    from ialp.cli import build_parser
-    from ialp.cli_loop import goal_method
-
-    args = build_parser().parse_args(["run", "place_box", *argv])
-    assert goal_method(args) == method
-
-
 def test_unknown_goal_method_is_refused_by_the_parser(capsys):
     with pytest.raises(SystemExit) as e:
         main(["run", "place_box", "--goal", "pmi"])

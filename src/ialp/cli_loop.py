@@ -54,17 +54,13 @@ def _options(items: list[str], flag: str) -> dict[str, Any]:
 
 
 def make_world(args: argparse.Namespace) -> Any:
-    """The world named by ``--world`` with its ``--world-option`` settings; the symbolic
-    world's ``--skill-failure``/``--percept-noise`` are options of that world (another world
-    that has no such option refuses them, saying which it accepts)."""
+    """The world of the run's settings with its options; the symbolic world's
+    ``--skill-failure``/``--percept-noise`` are options of that world (another world that has
+    no such option refuses them, saying which it accepts)."""
     from ialp.world import WORLDS
 
-    opts = _options(args.world_option, "--world-option")
-    for key in ("skill_failure", "percept_noise"):
-        value = getattr(args, key, None)
-        if value is not None:
-            opts[key] = value
-    return WORLDS.make(args.world, **opts)
+    settings = settings_from(args)
+    return WORLDS.make(settings.world, **settings.world_options)
 
 
 def make_llm(args: argparse.Namespace) -> Any:
@@ -75,10 +71,13 @@ def make_llm(args: argparse.Namespace) -> Any:
         overrides["model"] = args.model
     if args.base_url:
         overrides["base_url"] = args.base_url
-    return make_backend(args.llm, config_file=args.llm_config, **overrides)
+    config_file = args.llm_config or getattr(args, "config", None)
+    return make_backend(args.llm, config_file=config_file, **overrides)
 
 
-def add_planner_options(p: argparse.ArgumentParser) -> None:
+def add_planner_options(p: argparse.ArgumentParser, *, agent: bool = True) -> None:
+    """The planner, augmentation and agent flags (``--config FILE`` holds the same settings
+    in ``[planner]``/``[augment]``/``[agent]``/``[world]`` tables, see :mod:`ialp.settings`)."""
     from ialp.augment.goal import GOAL_METHODS
     from ialp.planner.core import PRESETS, SCORES, SELECTIONS, VARIANTS
 
@@ -86,8 +85,8 @@ def add_planner_options(p: argparse.ArgumentParser) -> None:
     g.add_argument(
         "--planner",
         choices=sorted(PRESETS),
-        default="default",
-        help="preset: default (best measured) or paper (the published method)",
+        help="preset: default (the h_add heuristic chooses), llm (the best LLM-choosing "
+        "configuration) or paper (the published method)",
     )
     g.add_argument("--paper", action="store_true", help="same as --planner paper")
     g.add_argument("--variant", choices=VARIANTS, help="ialp, no-feasibility, ... (ablations)")
@@ -96,63 +95,135 @@ def add_planner_options(p: argparse.ArgumentParser) -> None:
     g.add_argument("--constrained", action=argparse.BooleanOptionalAction, default=None)
     g.add_argument("--examples", type=int, help="in-context worked examples")
     g.add_argument("--score", choices=SCORES)
-    g.add_argument("--faithful", action="store_true", help="every paper prompt every step")
+    g = p.add_argument_group("augmentation")
+    g.add_argument(
+        "--faithful", action="store_true", default=None, help="every paper prompt every step"
+    )
     g.add_argument(
         "--goal",
         choices=GOAL_METHODS,
         help="how the goal is found: generate (the paper; default with --paper), score, or "
         "score-pmi (default)",
     )
+    g.add_argument(
+        "--vlm",
+        metavar="BACKEND[:MODEL]",
+        help="a vision-language backend for holding/opened from camera frames, e.g. "
+        "openai:gpt-4o (worlds without cameras use the robot's sensors)",
+    )
+    g.add_argument("--vlm-base-url", help="the VLM's OpenAI-compatible endpoint")
+    if agent:
+        g = p.add_argument_group("agent")
+        g.add_argument(
+            "--max-failures",
+            type=int,
+            help="failures in a row after which an action is refused until another succeeds "
+            "(default 2)",
+        )
+        g.add_argument(
+            "--avoid-cycles",
+            action=argparse.BooleanOptionalAction,
+            default=None,
+            help="refuse an action already done from the same believed state (default on)",
+        )
+    p.add_argument(
+        "--config",
+        metavar="FILE",
+        help="TOML file with [planner], [augment], [agent], [world] and [llm] settings "
+        "(flags win over it, it wins over IALP_* environment variables)",
+    )
 
 
-def goal_method(args: argparse.Namespace) -> str:
-    """``--goal``, else the paper's ``generate`` with ``--paper``/``--faithful``, else
-    ``score-pmi``."""
+def settings_from(args: argparse.Namespace) -> Any:
+    """The run's settings from the flags given, the ``--config`` file and the environment
+    (:func:`ialp.settings.resolve_run`): the one place flags are turned into configuration."""
+    from ialp.settings import resolve_run
+
+    planner: dict[str, Any] = {}
+    preset = getattr(args, "planner", None)
+    if getattr(args, "paper", False):
+        if preset not in (None, "paper"):
+            raise ConfigError(f"--paper and --planner {preset} contradict each other")
+        preset = "paper"
+    if preset is not None:
+        planner["preset"] = preset
+    for k in ("variant", "k", "selection", "constrained", "examples", "score"):
+        if getattr(args, k, None) is not None:
+            planner[k] = getattr(args, k)
+    planner["seed"] = getattr(args, "seed", 0)
+    augment: dict[str, Any] = {}
+    if getattr(args, "faithful", None):
+        augment["faithful"] = True
     if getattr(args, "goal", None):
-        return str(args.goal)
-    paper = args.paper or getattr(args, "planner", "default") == "paper" or args.faithful
-    return "generate" if paper else "score-pmi"
+        augment["goal"] = args.goal
+    agent: dict[str, Any] = {}
+    for k in ("max_failures", "avoid_cycles", "max_steps"):
+        if getattr(args, k, None) is not None:
+            agent[k] = getattr(args, k)
+    world: dict[str, Any] = {}
+    if getattr(args, "world", None) is not None:
+        world["name"] = args.world
+    options = _options(getattr(args, "world_option", []), "--world-option")
+    for key in ("skill_failure", "percept_noise"):
+        if getattr(args, key, None) is not None and hasattr(args, "world_option"):
+            options[key] = getattr(args, key)
+    if options:
+        world["options"] = options
+    return resolve_run(
+        {"planner": planner, "augment": augment, "agent": agent, "world": world},
+        config_file=getattr(args, "config", None),
+    )
 
 
-def planner_from(args: argparse.Namespace) -> Any:
-    from ialp.planner.core import planner_config
+def make_vlm(args: argparse.Namespace) -> Any:
+    """The ``--vlm BACKEND[:MODEL]`` backend, or ``None``."""
+    spec = getattr(args, "vlm", None)
+    if not spec:
+        if getattr(args, "vlm_base_url", None):
+            raise ConfigError("--vlm-base-url has no effect without --vlm BACKEND[:MODEL]")
+        return None
+    from ialp.llm import make_backend
 
-    overrides = {
-        k: getattr(args, k)
-        for k in ("variant", "k", "selection", "constrained", "examples", "score")
-        if getattr(args, k, None) is not None
-    }
-    overrides["seed"] = getattr(args, "seed", 0)
-    return planner_config("paper" if args.paper else args.planner, **overrides)
+    name, _, model = spec.partition(":")
+    overrides: dict[str, Any] = {"model": model} if model else {}
+    if getattr(args, "vlm_base_url", None):
+        overrides["base_url"] = args.vlm_base_url
+    return make_backend(name, **overrides)
 
 
 # --- ialp run ------------------------------------------------------------------------------
 
 
 def cmd_run(args: argparse.Namespace, out: Console) -> int:
-    from ialp.augment.augmenter import AugmentConfig
     from ialp.loop import run_episode
     from ialp.planner.agent import IALPPlanner
     from ialp.tasks import get_task
+    from ialp.world import WORLDS
 
     task = get_task(args.task)
-    cfg = planner_from(args)
-    world = make_world(args)
+    settings = settings_from(args)
+    cfg = settings.planner
+    world = WORLDS.make(settings.world, **settings.world_options)
     trace = Path(args.trace) if args.trace else _default_trace(task.name)
     with out.status("loading the LLM..."):
-        # the classical variant still uses the LLM to augment the instruction (LLM+P style)
+        # every variant still uses the LLM to augment the instruction (LLM+P style)
         backend = make_llm(args)
+        vlm = make_vlm(args)
     name = "-" if backend is None else f"{backend.name}:{backend.model}"
     out.print(f"[bold]{task.title}[/bold]: {task.instruction}")
     out.print(
-        f"planner: {cfg.label()}    goal: {goal_method(args)}    LLM: {name}    world: {world.name}"
+        f"planner: {cfg.label()}    goal: {settings.augment.goal}    LLM: {name}    "
+        f"world: {world.name}"
     )
     planner = IALPPlanner(
         backend,
         task.domain,
         cfg,
-        AugmentConfig(faithful=args.faithful, seed=args.seed, goal=goal_method(args)),
+        settings.augment,
+        vlm=vlm,
         task_name=task.name,
+        max_failures=settings.agent.max_failures,
+        avoid_cycles=settings.agent.avoid_cycles,
     )
     table = Table(expand=False)
     for col in ("step", "action", "candidates (probability, gate)", "outcome", "calls", "s"):
@@ -183,15 +254,16 @@ def cmd_run(args: argparse.Namespace, out: Console) -> int:
                 world,
                 planner,
                 task,
-                max_steps=args.max_steps,
+                max_steps=settings.agent.max_steps,
                 seed=args.seed,
                 trace_path=trace,
                 on_step=on_step,
                 header={"planner": cfg.label(), "llm": name},
             )
     finally:
-        if backend is not None:
-            backend.close()
+        for b in (backend, vlm):
+            if b is not None:
+                b.close()
     verdict = "[green]SUCCESS[/green]" if res.success else "[red]FAILURE[/red]"
     out.print(
         f"{verdict}: ended by {res.ended_by} after {res.steps} steps; goal reached: "
@@ -324,7 +396,10 @@ def cmd_bench_episodes(args: argparse.Namespace, out: Console) -> int:
         write_episodes,
     )
 
-    cfg = planner_from(args)
+    settings = settings_from(args)
+    cfg = settings.planner
+    if args.vlm:
+        raise ConfigError("--vlm has no effect here: the symbolic world has no camera")
     backend = make_llm(args)  # augmentation needs it for every variant
     model = f"{backend.name}:{backend.model}"
     try:
@@ -337,10 +412,10 @@ def cmd_bench_episodes(args: argparse.Namespace, out: Console) -> int:
             percept_noise=args.percept_noise,
             seed=args.seed,
             max_steps=args.max_steps,
-            faithful=args.faithful,
+            faithful=settings.augment.faithful,
             compare_faithful=args.compare_faithful,
             console=out,
-            goal=goal_method(args),
+            goal=settings.augment.goal,
         )
         baselines = []
         for name in EPISODE_BASELINES if args.baselines else ():
@@ -356,9 +431,9 @@ def cmd_bench_episodes(args: argparse.Namespace, out: Console) -> int:
                     percept_noise=args.percept_noise,
                     seed=args.seed,
                     max_steps=args.max_steps,
-                    faithful=args.faithful,
+                    faithful=settings.augment.faithful,
                     console=out,
-                    goal=goal_method(args),
+                    goal=settings.augment.goal,
                 )
             )
     finally:
@@ -384,7 +459,7 @@ def register(sub: argparse._SubParsersAction, bsub: argparse._SubParsersAction) 
     """Add ``ialp run`` and the LLM/loop benchmarks to the parser."""
     s = sub.add_parser("run", help="run a whole task in a world with the LLM planner")
     s.add_argument("task", help="task name (see `ialp tasks`) or a task .toml file")
-    s.add_argument("--world", default="symbolic", help="world to run in (default: symbolic)")
+    s.add_argument("--world", help="world to run in (default: symbolic)")
     s.add_argument(
         "--world-option",
         metavar="KEY=VALUE",
@@ -398,7 +473,7 @@ def register(sub: argparse._SubParsersAction, bsub: argparse._SubParsersAction) 
     s.add_argument(
         "--percept-noise", type=float, help="symbolic world: percept flip probability (0)"
     )
-    s.add_argument("--max-steps", type=int, default=25)
+    s.add_argument("--max-steps", type=int, help="step limit of the episode (default 25)")
     s.add_argument("--seed", type=int, default=0)
     s.add_argument("--trace", help="trace file (default: runs/TASK-TIME.jsonl)")
     add_llm_options(s)
@@ -455,7 +530,7 @@ def register(sub: argparse._SubParsersAction, bsub: argparse._SubParsersAction) 
         "(default: on)",
     )
     add_llm_options(b)
-    add_planner_options(b)
+    add_planner_options(b, agent=False)
     b.set_defaults(func=cmd_bench_episodes)
 
     b = bsub.add_parser("goals", help="how often the goal found from an instruction is right")

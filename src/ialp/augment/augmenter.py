@@ -41,7 +41,8 @@ class AugmentConfig:
     """How the instruction is augmented.
 
     * ``faithful``: every prompt of the paper every step, nothing reused (implies
-      ``checks='llm'`` and ``goal='generate'``);
+      ``checks='llm'``, ``goal='generate'`` and no ``goal_not_done``; giving another value
+      for one of them together with ``faithful`` is an error);
     * ``checks``: ``default`` (every grounding predicate over the task objects, relations of
       the task objects) or ``llm`` (the paper's predicate-selection prompt);
     * ``goal``: ``generate`` (the paper: the LLM writes the goal, grammar-constrained when
@@ -64,10 +65,10 @@ class AugmentConfig:
 
     faithful: bool = False
     constrained: bool = True
-    checks: str = "default"
-    goal: str = "score-pmi"
+    checks: str | None = None
+    goal: str | None = None
     ground_instruction: bool = True
-    goal_not_done: bool = True
+    goal_not_done: bool | None = None
     glosses: tuple[tuple[str, str], ...] = ()
     matcher: str = "minilm"
     seed: int = 0
@@ -75,12 +76,21 @@ class AugmentConfig:
     def __post_init__(self) -> None:
         from ialp.augment.goal import GOAL_METHODS
 
+        # ``None``: the mode's own setting. ``faithful`` is the paper's every-step pipeline,
+        # so a setting that contradicts it is refused rather than silently replaced.
+        paper = {"checks": "llm", "goal": "generate", "goal_not_done": False}
+        ours = {"checks": "default", "goal": "score-pmi", "goal_not_done": True}
+        for key in paper:
+            given = getattr(self, key)
+            if given is None:
+                object.__setattr__(self, key, (paper if self.faithful else ours)[key])
+            elif self.faithful and given != paper[key]:
+                raise ConfigError(
+                    f"faithful runs the paper's prompts every step ({key} {paper[key]!r}); "
+                    f"{key} {given!r} contradicts it: drop one of them"
+                )
         if self.goal not in GOAL_METHODS:
             raise UnknownNameError("goal method", self.goal, GOAL_METHODS)
-        if self.faithful:
-            object.__setattr__(self, "checks", "llm")
-            object.__setattr__(self, "goal", "generate")
-            object.__setattr__(self, "goal_not_done", False)
         if isinstance(self.glosses, dict):
             object.__setattr__(self, "glosses", tuple(self.glosses.items()))
         for pair in self.glosses:

@@ -154,7 +154,7 @@ def run_episodes(
     compare_faithful: bool = False,
     console: Console | None = None,
     trace_dir: Path | None = None,
-    goal: str = "score-pmi",
+    goal: str | None = "score-pmi",
 ) -> EpisodesReport:
     """``episodes`` seeded episodes per task (seeds ``seed .. seed+episodes-1``); ``goal`` is
     the augmenter's goal method (:data:`ialp.augment.goal.GOAL_METHODS`)."""
@@ -174,7 +174,9 @@ def run_episodes(
                         task.domain,
                         config,
                         AugmentConfig(
-                            faithful=faithful or mode == "faithful", seed=seed + e, goal=goal
+                            faithful=faithful or mode == "faithful",
+                            seed=seed + e,
+                            goal=None if (faithful or mode == "faithful") else goal,
                         ),
                         task_name=task.name,
                     )

@@ -31,7 +31,7 @@ from typing import Any
 from ialp.errors import ConfigError, did_you_mean
 from ialp.registry import Registry
 
-__all__ = ["DEFAULT_BACKEND", "ENV_PREFIX", "ResolvedConfig", "resolve_config"]
+__all__ = ["DEFAULT_BACKEND", "ENV_PREFIX", "ResolvedConfig", "convert_value", "resolve_config"]
 
 log = logging.getLogger(__name__)
 
@@ -51,7 +51,7 @@ class ResolvedConfig:
     sources: dict[str, str] = field(default_factory=dict)
 
 
-def _convert(key: str, value: Any, default: Any, source: str) -> Any:
+def convert_value(key: str, value: Any, default: Any, source: str) -> Any:
     """Convert ``value`` to the type of ``default`` (strings from the environment mainly)."""
     if default is None or value is None:
         return value
@@ -84,10 +84,12 @@ def _convert(key: str, value: Any, default: Any, source: str) -> Any:
             return value
     except (TypeError, ValueError) as e:
         raise ConfigError(
-            f"LLM option {key!r} from {source}: cannot use {value!r} ({e}); "
-            f"the default is {default!r}"
+            f"option {key!r} from {source}: cannot use {value!r} ({e}); the default is {default!r}"
         ) from None
     return value
+
+
+_convert = convert_value
 
 
 def _read_file(path: Path) -> dict[str, Any]:
