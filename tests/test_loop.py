@@ -2,9 +2,10 @@
 
 from __future__ import annotations
 
+from ialp.llm import Usage
 from ialp.loop import run_episode
 from ialp.pddl import GroundAction
-from ialp.planner.core import Decision
+from ialp.planner import Decision
 from ialp.tasks import get_task
 from ialp.trace import read_trace
 from ialp.world import SymbolicWorld, SymbolicWorldConfig
@@ -22,7 +23,7 @@ class PlanFollower:
 
     def get_action(self, observation):
         a = self.plan[min(self.i, len(self.plan) - 1)]
-        return Decision(a, "scripted", (), 1, "(define (problem p))", llm_calls=1)
+        return Decision(a, "scripted", (), 1, "(define (problem p))", usage=Usage(calls=1))
 
     def update(self, result):
         self.results.append(result)

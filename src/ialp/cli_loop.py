@@ -79,7 +79,7 @@ def add_planner_options(p: argparse.ArgumentParser, *, agent: bool = True) -> No
     """The planner, augmentation and agent flags (``--config FILE`` holds the same settings
     in ``[planner]``/``[augment]``/``[agent]``/``[world]`` tables, see :mod:`ialp.settings`)."""
     from ialp.augment.goal import GOAL_METHODS
-    from ialp.planner.core import PRESETS, SCORES, SELECTIONS, VARIANTS
+    from ialp.planner import PRESETS, SCORES, SELECTIONS, VARIANTS
 
     g = p.add_argument_group("planner")
     g.add_argument(
@@ -293,7 +293,7 @@ def cmd_bench_ablation(args: argparse.Namespace, out: Console) -> int:
         run_ablation,
         write_ablation,
     )
-    from ialp.planner.core import NULL_VARIANTS
+    from ialp.planner import NULL_VARIANTS
 
     if args.summarize:
         from ialp.bench.ablation import read_outcomes, summarize

@@ -41,7 +41,7 @@ class Fact:
     score, the raw answer of a prompt...). ``confidence`` is the source's own certainty (a
     detector's score, a model's probability of its answer); 1.0 where the source gives none.
     The planner's SayCan-style score multiplies the confidences of the preconditions an action
-    relies on into its feasibility term (:mod:`ialp.planner.core`).
+    relies on into its feasibility term (:mod:`ialp.planner.selector`).
     """
 
     atom: Atom

@@ -14,8 +14,9 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Protocol
 
+from ialp.llm import Usage
 from ialp.pddl.logic import holds
-from ialp.planner.core import Decision
+from ialp.planner import Decision
 from ialp.tasks import Task
 from ialp.trace import StepRecord, TraceWriter
 from ialp.world.base import Observation, SkillResult, World, privileged
@@ -104,7 +105,8 @@ def run_episode(
             )
         obs = world.reset(task, seed=seed)
         planner.reset(task.instruction, obs)
-        calls = prompt = cached = completion = failed = 0
+        usage = Usage()
+        failed = 0
         plan_times: list[float] = []
         durations: dict[str, float] = {}
         actions: list[str] = []
@@ -120,10 +122,7 @@ def run_episode(
             t_skill = time.perf_counter() - t1
             planner.update(result)
             actions.append(str(decision.action))
-            calls += decision.llm_calls
-            prompt += decision.prompt_tokens
-            cached += decision.cached_tokens
-            completion += decision.completion_tokens
+            usage += decision.usage
             for k, v in result.durations.items():
                 durations[k] = durations.get(k, 0.0) + v
             if not result.ok:
@@ -143,12 +142,7 @@ def run_episode(
                             "augment_s": float(decision.augment.get("seconds", 0.0)),
                             "skill_wall_s": t_skill,
                         },
-                        tokens={
-                            "prompt": decision.prompt_tokens,
-                            "cached": decision.cached_tokens,
-                            "evaluated": decision.prompt_tokens - decision.cached_tokens,
-                            "completion": decision.completion_tokens,
-                        },
+                        tokens={k: v for k, v in decision.usage.to_dict().items() if k != "calls"},
                         llm_calls=decision.llm_calls,
                         augment=decision.augment,
                         privileged=privileged(world),
@@ -168,10 +162,10 @@ def run_episode(
             goal_reached=reached,
             ended_by=ended_by,
             steps=step,
-            llm_calls=calls,
-            prompt_tokens=prompt,
-            cached_tokens=cached,
-            completion_tokens=completion,
+            llm_calls=usage.calls,
+            prompt_tokens=usage.prompt,
+            cached_tokens=usage.cached,
+            completion_tokens=usage.completion,
             planning_s=sum(plan_times),
             planning_step_s=tuple(plan_times),
             durations=durations,

@@ -7,8 +7,8 @@ import json
 from ialp.augment.augmenter import AugmentConfig
 from ialp.llm.scripted import ScriptedBackend
 from ialp.loop import run_episode
+from ialp.planner import planner_config
 from ialp.planner.agent import IALPPlanner
-from ialp.planner.core import planner_config
 from ialp.tasks import get_task
 from ialp.trace import read_trace
 from ialp.world import SymbolicWorld

@@ -6,15 +6,11 @@ import math
 
 import pytest
 
+from ialp.augment import PlanningContext
 from ialp.errors import ConfigError, UnknownNameError
 from ialp.llm.scripted import ScriptedBackend
 from ialp.pddl import Atom, GroundAction, State, semantics_for
-from ialp.planner.core import (
-    ActionSelector,
-    PlannerConfig,
-    PlanningContext,
-    planner_config,
-)
+from ialp.planner import ActionSelector, PlannerConfig, planner_config
 from ialp.tasks import get_task
 
 

@@ -13,8 +13,8 @@ import pytest
 
 from ialp.augment.augmenter import AugmentConfig
 from ialp.llm.scripted import ScriptedBackend
+from ialp.planner import PRESETS, planner_config
 from ialp.planner.agent import IALPPlanner
-from ialp.planner.core import PRESETS, planner_config
 from ialp.tasks import get_task
 from ialp.world import WORLDS, SkillResult, SymbolicWorld, SymbolicWorldConfig
 from ialp.world.guard import audit_planning, observation_problems
@@ -123,7 +123,7 @@ class _Stubborn:
 
     def get_action(self, obs):
         from ialp.pddl.model import GroundAction
-        from ialp.planner.core import Decision
+        from ialp.planner import Decision
 
         self.n += 1
         names = ["(move drawer)", "(scan pill_box)", "(alert)"]

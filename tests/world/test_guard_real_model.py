@@ -11,8 +11,8 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "augment"))
 from augment_fixtures import minilm, smollm2  # noqa: F401  (fixtures)
 
 from ialp.augment.augmenter import AugmentConfig
+from ialp.planner import planner_config
 from ialp.planner.agent import IALPPlanner
-from ialp.planner.core import planner_config
 from ialp.tasks import get_task
 from ialp.world import SymbolicWorld, SymbolicWorldConfig
 from ialp.world.guard import audit_planning

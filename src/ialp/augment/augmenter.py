@@ -25,7 +25,7 @@ from ialp.augment.context import PlanningContext
 from ialp.augment.predicates import PREDICATES, PredicateContext
 from ialp.errors import ConfigError, IalpError, UnknownNameError
 from ialp.facts import Fact, state_of
-from ialp.llm import Backend
+from ialp.llm import Backend, Usage
 from ialp.observation import Observation, SkillResult
 from ialp.pddl.logic import Atom, Formula, Literal, atoms_of, holds
 from ialp.pddl.model import Domain, GroundAction, TypedObject
@@ -115,31 +115,23 @@ class Augmented:
     context: PlanningContext | None
     facts: tuple[Fact, ...]
     record: dict[str, Any]
-    llm_calls: int
-    prompt_tokens: int
-    cached_tokens: int
-    completion_tokens: int
+    usage: Usage
     seconds: float
     goal_error: str = ""
 
 
-@dataclass
-class _Usage:
-    calls: int = 0
-    prompt: int = 0
-    cached: int = 0
-    completion: int = 0
+class _Tally:
+    """Adds up the :class:`~ialp.llm.Usage` of the calls of one step."""
 
-    def add(self, completions: Sequence[Any]) -> None:
-        if not completions:
-            return
-        self.calls += 1
-        first = completions[0]
-        self.prompt += getattr(first, "prompt_tokens", getattr(first, "prefix_tokens", 0))
-        self.cached += getattr(first, "cached_tokens", 0)
-        self.completion += sum(
-            getattr(c, "completion_tokens", getattr(c, "n_tokens", 0)) for c in completions
-        )
+    def __init__(self) -> None:
+        self.usage = Usage()
+
+    def add(self, results: Sequence[Any]) -> None:
+        if results:  # one backend call and what it returned
+            self.usage += Usage.of_call(results)
+
+    def calls(self, n: int) -> None:
+        self.usage += Usage(calls=n)
 
 
 @dataclass
@@ -188,7 +180,7 @@ class Augmenter:
     def reset(self, instruction: str, observation: Observation) -> None:
         self.ep = _Episode(instruction=instruction)
 
-    def _setup(self, observation: Observation, usage: _Usage) -> dict[str, Any]:
+    def _setup(self, observation: Observation, usage: _Tally) -> dict[str, Any]:
         from ialp.augment.checks import default_checks, select_checks
         from ialp.augment.goal import generate_goal
         from ialp.augment.objects import extract_objects, ground_objects, instruction_objects
@@ -317,7 +309,7 @@ class Augmenter:
     # --- per step ---
     def build(self, observation: Observation) -> Augmented:
         t0 = time.perf_counter()
-        usage = _Usage()
+        usage = _Tally()
         ep = self.ep
         record: dict[str, Any] = {"faithful": self.config.faithful}
         if self.config.faithful or (ep.goal is None and not ep.setup_record):
@@ -327,8 +319,8 @@ class Augmenter:
             record["setup_reused"] = True
         if ep.goal is None and not ep.goal_pending:
             return Augmented(
-                None, (), record, usage.calls, usage.prompt, usage.cached, usage.completion,
-                time.perf_counter() - t0, goal_error=ep.goal_error,
+                None, (), record, usage.usage, time.perf_counter() - t0,
+                goal_error=ep.goal_error,
             )  # fmt: skip
         facts = self._facts(observation, usage, record)
         state = state_of(facts)
@@ -359,8 +351,8 @@ class Augmenter:
             if ep.goal is None:
                 ep.goal_error = sel.error() or "no goal"
                 return Augmented(
-                    None, tuple(facts), record, usage.calls, usage.prompt, usage.cached,
-                    usage.completion, time.perf_counter() - t0, goal_error=ep.goal_error,
+                    None, tuple(facts), record, usage.usage, time.perf_counter() - t0,
+                    goal_error=ep.goal_error,
                 )  # fmt: skip
         goal = ep.goal  # set by the setup or by the selection above
         if goal is None:  # pragma: no cover - both paths return early without a goal
@@ -377,8 +369,7 @@ class Augmenter:
         record["goal"] = str(ep.goal)
         record["seconds"] = time.perf_counter() - t0
         return Augmented(
-            ctx, tuple(facts), record, usage.calls, usage.prompt, usage.cached,
-            usage.completion, record["seconds"],
+            ctx, tuple(facts), record, usage.usage, record["seconds"],
         )  # fmt: skip
 
     def _not_done_yet(self, goal: Formula, facts: list[Fact], record: dict[str, Any]) -> list[Fact]:
@@ -435,7 +426,7 @@ class Augmenter:
         plugins[predicate] = plugin
         return plugin
 
-    def _facts(self, obs: Observation, usage: _Usage, record: dict[str, Any]) -> list[Fact]:
+    def _facts(self, obs: Observation, usage: _Tally, record: dict[str, Any]) -> list[Fact]:
         """Every check through its plugin: perceived and sensed ones every step, promptable
         ones asked once (every step with ``faithful``) in batches — atoms of plugins with the
         same ``batch`` key in one call per group — and carried forward by belief after."""
@@ -454,7 +445,7 @@ class Augmenter:
                 asked.append(atom)
                 continue
             fact = self.plugin(atom.predicate).evaluate(obs, atom.args, pctx)
-            usage.calls += int(fact.evidence.get("llm_calls", 0))
+            usage.calls(int(fact.evidence.get("llm_calls", 0)))
             facts.append(fact)
         if asked and (self.config.faithful or not ep.asked_relations):
             groups: dict[Any, tuple[Any, list[Atom]]] = {}

@@ -52,7 +52,7 @@ from ialp.pddl.logic import atoms_of, holds
 from ialp.pddl.model import GroundAction, State, TypedObject
 from ialp.pddl.oracle import Oracle
 from ialp.pddl.semantics import semantics_for
-from ialp.planner.core import (
+from ialp.planner import (
     NULL_VARIANTS,
     ActionSelector,
     PlannerConfig,
@@ -103,7 +103,7 @@ def _configs() -> dict[str, PlannerConfig]:
 
 
 #: Configurations of the ablation, by name. ``ialp run``'s default planner is ``heuristic``
-#: (see :data:`ialp.planner.core.PRESETS`); ``llm`` is the preset of that name.
+#: (see :data:`ialp.planner.PRESETS`); ``llm`` is the preset of that name.
 ABLATION_CONFIGS: dict[str, PlannerConfig] = _configs()
 
 

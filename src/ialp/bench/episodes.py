@@ -17,8 +17,8 @@ from ialp.augment.augmenter import AugmentConfig
 from ialp.bench.stats import wilson
 from ialp.llm import Backend
 from ialp.loop import EpisodeResult, run_episode
+from ialp.planner import PlannerConfig
 from ialp.planner.agent import IALPPlanner
-from ialp.planner.core import PlannerConfig
 from ialp.tasks import iter_tasks
 from ialp.world.symbolic import SymbolicWorld, SymbolicWorldConfig
 

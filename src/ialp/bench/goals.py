@@ -175,7 +175,7 @@ def run_goal_bench(
                     gold=str(item.goal),
                     goal=None if goal is None else str(goal),
                     correct=correct,
-                    llm_calls=built.llm_calls,
+                    llm_calls=built.usage.calls,
                     seconds=seconds,
                     error=aug.ep.goal_error,
                 )

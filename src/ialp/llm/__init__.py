@@ -34,6 +34,7 @@ from ialp.llm.types import (
     Prompt,
     Scored,
     TokenLogprob,
+    Usage,
     require_complete,
 )
 from ialp.registry import Registry
@@ -55,6 +56,7 @@ __all__ = [
     "ResolvedConfig",
     "Scored",
     "TokenLogprob",
+    "Usage",
     "make_backend",
     "require_complete",
     "resolve_backend_config",

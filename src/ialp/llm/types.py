@@ -23,6 +23,7 @@ __all__ = [
     "Prompt",
     "Scored",
     "TokenLogprob",
+    "Usage",
     "as_chat",
     "is_chat",
     "require_complete",
@@ -262,3 +263,56 @@ class BackendStats:
     @property
     def cache_hit_rate(self) -> float:
         return self.cached_tokens / self.prompt_tokens if self.prompt_tokens else 0.0
+
+
+@dataclass(frozen=True)
+class Usage:
+    """What LLM calls cost: ``calls``, ``prompt`` tokens (of them ``cached`` from the prefix
+    cache) and ``completion`` tokens generated or scored. Usages add up with ``+``."""
+
+    calls: int = 0
+    prompt: int = 0
+    cached: int = 0
+    completion: int = 0
+
+    def __add__(self, other: Usage) -> Usage:
+        if not isinstance(other, Usage):
+            return NotImplemented
+        return Usage(
+            self.calls + other.calls,
+            self.prompt + other.prompt,
+            self.cached + other.cached,
+            self.completion + other.completion,
+        )
+
+    @property
+    def evaluated(self) -> int:
+        """Prompt tokens the backend had to evaluate (not served from its cache)."""
+        return self.prompt - self.cached
+
+    @classmethod
+    def of_call(cls, results: Sequence[Completion | Scored]) -> Usage:
+        """One backend call's usage from what it returned (the prompt is shared, so it is
+        counted once; completions or scored continuations add their own tokens)."""
+        if not results:
+            return cls(calls=1)
+        first = results[0]
+        if isinstance(first, Completion):
+            comps = [r for r in results if isinstance(r, Completion)]
+            return cls(
+                1,
+                first.prompt_tokens,
+                min(c.cached_tokens for c in comps),
+                sum(c.completion_tokens for c in comps),
+            )
+        scored = [r for r in results if isinstance(r, Scored)]
+        return cls(1, first.prefix_tokens, first.cached_tokens, sum(len(x.tokens) for x in scored))
+
+    def to_dict(self) -> dict[str, int]:
+        return {
+            "calls": self.calls,
+            "prompt": self.prompt,
+            "cached": self.cached,
+            "evaluated": self.evaluated,
+            "completion": self.completion,
+        }

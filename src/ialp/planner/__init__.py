@@ -8,21 +8,24 @@ and the :class:`FeasibilityGate`.
 """
 
 from ialp.planner.agent import IALPPlanner
-from ialp.planner.core import (
+from ialp.planner.config import (
     NULL_VARIANTS,
     PRESETS,
+    SCORES,
+    SELECTIONS,
     VARIANTS,
-    ActionSelector,
-    Candidate,
-    Decision,
     PlannerConfig,
     planner_config,
 )
+from ialp.planner.decision import Candidate, Decision
 from ialp.planner.gate import FeasibilityGate, Verdict
+from ialp.planner.selector import ActionSelector
 
 __all__ = [
     "NULL_VARIANTS",
     "PRESETS",
+    "SCORES",
+    "SELECTIONS",
     "VARIANTS",
     "ActionSelector",
     "Candidate",

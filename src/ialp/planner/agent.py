@@ -11,11 +11,14 @@ from __future__ import annotations
 from dataclasses import replace
 
 from ialp.augment.augmenter import AugmentConfig, Augmenter
+from ialp.augment.context import PlanningContext
 from ialp.llm import Backend
 from ialp.observation import Observation, SkillResult
 from ialp.pddl.model import Domain, GroundAction, State
-from ialp.planner.core import ActionSelector, Decision, PlannerConfig, PlanningContext
+from ialp.planner.config import PlannerConfig
+from ialp.planner.decision import Decision
 from ialp.planner.examples import worked_examples
+from ialp.planner.selector import ActionSelector
 
 __all__ = ["IALPPlanner"]
 
@@ -73,10 +76,7 @@ class IALPPlanner:
                 candidates=(),
                 rounds=0,
                 problem="",
-                llm_calls=aug.llm_calls,
-                prompt_tokens=aug.prompt_tokens,
-                cached_tokens=aug.cached_tokens,
-                completion_tokens=aug.completion_tokens,
+                usage=aug.usage,
                 seconds=aug.seconds,
                 config=self.config.label(),
                 augment=aug.record,
@@ -91,10 +91,7 @@ class IALPPlanner:
         self._last_action = d.action
         return replace(
             d,
-            llm_calls=d.llm_calls + aug.llm_calls,
-            prompt_tokens=d.prompt_tokens + aug.prompt_tokens,
-            cached_tokens=d.cached_tokens + aug.cached_tokens,
-            completion_tokens=d.completion_tokens + aug.completion_tokens,
+            usage=d.usage + aug.usage,
             facts=aug.facts,
             augment=aug.record,
         )
