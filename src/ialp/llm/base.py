@@ -20,18 +20,20 @@ continuations of a prefix. The contract, for every backend:
 
 from __future__ import annotations
 
+import contextlib
 import math
 import threading
 import time
-from collections.abc import Sequence
+from collections.abc import Iterator, Sequence
 from dataclasses import dataclass
-from typing import Protocol, runtime_checkable
+from typing import Any, Protocol, runtime_checkable
 
 from ialp.errors import BackendError, ConfigError
 from ialp.llm.types import BackendStats, Completion, Prompt, Scored, as_chat, is_chat
 
 __all__ = [
     "Backend",
+    "BackendBase",
     "GenerateArgs",
     "StatsCounter",
     "check_continuations",
@@ -69,6 +71,81 @@ class Backend(Protocol):
     def stats(self) -> BackendStats: ...
 
     def close(self) -> None: ...
+
+
+class BackendBase:
+    """What every backend does the same way: ``generate`` checks its arguments once, answers
+    ``choices=`` by scoring them, and calls the backend's own sampler; ``score`` checks the
+    prefix and continuations once and calls the backend's own scorer.
+
+    A backend implements ``_sample(prompt, args, t0) -> list[Completion]`` (``args`` are the
+    checked :class:`GenerateArgs`; ``t0`` the call's start) and ``_score(prefix,
+    continuations, include_end) -> list[Scored]``, and may override ``_enter(kind, prompt,
+    detail)`` — a context manager around each call, for locking, the open check, counting or
+    recording — and ``_extra_latency()``.
+    """
+
+    name: str = ""
+    model: str = ""
+
+    def generate(
+        self,
+        prompt: Prompt,
+        *,
+        n: int = 1,
+        max_tokens: int = 48,
+        temperature: float = 1.0,
+        top_p: float = 1.0,
+        stop: Sequence[str] = (),
+        grammar: str | None = None,
+        choices: Sequence[str] | None = None,
+        seed: int | None = None,
+    ) -> list[Completion]:
+        prompt = check_prompt(prompt)
+        args = GenerateArgs.check(
+            n=n,
+            max_tokens=max_tokens,
+            temperature=temperature,
+            top_p=top_p,
+            stop=stop,
+            grammar=grammar,
+            choices=choices,
+            seed=seed,
+        )
+        with self._enter("generate", prompt, args):
+            t0 = time.perf_counter()
+            if args.choices is not None:
+                scored = self._score(prompt, args.choices, include_end=False)
+                return choices_to_completions(
+                    scored,
+                    args.n,
+                    backend=self.name,
+                    model=self.model,
+                    latency_s=time.perf_counter() - t0 + self._extra_latency(),
+                )
+            return self._sample(prompt, args, t0)
+
+    def score(
+        self, prefix: Prompt, continuations: Sequence[str], *, include_end: bool = False
+    ) -> list[Scored]:
+        prefix = check_prompt(prefix)
+        conts = check_continuations(continuations)
+        with self._enter("score", prefix, conts):
+            return self._score(prefix, conts, include_end=include_end)
+
+    # -- what a backend provides -------------------------------------------------------------
+    @contextlib.contextmanager
+    def _enter(self, kind: str, prompt: Prompt, detail: Any) -> Iterator[None]:
+        yield
+
+    def _extra_latency(self) -> float:
+        return 0.0
+
+    def _sample(self, prompt: Prompt, args: GenerateArgs, t0: float) -> list[Completion]:
+        raise NotImplementedError
+
+    def _score(self, prefix: Prompt, conts: Sequence[str], *, include_end: bool) -> list[Scored]:
+        raise NotImplementedError
 
 
 @dataclass(frozen=True)

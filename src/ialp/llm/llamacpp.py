@@ -70,7 +70,7 @@ import os
 import sys
 import threading
 import time
-from collections.abc import Sequence
+from collections.abc import Iterator, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -79,11 +79,9 @@ import numpy as np
 
 from ialp.errors import BackendError, BackendUnavailable, ConfigError
 from ialp.llm.base import (
+    BackendBase,
     GenerateArgs,
     StatsCounter,
-    check_continuations,
-    check_prompt,
-    choices_to_completions,
     derive_seed,
 )
 from ialp.llm.chat import ChatTemplate, JinjaChatTemplate, PlainChatTemplate
@@ -203,7 +201,7 @@ class _Sample:
     cut: int | None = None  # byte length of the text when a stop string cut it
 
 
-class LlamaCppBackend:
+class LlamaCppBackend(BackendBase):
     """Embedded llama.cpp backend (see the module documentation)."""
 
     name = "llama-cpp"
@@ -467,78 +465,50 @@ class LlamaCppBackend:
 
     # -- generation --------------------------------------------------------------------------
 
-    def generate(
-        self,
-        prompt: Prompt,
-        *,
-        n: int = 1,
-        max_tokens: int = 48,
-        temperature: float = 1.0,
-        top_p: float = 1.0,
-        stop: Sequence[str] = (),
-        grammar: str | None = None,
-        choices: Sequence[str] | None = None,
-        seed: int | None = None,
-    ) -> list[Completion]:
-        prompt = check_prompt(prompt)
-        args = GenerateArgs.check(
-            n=n,
-            max_tokens=max_tokens,
-            temperature=temperature,
-            top_p=top_p,
-            stop=stop,
-            grammar=grammar,
-            choices=choices,
-            seed=seed,
-        )
+    @contextlib.contextmanager
+    def _enter(self, kind: str, prompt: Prompt, detail: Any) -> Iterator[None]:
         with self._lock:
             self._check_open()
-            self._calls += 1
-            t0 = time.perf_counter()
-            if args.choices is not None:
-                scored = self._score(prompt, args.choices, include_end=False)
-                return choices_to_completions(
-                    scored,
-                    args.n,
-                    backend=self.name,
-                    model=self.model,
-                    latency_s=time.perf_counter() - t0,
-                )
-            tokens = self.prompt_tokens(prompt)
-            P = len(tokens)
-            if P + args.max_tokens > self._n_ctx:
-                raise ConfigError(
-                    f"prompt ({P} tokens) + max_tokens ({args.max_tokens}) exceed the context "
-                    f"of {self._n_ctx} tokens (raise n_ctx or lower max_tokens)"
-                )
-            if P + args.n * args.max_tokens >= self._n_ctx:
-                group = max(1, (self._n_ctx - P - 1) // args.max_tokens)
-            else:
-                group = args.n
-            group = 1 if self.options.exact else min(group, self.options.parallel)
-            stops = tuple(args.stop) + (self._template.stops if not isinstance(prompt, str) else ())
-            base_seed = (
-                args.seed if args.seed is not None else derive_seed(self.options.seed, self._calls)
+            if kind == "generate":
+                self._calls += 1
+            yield
+
+    def _sample(self, prompt: Prompt, args: GenerateArgs, t0: float) -> list[Completion]:
+        tokens = self.prompt_tokens(prompt)
+        P = len(tokens)
+        if P + args.max_tokens > self._n_ctx:
+            raise ConfigError(
+                f"prompt ({P} tokens) + max_tokens ({args.max_tokens}) exceed the context "
+                f"of {self._n_ctx} tokens (raise n_ctx or lower max_tokens)"
             )
-            logits, cached = self._prefill(tokens)
-            prefill_s = time.perf_counter() - t0
-            out: list[Completion] = []
-            for start in range(0, args.n, group):
-                idx = list(range(start, min(args.n, start + group)))
-                samples = self._sample_group(P, logits, idx, args, stops, base_seed)
-                for smp in samples:
-                    # only the first answer paid for the prompt; the others reused all of it
-                    out.append(self._completion(smp, P, cached if not out else P, prefill_s))
-            elapsed = time.perf_counter() - t0
-            out = [_with_latency(c, elapsed) for c in out]
-            self._stats.add(
-                calls=1,
-                prompt_tokens=P,
-                cached_tokens=cached,
-                generated_tokens=sum(c.completion_tokens for c in out),
-                seconds=elapsed,
-            )
-            return out
+        if P + args.n * args.max_tokens >= self._n_ctx:
+            group = max(1, (self._n_ctx - P - 1) // args.max_tokens)
+        else:
+            group = args.n
+        group = 1 if self.options.exact else min(group, self.options.parallel)
+        stops = tuple(args.stop) + (self._template.stops if not isinstance(prompt, str) else ())
+        base_seed = (
+            args.seed if args.seed is not None else derive_seed(self.options.seed, self._calls)
+        )
+        logits, cached = self._prefill(tokens)
+        prefill_s = time.perf_counter() - t0
+        out: list[Completion] = []
+        for start in range(0, args.n, group):
+            idx = list(range(start, min(args.n, start + group)))
+            samples = self._sample_group(P, logits, idx, args, stops, base_seed)
+            for smp in samples:
+                # only the first answer paid for the prompt; the others reused all of it
+                out.append(self._completion(smp, P, cached if not out else P, prefill_s))
+        elapsed = time.perf_counter() - t0
+        out = [_with_latency(c, elapsed) for c in out]
+        self._stats.add(
+            calls=1,
+            prompt_tokens=P,
+            cached_tokens=cached,
+            generated_tokens=sum(c.completion_tokens for c in out),
+            seconds=elapsed,
+        )
+        return out
 
     def _sample_group(
         self,
@@ -659,15 +629,6 @@ class LlamaCppBackend:
         )
 
     # -- scoring -----------------------------------------------------------------------------
-
-    def score(
-        self, prefix: Prompt, continuations: Sequence[str], *, include_end: bool = False
-    ) -> list[Scored]:
-        prefix = check_prompt(prefix)
-        conts = check_continuations(continuations)
-        with self._lock:
-            self._check_open()
-            return self._score(prefix, conts, include_end=include_end)
 
     def _score(self, prefix: Prompt, conts: Sequence[str], *, include_end: bool) -> list[Scored]:
         t0 = time.perf_counter()

@@ -37,21 +37,20 @@ errors or results. Endpoints other than api.openai.com may run without one.
 from __future__ import annotations
 
 import base64
+import contextlib
 import logging
 import math
 import os
 import time
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterator, Sequence
 from typing import Any
 from urllib.parse import urlparse
 
 from ialp.errors import BackendError, BackendUnavailable, ConfigError
 from ialp.llm.base import (
+    BackendBase,
     GenerateArgs,
     StatsCounter,
-    check_continuations,
-    check_prompt,
-    choices_to_completions,
     derive_seed,
 )
 from ialp.llm.options import OpenAIOptions
@@ -76,7 +75,7 @@ def _message_payload(m: Message) -> dict[str, Any]:
     }
 
 
-class OpenAIBackend:
+class OpenAIBackend(BackendBase):
     """Talks to an OpenAI-compatible endpoint with the ``openai`` client (see module doc)."""
 
     name = "openai"
@@ -144,41 +143,13 @@ class OpenAIBackend:
 
     # -- generation --------------------------------------------------------------------------
 
-    def generate(
-        self,
-        prompt: Prompt,
-        *,
-        n: int = 1,
-        max_tokens: int = 48,
-        temperature: float = 1.0,
-        top_p: float = 1.0,
-        stop: Sequence[str] = (),
-        grammar: str | None = None,
-        choices: Sequence[str] | None = None,
-        seed: int | None = None,
-    ) -> list[Completion]:
-        prompt = check_prompt(prompt)
-        args = GenerateArgs.check(
-            n=n,
-            max_tokens=max_tokens,
-            temperature=temperature,
-            top_p=top_p,
-            stop=stop,
-            grammar=grammar,
-            choices=choices,
-            seed=seed,
-        )
-        self._calls += 1
-        t0 = time.perf_counter()
-        if args.choices is not None:
-            scored = self.score(prompt, args.choices)
-            return choices_to_completions(
-                scored,
-                args.n,
-                backend=self.name,
-                model=self.model,
-                latency_s=time.perf_counter() - t0,
-            )
+    @contextlib.contextmanager
+    def _enter(self, kind: str, prompt: Prompt, detail: Any) -> Iterator[None]:
+        if kind == "generate":
+            self._calls += 1
+        yield
+
+    def _sample(self, prompt: Prompt, args: GenerateArgs, t0: float) -> list[Completion]:
         extra: dict[str, Any] = {}
         if args.grammar is not None:
             if not self.options.grammar_field:
@@ -333,11 +304,7 @@ class OpenAIBackend:
 
     # -- scoring -----------------------------------------------------------------------------
 
-    def score(
-        self, prefix: Prompt, continuations: Sequence[str], *, include_end: bool = False
-    ) -> list[Scored]:
-        prefix = check_prompt(prefix)
-        conts = check_continuations(continuations)
+    def _score(self, prefix: Prompt, conts: Sequence[str], *, include_end: bool) -> list[Scored]:
         if not isinstance(prefix, str):
             raise BackendError(
                 f"{self.endpoint} ({self.model}) cannot score a chat prefix: the chat API "

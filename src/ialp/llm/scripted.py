@@ -20,21 +20,16 @@ What it does and does not honour:
 
 from __future__ import annotations
 
+import contextlib
 import hashlib
 import re
 import time
-from collections.abc import Callable, Mapping, Sequence
+from collections.abc import Callable, Iterator, Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
 from ialp.errors import BackendError, ConfigError
-from ialp.llm.base import (
-    GenerateArgs,
-    StatsCounter,
-    check_continuations,
-    check_prompt,
-    choices_to_completions,
-)
+from ialp.llm.base import BackendBase, GenerateArgs, StatsCounter
 from ialp.llm.types import BackendStats, Completion, Prompt, Scored, TokenLogprob
 
 __all__ = ["ScriptedBackend", "ScriptedCall", "scripted_tokens"]
@@ -64,7 +59,7 @@ class ScriptedCall:
     kwargs: dict[str, Any] = field(default_factory=dict)
 
 
-class ScriptedBackend:
+class ScriptedBackend(BackendBase):
     """Test double: replays ``replies`` with deterministic log-probabilities (see module doc)."""
 
     name = "scripted"
@@ -118,57 +113,30 @@ class ScriptedBackend:
         if self.closed:
             raise BackendError("the scripted backend was closed")
 
-    def generate(
-        self,
-        prompt: Prompt,
-        *,
-        n: int = 1,
-        max_tokens: int = 48,
-        temperature: float = 1.0,
-        top_p: float = 1.0,
-        stop: Sequence[str] = (),
-        grammar: str | None = None,
-        choices: Sequence[str] | None = None,
-        seed: int | None = None,
-    ) -> list[Completion]:
+    @contextlib.contextmanager
+    def _enter(self, kind: str, prompt: Prompt, detail: Any) -> Iterator[None]:
         self._check_open()
-        prompt = check_prompt(prompt)
-        args = GenerateArgs.check(
-            n=n,
-            max_tokens=max_tokens,
-            temperature=temperature,
-            top_p=top_p,
-            stop=stop,
-            grammar=grammar,
-            choices=choices,
-            seed=seed,
-        )
-        self.calls.append(
-            ScriptedCall(
-                "generate",
-                prompt,
-                {
-                    "n": args.n,
-                    "max_tokens": args.max_tokens,
-                    "temperature": args.temperature,
-                    "top_p": args.top_p,
-                    "stop": args.stop,
-                    "grammar": args.grammar,
-                    "choices": args.choices,
-                    "seed": args.seed,
-                },
-            )
-        )
-        t0 = time.perf_counter()
-        if args.choices is not None:
-            scored = self._score(prompt, args.choices, include_end=False)
-            return choices_to_completions(
-                scored,
-                args.n,
-                backend=self.name,
-                model=self.model,
-                latency_s=time.perf_counter() - t0 + self._latency_s,
-            )
+        if kind == "generate":
+            args = detail
+            kwargs = {
+                "n": args.n,
+                "max_tokens": args.max_tokens,
+                "temperature": args.temperature,
+                "top_p": args.top_p,
+                "stop": args.stop,
+                "grammar": args.grammar,
+                "choices": args.choices,
+                "seed": args.seed,
+            }
+            self.calls.append(ScriptedCall("generate", prompt, kwargs))
+        else:
+            self.calls.append(ScriptedCall("score", prompt, {"continuations": detail}))
+        yield
+
+    def _extra_latency(self) -> float:
+        return self._latency_s
+
+    def _sample(self, prompt: Prompt, args: GenerateArgs, t0: float) -> list[Completion]:
         texts = self._next_texts(prompt, args.n)
         prompt_len = self._prompt_len(prompt)
         out = []
@@ -240,15 +208,6 @@ class ScriptedBackend:
             calls=1, prompt_tokens=prefix_len, scored_tokens=sum(s.n_tokens for s in out)
         )
         return out
-
-    def score(
-        self, prefix: Prompt, continuations: Sequence[str], *, include_end: bool = False
-    ) -> list[Scored]:
-        self._check_open()
-        prefix = check_prompt(prefix)
-        conts = check_continuations(continuations)
-        self.calls.append(ScriptedCall("score", prefix, {"continuations": conts}))
-        return self._score(prefix, conts, include_end=include_end)
 
     def stats(self) -> BackendStats:
         return self._stats.snapshot()
