@@ -2,7 +2,7 @@
 not a conftest, so that it cannot shadow ``tests/llm/conftest.py``'s ``from conftest import``).
 
 * ``smollm2``: the embedded llama.cpp backend with SmolLM2-135M-Instruct (one thread).
-* ``minilm``: an :class:`~ialp.augment.embed.ObjectMatcher` on all-MiniLM-L6-v2.
+* ``minilm``: an :class:`~ialp.augment.matching.ObjectMatcher` on all-MiniLM-L6-v2.
 
 llama.cpp workaround: on some virtual machines the CPU advertises AMX but the hypervisor does
 not enable it; llama.cpp then puts the weights in its AMX buffer type and the first batched
@@ -23,7 +23,8 @@ from functools import lru_cache
 
 import pytest
 
-from ialp.augment.embed import MiniLMEmbedder, ObjectMatcher
+from ialp.augment.embed import MiniLMEmbedder
+from ialp.augment.matching import ObjectMatcher
 
 _PROBE = """
 import llama_cpp

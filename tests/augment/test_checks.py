@@ -12,7 +12,8 @@ from ialp.augment.checks import (
     parse_checks,
     select_checks,
 )
-from ialp.augment.embed import ExactEmbedder, ObjectMatcher
+from ialp.augment.embed import ExactEmbedder
+from ialp.augment.matching import ObjectMatcher
 from ialp.augment.objects import ExtractedObjects, extract_objects, ground_objects
 from ialp.errors import ConfigError, UnknownNameError
 from ialp.llm import make_backend

@@ -7,18 +7,16 @@ import pytest
 from augment_fixtures import minilm  # noqa: F401  (fixture)
 
 from ialp.augment.embed import (
-    DEFAULT_THRESHOLD,
     EMBEDDERS,
     ExactEmbedder,
     LexicalEmbedder,
     MiniLMEmbedder,
-    ObjectMatcher,
     TextEmbedder,
     default_embedder,
     make_embedder,
     normalise_name,
-    task_objects,
 )
+from ialp.augment.matching import DEFAULT_THRESHOLD, ObjectMatcher, task_objects
 from ialp.errors import ConfigError, UnknownNameError
 from ialp.pddl.model import TypedObject
 from ialp.tasks import get_task

@@ -7,7 +7,8 @@ import json
 import pytest
 from augment_fixtures import minilm, smollm2  # noqa: F401  (fixtures)
 
-from ialp.augment.embed import ExactEmbedder, ObjectMatcher
+from ialp.augment.embed import ExactEmbedder
+from ialp.augment.matching import ObjectMatcher
 from ialp.augment.objects import (
     EXAMPLE,
     OBJECT_KEYS,

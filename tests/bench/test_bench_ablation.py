@@ -52,7 +52,8 @@ def test_instruction_space_comes_from_the_extraction_and_adds_missing_goal_objec
     be = ScriptedBackend(
         ['{"object_name": "pill_box", "related_object_name": "drawer", "other_object_names": []}']
     )
-    from ialp.augment.embed import ObjectMatcher, default_embedder
+    from ialp.augment.embed import default_embedder
+    from ialp.augment.matching import ObjectMatcher
 
     objs, record = observation_space(
         t, "instruction", backend=be, matcher=ObjectMatcher(default_embedder("lexical"))

@@ -172,7 +172,8 @@ class Augmenter:
     # --- episode setup ---
     def _get_matcher(self) -> Any:
         if self._matcher is None:
-            from ialp.augment.embed import ObjectMatcher, default_embedder
+            from ialp.augment.embed import default_embedder
+            from ialp.augment.matching import ObjectMatcher
 
             self._matcher = ObjectMatcher(default_embedder(self.config.matcher))
         return self._matcher

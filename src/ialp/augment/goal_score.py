@@ -47,7 +47,7 @@ PREDICATE_GLOSSES: dict[str, str] = {
     "placeable": "there is room to put something on {0}",
 }
 
-#: The object the instruction's "me" refers to (see ``ialp.augment.embed.PRONOUN_ALIASES``):
+#: The object the instruction's "me" refers to (see ``ialp.augment.matching.PRONOUN_ALIASES``):
 #: addressed as "you" in the English reading of a goal.
 SPEAKER = "user"
 

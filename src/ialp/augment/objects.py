@@ -11,7 +11,7 @@ With ``constrained=True`` a GBNF grammar admits only that shape (lower-case name
 :data:`MAX_OTHER_OBJECTS` other objects), so even a 135M model answers valid JSON; the answer
 is validated either way, and an invalid one is an explicit result (``error`` set, raw text
 kept), never an exception. :func:`ground_objects` then matches the names to the objects the
-world reports (:class:`~ialp.augment.embed.ObjectMatcher`).
+world reports (:class:`~ialp.augment.matching.ObjectMatcher`).
 """
 
 from __future__ import annotations
@@ -22,7 +22,7 @@ from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
 
-from ialp.augment.embed import ObjectMatch, ObjectMatcher, task_objects
+from ialp.augment.matching import ObjectMatch, ObjectMatcher, task_objects
 from ialp.errors import ConfigError
 from ialp.llm import Backend, Completion, Message, Prompt
 from ialp.pddl.model import TypedObject

@@ -278,7 +278,8 @@ def run_ablation(
         raise UnknownNameError("observation space", space, SPACES)
     task_list = iter_tasks(tasks)
     if space == "instruction" and matcher is None:
-        from ialp.augment.embed import ObjectMatcher, default_embedder
+        from ialp.augment.embed import default_embedder
+        from ialp.augment.matching import ObjectMatcher
 
         matcher = ObjectMatcher(default_embedder("minilm"))
     objects: dict[str, tuple[TypedObject, ...]] = {}

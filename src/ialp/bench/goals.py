@@ -148,7 +148,8 @@ def run_goal_bench(
     for m in methods:
         if m not in GOAL_METHODS:
             raise UnknownNameError("goal method", m, GOAL_METHODS)
-    from ialp.augment.embed import ObjectMatcher, default_embedder
+    from ialp.augment.embed import default_embedder
+    from ialp.augment.matching import ObjectMatcher
 
     scene, items = load_goal_items(items_path)
     matcher = ObjectMatcher(default_embedder(AugmentConfig().matcher))  # loaded once
