@@ -1,69 +1,18 @@
 """The embedded backend: a GGUF model from a PyPI package, run in-process by llama.cpp.
 
-How it evaluates (the reasons are speed and memory on a small CPU machine):
-
-* **one prompt evaluation, logits only where needed.** ``logits_all`` is never used (it costs
-  gigabytes with a 262k vocabulary). The prompt is evaluated once; log-probabilities come
-  from the logits of the positions whose next token is sampled or scored.
-* **prefix cache.** The tokens held in the KV cache are remembered. A new prompt reuses the
-  longest common token prefix and only the rest is evaluated; a planner prompt whose stable
-  part (system text, domain, examples) comes first pays only for what changed. Every result
-  reports ``prompt_tokens`` and ``cached_tokens``; :meth:`LlamaCppBackend.stats` sums them.
-* **n samples in parallel.** ``generate(n=k)`` shares the prompt's cache cells among ``k``
-  sequences and decodes one token of every live sequence per step in one batch. Sample ``i``
-  draws from its own random stream seeded with ``(seed, i)``.
-* **scoring as a token tree.** ``score(prefix, continuations)`` puts the continuations' tokens
-  into a trie (a shared first token is evaluated once) and evaluates it on top of the cached
-  prefix in one batch, one sequence per continuation; the cache goes back to the prefix after.
-
-What the numbers mean:
-
-* A token's log-probability is the model's own log-softmax at temperature 1 of the raw logits,
-  also under ``temperature``, ``top_p`` and ``grammar``: these change which token is drawn,
-  never the reported value. So a constrained answer's ``logprob`` is what ``score()`` gives the
-  same text, and candidates from different constraints compare fairly.
-* ``score()`` tokenises each continuation on its own (no BOS, special tokens not parsed) and
-  appends it to the prefix tokens. For a chat prefix the reply starts right after the opened
-  assistant turn (SmolLM2: after ``<|im_start|>assistant\\n``; plain template: after
-  ``Assistant:\\n``). With ``include_end=True`` the end-of-turn tokens follow (``<|im_end|>``;
-  plain template: ``\\n\\n``; raw prompts: the model's end-of-sequence token).
-* A generated answer stops at an end-of-generation token (its log-probability goes to
-  ``end_logprob``), at a stop string (text cut before it; a token that straddles the cut stays
-  in ``tokens``), or at ``max_tokens`` (``finish_reason="length"``).
-* ``choices=[...]``: every choice is scored with ``score()`` (``include_end=False``) and the
-  ``n`` best are returned, highest summed log-probability first; nothing is sampled.
-
-Numerical reproducibility (measured with llama.cpp 0.3.36 on AVX-512, see the tests):
-
-* The CPU kernels compute quantised activations, and their results depend on the batch size
-  (one-token batches, and rows outside full blocks of repacked K-quant weights, take other
-  code paths; differences reach 0.3 nat per token). Every batch is therefore padded with a
-  scratch sequence to a multiple of the model's ``batch_multiple``, and flash attention is
-  off (its half-precision sums differ between a prompt evaluated at once and in parts). With
-  that, a prompt gives bit-identical logits whether it was evaluated cold or on top of a
-  cached prefix, so seeded sampling is reproducible across cache histories.
-* What remains is the order of float sums over the cache cells: sequences decoded side by
-  side interleave their cells, and that changes the last bits, which quantisation can
-  amplify. In the default (parallel) mode a sampled candidate's ``logprob`` and ``score()``
-  of its text usually agree to 0.02 nat and differ by up to ~0.2 nat (Gemma) for a
-  ten-token action, and sample ``i`` can depend on ``n``. With ``exact=True`` every sample
-  and every scored continuation runs alone on top of the prefix: results are then
-  bit-identical between ``generate`` and ``score``, independent of ``n`` and of the cache
-  history, at the cost of speed (about 3x for K=4).
-
-Installing the runtime: llama-cpp-python compiles llama.cpp for the build machine. On a CPU
-with AMX inside a VM that does not enable AMX state (this project's 2-core machines), a
-native build dies with SIGILL at the first decode; build it without AMX::
-
-    CMAKE_ARGS="-DGGML_NATIVE=OFF -DGGML_AVX2=ON -DGGML_FMA=ON -DGGML_F16C=ON \\
-      -DGGML_AVX512=ON -DGGML_AVX512_VNNI=ON -DGGML_AMX_TILE=OFF -DGGML_AMX_INT8=OFF \\
-      -DGGML_AMX_BF16=OFF" pip install --no-cache-dir 'llama-cpp-python>=0.3.36'
+It evaluates a prompt once (logits only where a token is sampled or scored; never
+``logits_all``), reuses the longest cached token prefix of the previous call, samples ``n``
+answers in parallel on shared prompt cells, and scores continuations as a token tree on top of
+the cached prefix. Log-probabilities are the model's own at temperature 1, also under
+``temperature``, ``top_p`` and a grammar. How it evaluates, what the numbers mean, its
+numerical reproducibility (as measured) and how to install the runtime on machines that
+advertise AMX are in ``docs/llm.md``. The GBNF grammar sampler is in
+:mod:`ialp.llm.llamacpp_grammar`.
 """
 
 from __future__ import annotations
 
 import contextlib
-import ctypes
 import itertools
 import logging
 import os
@@ -85,6 +34,7 @@ from ialp.llm.base import (
     derive_seed,
 )
 from ialp.llm.chat import ChatTemplate, JinjaChatTemplate, PlainChatTemplate
+from ialp.llm.llamacpp_grammar import GrammarSampler
 from ialp.llm.models import locate_model
 from ialp.llm.options import LlamaCppOptions
 from ialp.llm.sampling import choose_token, logsumexp
@@ -110,88 +60,10 @@ _NEEDED = (
 )
 
 
-class _Grammar:
-    """One GBNF grammar state (a llama.cpp grammar sampler) for one sequence.
-
-    The set of tokens allowed next depends only on the grammar and the text accepted so far,
-    so it is memoised on that pair (``cache``, shared by all samples and calls): the samples
-    of one call, and the steps of a planner, pass through the same states again and again.
-    """
-
-    def __init__(
-        self,
-        lib: Any,
-        vocab: Any,
-        text: str,
-        n_vocab: int,
-        cache: dict[tuple[str, bytes], np.ndarray],
-    ) -> None:
-        self._lib = lib
-        ptr = lib.llama_sampler_init_grammar(vocab, text.encode("utf-8"), b"root")
-        if not ptr:
-            raise ConfigError(
-                "the GBNF grammar does not parse (llama.cpp printed the reason on stderr); "
-                'it needs a \'root\' rule, e.g. root ::= "(" [a-z ]+ ")"'
-            )
-        self._ptr = ptr
-        self._text = text
-        self._n_vocab = n_vocab
-        self._cache = cache
-        self._accepted = b""
-        self._one = (lib.llama_token_data * 1)()
-        self._one_arr = lib.llama_token_data_array(
-            data=ctypes.cast(self._one, lib.llama_token_data_p), size=1, selected=-1, sorted=False
-        )
-
-    def accepts(self, token: int) -> bool:
-        self._one[0].id = token
-        self._one[0].logit = 0.0
-        self._one[0].p = 0.0
-        self._one_arr.size = 1
-        self._one_arr.selected = -1
-        self._lib.llama_sampler_apply(self._ptr, ctypes.byref(self._one_arr))
-        return bool(np.isfinite(self._one[0].logit))
-
-    def allowed(self) -> np.ndarray:
-        key = (self._text, self._accepted)
-        ids = self._cache.get(key)
-        if ids is None:
-            data = np.zeros(
-                self._n_vocab,
-                dtype=np.dtype(
-                    [("id", np.intc), ("logit", np.single), ("p", np.single)], align=True
-                ),
-            )
-            data["id"] = np.arange(self._n_vocab, dtype=np.intc)
-            arr = self._lib.llama_token_data_array(
-                data=data.ctypes.data_as(self._lib.llama_token_data_p),
-                size=self._n_vocab,
-                selected=-1,
-                sorted=False,
-            )
-            self._lib.llama_sampler_apply(self._ptr, ctypes.byref(arr))
-            if arr.size != self._n_vocab:  # the sampler must only mask, never drop entries
-                raise BackendError("the grammar sampler changed the candidate list")
-            ids = np.flatnonzero(np.isfinite(data["logit"]))
-            if len(self._cache) >= 4096:
-                self._cache.pop(next(iter(self._cache)))
-            self._cache[key] = ids
-        return ids
-
-    def accept(self, token: int, piece: bytes) -> None:
-        self._lib.llama_sampler_accept(self._ptr, token)
-        self._accepted += piece
-
-    def close(self) -> None:
-        if self._ptr:
-            self._lib.llama_sampler_free(self._ptr)
-            self._ptr = None
-
-
 @dataclass
 class _Sample:
     rng: np.random.Generator
-    grammar: _Grammar | None
+    grammar: GrammarSampler | None
     ids: list[int]
     logprobs: list[float]
     pieces: list[bytes]
@@ -524,7 +396,9 @@ class LlamaCppBackend(BackendBase):
         try:
             for i in idx:
                 grammar = (
-                    _Grammar(self._lib, self._vocab, args.grammar, self._n_vocab, self._allowed)
+                    GrammarSampler(
+                        self._lib, self._vocab, args.grammar, self._n_vocab, self._allowed
+                    )
                     if args.grammar is not None
                     else None
                 )
