@@ -402,40 +402,24 @@ def cmd_bench_episodes(args: argparse.Namespace, out: Console) -> int:
         raise ConfigError("--vlm has no effect here: the symbolic world has no camera")
     backend = make_llm(args)  # augmentation needs it for every variant
     model = f"{backend.name}:{backend.model}"
+    common: dict[str, Any] = {
+        "tasks": args.tasks or None,
+        "episodes": args.episodes,
+        "skill_failure": args.skill_failure,
+        "percept_noise": args.percept_noise,
+        "seed": args.seed,
+        "max_steps": args.max_steps,
+        "faithful": settings.augment.faithful,
+        "console": out,
+        "goal": settings.augment.goal,
+    }
     try:
-        report = run_episodes(
-            backend,
-            cfg,
-            tasks=args.tasks or None,
-            episodes=args.episodes,
-            skill_failure=args.skill_failure,
-            percept_noise=args.percept_noise,
-            seed=args.seed,
-            max_steps=args.max_steps,
-            faithful=settings.augment.faithful,
-            compare_faithful=args.compare_faithful,
-            console=out,
-            goal=settings.augment.goal,
-        )
-        baselines = []
-        for name in EPISODE_BASELINES if args.baselines else ():
-            if name == cfg.variant:
-                continue
-            baselines.append(
-                run_episodes(
-                    backend,
-                    replace(cfg, variant=name),
-                    tasks=args.tasks or None,
-                    episodes=args.episodes,
-                    skill_failure=args.skill_failure,
-                    percept_noise=args.percept_noise,
-                    seed=args.seed,
-                    max_steps=args.max_steps,
-                    faithful=settings.augment.faithful,
-                    console=out,
-                    goal=settings.augment.goal,
-                )
-            )
+        report = run_episodes(backend, cfg, compare_faithful=args.compare_faithful, **common)
+        baselines = [
+            run_episodes(backend, replace(cfg, variant=name), **common)
+            for name in (EPISODE_BASELINES if args.baselines else ())
+            if name != cfg.variant
+        ]
     finally:
         if backend is not None:
             backend.close()

@@ -238,6 +238,11 @@ def ask_relations(
     return RelationBatch(tuple(facts), calls, tuple(scored_all), tuple(completions), tuple(groups))
 
 
+def _need_llm(name: str, context: PredicateContext) -> None:
+    if context.backend is None:
+        raise ConfigError(f"the promptable predicate {name} needs an LLM: set context.backend")
+
+
 @dataclass(frozen=True)
 class RelationPredicate:
     """``on``/``in`` answered by ``context.backend`` from ``context.instruction`` and
@@ -256,12 +261,7 @@ class RelationPredicate:
     def evaluate(
         self, observation: Observation, args: tuple[str, ...], context: PredicateContext
     ) -> Fact:
-        if context.backend is None:
-            raise ConfigError(
-                f"the promptable predicate {self.name} needs an LLM: set context.backend"
-            )
-        atom = Atom(self.name, tuple(args))
-        return self.evaluate_many(observation, [atom], context).facts[0]
+        return self.evaluate_many(observation, [Atom(self.name, tuple(args))], context).facts[0]
 
     #: atoms of plugins with the same batch key are answered together (one call per pair)
     batch = "relations"
@@ -269,10 +269,7 @@ class RelationPredicate:
     def evaluate_many(
         self, observation: Observation, atoms: Sequence[Atom], context: PredicateContext
     ) -> RelationBatch:
-        if context.backend is None:
-            raise ConfigError(
-                f"the promptable predicate {self.name} needs an LLM: set context.backend"
-            )
+        _need_llm(self.name, context)
         return ask_relations(
             context.backend,
             context.instruction,
@@ -348,10 +345,7 @@ class YesNoPredicate:
     def evaluate_many(
         self, observation: Observation, atoms: Sequence[Atom], context: PredicateContext
     ) -> RelationBatch:
-        if context.backend is None:
-            raise ConfigError(
-                f"the promptable predicate {self.name} needs an LLM: set context.backend"
-            )
+        _need_llm(self.name, context)
         glosses = {self.name: self.gloss} if self.gloss else {}
         return ask_yes_no(context.backend, context.instruction, context.history, atoms, glosses)
 

@@ -367,20 +367,7 @@ class OutcomeLog:
         if not self.path.exists():
             return []
         out = []
-        fields = set(Outcome.__dataclass_fields__)
-        for lineno, line in enumerate(self.path.read_text(encoding="utf-8").splitlines(), 1):
-            if not line.strip():
-                continue
-            try:
-                rec = json.loads(line)
-                outcome = Outcome(**{k: v for k, v in rec.items() if k in fields})
-            except (json.JSONDecodeError, TypeError) as e:
-                raise IalpError(f"{self.path}:{lineno}: not an ablation outcome ({e})") from e
-            if outcome.config not in ABLATION_CONFIGS:
-                raise IalpError(
-                    f"{self.path}:{lineno}: unknown configuration {outcome.config!r} "
-                    f"(known: {', '.join(ABLATION_CONFIGS)})"
-                )
+        for lineno, rec, outcome in _records(self.path):
             want = self._expected(outcome.config)
             differ = [
                 f"{k} {rec.get(k)!r} (this run: {v!r})" for k, v in want.items() if rec.get(k) != v
@@ -416,9 +403,8 @@ class OutcomeLog:
         return json.dumps({**asdict(o), **self._expected(o.config)}) + "\n"
 
 
-def read_outcomes(path: Path) -> list[Outcome]:
-    """Every outcome of an ``outcomes.jsonl`` file, whatever made it (for reporting only:
-    nothing is merged or resumed, so no setting is checked)."""
+def _records(path: Path) -> list[tuple[int, dict[str, Any], Outcome]]:
+    """``(line number, raw record, outcome)`` of every line of an outcomes file."""
     fields = set(Outcome.__dataclass_fields__)
     out = []
     try:
@@ -438,8 +424,14 @@ def read_outcomes(path: Path) -> list[Outcome]:
                 f"{path}:{lineno}: unknown configuration {outcome.config!r} "
                 f"(known: {', '.join(ABLATION_CONFIGS)})"
             )
-        out.append(outcome)
+        out.append((lineno, rec, outcome))
     return out
+
+
+def read_outcomes(path: Path) -> list[Outcome]:
+    """Every outcome of an ``outcomes.jsonl`` file, whatever made it (for reporting only:
+    nothing is merged or resumed, so no setting is checked)."""
+    return [o for _, _, o in _records(path)]
 
 
 def summarize(outcomes: Sequence[Outcome]) -> list[AblationRow]:
