@@ -35,6 +35,7 @@ from ialp.llm.base import (
 )
 from ialp.llm.chat import ChatTemplate, JinjaChatTemplate, PlainChatTemplate
 from ialp.llm.llamacpp_grammar import GrammarSampler
+from ialp.llm.llamacpp_kv import KVCache
 from ialp.llm.models import locate_model
 from ialp.llm.options import LlamaCppOptions
 from ialp.llm.sampling import choose_token, logsumexp
@@ -157,15 +158,21 @@ class LlamaCppBackend(BackendBase):
                 f"llama.cpp could not make a context of {options.n_ctx} tokens for {path}"
             )
         self._ctx = ctx
-        self._n_ctx = llama_cpp.llama_n_ctx(ctx)
-        self._mem = llama_cpp.llama_get_memory(ctx)
-        self._batch = llama_cpp.llama_batch_init(cap, 0, self._n_seq)
+        self._kv = KVCache(
+            llama_cpp,
+            ctx,
+            n_vocab=self._n_vocab,
+            batch_size=cap,
+            n_seq=self._n_seq,
+            multiple=self._multiple,
+            step=self._step,
+            scratch=self._scratch,
+        )
+        self._n_ctx = self._kv.n_ctx
         self._template = self._make_template(template_kind)
         self._eos = self._llm.token_eos()
         self._pieces: dict[int, bytes] = {}
         self._allowed: dict[tuple[str, bytes], np.ndarray] = {}  # grammar state -> tokens
-        self._cached: list[int] = []  # tokens of sequence 0 in the KV cache
-        self._last_logits: tuple[int, np.ndarray] | None = None
         self._lock = threading.RLock()
         self._stats = StatsCounter()
         self._calls = 0
@@ -239,102 +246,6 @@ class LlamaCppBackend(BackendBase):
             self._template.end_text.encode("utf-8"), add_bos=False, special=True
         )
 
-    # -- KV cache ----------------------------------------------------------------------------
-
-    def _decode(self, entries: Sequence[tuple[int, int, Sequence[int], bool]]) -> list[int]:
-        """Decode one batch of ``(token, pos, seq_ids, want_logits)``; return the batch rows
-        that carry logits (read them with :meth:`_logits` before the next decode).
-
-        llama.cpp's CPU kernels depend on the batch size: a one-token batch runs matrix-vector
-        code, and with repacked K-quant weights (Gemma's Q4_K) rows outside full blocks take
-        another path; their logits differ by up to ~0.3 nat. Every batch is therefore padded
-        with tokens of the scratch sequence to a multiple of the model's ``batch_multiple``
-        (found by measuring: SmolLM2 2, Gemma 3 8), so a text gets the same log-probability
-        however the cache was filled and however many sequences ran beside it.
-        """
-        pad = -len(entries) % self._multiple
-        if pad:
-            filler = entries[0][0]
-            entries = [*entries, *((filler, i, (self._scratch,), False) for i in range(pad))]
-        b = self._batch
-        rows = []
-        for i, (tok, pos, seqs, want) in enumerate(entries):
-            b.token[i] = tok
-            b.pos[i] = pos
-            b.n_seq_id[i] = len(seqs)
-            for j, s in enumerate(seqs):
-                b.seq_id[i][j] = s
-            b.logits[i] = 1 if want else 0
-            if want:
-                rows.append(i)
-        b.n_tokens = len(entries)
-        rc = self._lib.llama_decode(self._ctx, b)
-        if pad:
-            self._lib.llama_memory_seq_rm(self._mem, self._scratch, -1, -1)
-        if rc != 0:
-            self._reset_cache()
-            raise BackendError(
-                f"llama.cpp could not decode a batch of {len(entries)} tokens (code {rc}); "
-                f"the context holds {self._n_ctx} tokens"
-            )
-        return rows
-
-    def _logits(self, row: int) -> np.ndarray:
-        ptr = self._lib.llama_get_logits_ith(self._ctx, row)
-        if not ptr:
-            raise BackendError(f"llama.cpp has no logits for batch row {row}")
-        return np.ctypeslib.as_array(ptr, shape=(self._n_vocab,))
-
-    def _reset_cache(self) -> None:
-        self._lib.llama_memory_clear(self._mem, True)
-        self._cached = []
-        self._last_logits = None
-
-    def _drop_sequences(self, seqs: Sequence[int]) -> None:
-        for s in seqs:
-            self._lib.llama_memory_seq_rm(self._mem, s, -1, -1)
-
-    def _prefill(self, tokens: list[int]) -> tuple[np.ndarray, int]:
-        """Bring sequence 0 to ``tokens`` reusing the common prefix; return the logits after
-        the last token and how many tokens were reused."""
-        n = len(tokens)
-        if n >= self._n_ctx:
-            raise ConfigError(
-                f"the prompt has {n} tokens, more than the context of {self._n_ctx} (raise n_ctx)"
-            )
-        common = 0
-        for a, b in zip(self._cached, tokens, strict=False):
-            if a != b:
-                break
-            common += 1
-        saved = self._last_logits
-        if common == n == len(self._cached) and saved is not None and saved[0] == n:
-            return saved[1], n
-        if common == n:
-            common = n - 1  # the last token must run again to give its logits
-        if not self._lib.llama_memory_seq_rm(self._mem, -1, common, -1):
-            self._reset_cache()
-            common = 0
-        self._cached = tokens[:common]
-        self._last_logits = None
-        step = self._step
-        pos = common
-        row = -1
-        while pos < n:
-            chunk = tokens[pos : pos + step]
-            last = pos + len(chunk) == n
-            entries = [
-                (t, pos + i, (0,), last and i == len(chunk) - 1) for i, t in enumerate(chunk)
-            ]
-            rows = self._decode(entries)
-            self._cached.extend(chunk)
-            pos += len(chunk)
-            if last:
-                row = rows[-1]
-        logits = self._logits(row).copy()
-        self._last_logits = (n, logits)
-        return logits, common
-
     # -- generation --------------------------------------------------------------------------
 
     @contextlib.contextmanager
@@ -362,7 +273,7 @@ class LlamaCppBackend(BackendBase):
         base_seed = (
             args.seed if args.seed is not None else derive_seed(self.options.seed, self._calls)
         )
-        logits, cached = self._prefill(tokens)
+        logits, cached = self._kv.prefill(tokens)
         prefill_s = time.perf_counter() - t0
         out: list[Completion] = []
         for start in range(0, args.n, group):
@@ -413,7 +324,7 @@ class LlamaCppBackend(BackendBase):
                     )
                 )
             for s in seqs:
-                self._lib.llama_memory_seq_cp(self._mem, 0, s, 0, P)
+                self._kv.share_prefix(s, P)
             stop_bytes = [s.encode("utf-8") for s in stops]
             for step in range(args.max_tokens):
                 entries = []
@@ -431,14 +342,14 @@ class LlamaCppBackend(BackendBase):
                     live.append(smp)
                 if not entries:
                     break
-                rows = self._decode(entries)
+                rows = self._kv.decode(entries)
                 for smp, row in zip(live, rows, strict=True):
-                    smp.logits = self._logits(row).copy()
+                    smp.logits = self._kv.logits(row).copy()
         finally:
             for smp in samples:
                 if smp.grammar is not None:
                     smp.grammar.close()
-            self._drop_sequences(seqs)
+            self._kv.drop(seqs)
         return samples
 
     def _advance(self, smp: _Sample, args: GenerateArgs, stop_bytes: list[bytes]) -> None:
@@ -520,7 +431,7 @@ class LlamaCppBackend(BackendBase):
                     f"context of {self._n_ctx} tokens"
                 )
             cont_ids.append(ids)
-        prefix_logits, cached = self._prefill(tokens)
+        prefix_logits, cached = self._kv.prefill(tokens)
         logprobs: list[list[float]] = [[] for _ in conts]
         group = 1 if self.options.exact else self.options.parallel
         for start in range(0, len(conts), group):
@@ -603,20 +514,20 @@ class LlamaCppBackend(BackendBase):
         prefix_lse = logsumexp(prefix_logits)
         try:
             for s in used:
-                self._lib.llama_memory_seq_cp(self._mem, 0, s, 0, P)
-            step = self._step
+                self._kv.share_prefix(s, P)
+            step = self._kv.step
             for begin in range(0, len(tokens), step):
                 nodes = range(begin, min(len(tokens), begin + step))
                 entries = [(tokens[i], P + depth[i], seqs[i], needs[i]) for i in nodes]
-                rows = self._decode(entries)
+                rows = self._kv.decode(entries)
                 with_logits = [i for i in nodes if needs[i]]
                 for node, row in zip(with_logits, rows, strict=True):
-                    logits = self._logits(row)
+                    logits = self._kv.logits(row)
                     lse = logsumexp(logits)
                     for t in wanted.get(node, ()):
                         child_lp[(node, t)] = float(logits[t]) - lse
         finally:
-            self._drop_sequences(used)
+            self._kv.drop(used)
         for ids, path, lps in zip(conts, paths, out, strict=True):
             lps.append(float(prefix_logits[ids[0]]) - prefix_lse)
             for a, t in zip(path[:-1], ids[1:], strict=True):
@@ -632,12 +543,12 @@ class LlamaCppBackend(BackendBase):
         """Forget the cached prompt: the next call evaluates its whole prompt."""
         with self._lock:
             self._check_open()
-            self._reset_cache()
+            self._kv.reset()
 
     @property
     def cached_tokens(self) -> int:
         """How many prompt tokens the KV cache holds now."""
-        return len(self._cached)
+        return len(self._kv.tokens)
 
     def stats(self) -> BackendStats:
         return self._stats.snapshot()
@@ -646,7 +557,7 @@ class LlamaCppBackend(BackendBase):
         with self._lock:
             if self._ctx is None:
                 return
-            self._lib.llama_batch_free(self._batch)
+            self._kv.close()
             self._lib.llama_free(self._ctx)
             self._ctx = None
             self._llm.close()
