@@ -285,7 +285,9 @@ def bench_table(results: Sequence[LLMBenchResult]) -> Any:
     from rich.table import Table
 
     k = results[0].k if results else 4
-    table = Table(title=f"LLM backends (K={k} candidates, planner prompt of ~1,500 tokens)")
+    table = Table(
+        title=f"LLM backends (K={k} candidates, the planner prompt of {BENCH_TASK}, 14 objects)"
+    )
     table.add_column("figure")
     for r in results:
         table.add_column(r.target, justify="right")
