@@ -36,6 +36,7 @@ import csv
 import hashlib
 import io
 import json
+import math
 import random
 import statistics
 from collections.abc import Callable, Sequence
@@ -50,7 +51,7 @@ from ialp.errors import ConfigError, IalpError, UnknownNameError
 from ialp.llm import Backend
 from ialp.pddl.logic import atoms_of, holds
 from ialp.pddl.model import GroundAction, State, TypedObject
-from ialp.pddl.oracle import Oracle
+from ialp.pddl.oracle import NextActions, Oracle
 from ialp.pddl.semantics import semantics_for
 from ialp.planner import (
     NULL_VARIANTS,
@@ -59,6 +60,7 @@ from ialp.planner import (
     planner_config,
 )
 from ialp.planner.examples import worked_examples
+from ialp.planner.heuristic import h_add
 from ialp.tasks import Task, iter_tasks
 
 __all__ = [
@@ -249,6 +251,22 @@ def _executable(
         return False
 
 
+def _judge(task: Task, objects: Sequence[TypedObject], state: State) -> Any:
+    """The oracle's optimal next actions: breadth-first search, and Fast Downward where the
+    search space is too large for it (observation sets over all the room's objects)."""
+    oracle = Oracle(task.domain, objects)
+    sem = semantics_for(task.domain, tuple(sorted(set(objects))))
+    if math.isinf(h_add(sem, state, task.goal)):  # relaxed-unreachable: unreachable
+        return NextActions(frozenset({GroundAction("alert")}), None, 0.0)
+    try:
+        return oracle.optimal_next_actions(state, task.goal)
+    except IalpError as e:
+        if "gave up" not in str(e):
+            raise
+        fd = Oracle(task.domain, objects, engine="fast-downward")
+        return fd.optimal_next_actions(state, task.goal)
+
+
 def run_ablation(
     backend: Backend | None,
     *,
@@ -289,10 +307,7 @@ def run_ablation(
         if spaces_out is not None:
             spaces_out[t.name] = {**record, "objects": [o.name for o in objs]}
     sets = {t.name: observation_sets(t, n_obs, seed, objects[t.name]) for t in task_list}
-    judged = {}
-    for t in task_list:
-        oracle = Oracle(t.domain, objects[t.name])
-        judged[t.name] = [oracle.optimal_next_actions(s, t.goal) for s in sets[t.name]]
+    judged = {t.name: [_judge(t, objects[t.name], s) for s in sets[t.name]] for t in task_list}
     outcomes: list[Outcome] = list(done)
     known = {(o.config, o.task, o.index) for o in outcomes}
     for name in names:
