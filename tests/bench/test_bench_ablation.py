@@ -111,3 +111,33 @@ def test_every_config_has_a_distinct_label():
     labels = [c.label() for c in distinct]
     assert all(labels) and len(set(labels)) == len(labels)
     assert {"uniform", "heuristic", "classical"} <= set(ABLATION_CONFIGS)
+
+
+def test_the_judge_needs_no_search_for_relaxed_unreachable_goals_and_falls_back_to_fd(monkeypatch):
+    from ialp.bench import ablation
+    from ialp.errors import PlannerError
+    from ialp.pddl.model import State
+    from ialp.pddl.oracle import Oracle
+
+    t = get_task("place_box")
+    objs = t.relevant_objects()
+    empty = State()  # nothing found: no path anywhere, so h_add is infinite
+    assert not ablation._judge(t, objs, empty).solvable
+    calls = []
+    original = Oracle.optimal_next_actions
+
+    def bfs_gives_up(self, state, goal):
+        calls.append(self.engine)
+        if self.engine == "bfs":
+            raise PlannerError("the oracle gave up after 500000 states")
+        return original(self, state, goal)
+
+    monkeypatch.setattr(Oracle, "optimal_next_actions", bfs_gives_up)
+    names = {o.name for o in objs}
+    start = State.of(a for a in t.init.atoms if set(a.args) <= names)  # solvable: the task
+    judged = ablation._judge(t, objs, start)
+    assert calls == ["bfs", "fast-downward"]
+    assert judged.distance == 6 and {str(a) for a in judged.actions} == {
+        "(move paper_box)",
+        "(move wooden_table)",
+    }  # the same answer as breadth-first search gives
