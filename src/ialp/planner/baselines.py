@@ -13,6 +13,7 @@ import random
 from collections.abc import Callable
 
 from ialp.augment.context import PlanningContext
+from ialp.errors import IalpError
 from ialp.llm import Usage
 from ialp.pddl.model import GroundAction
 from ialp.pddl.oracle import Oracle
@@ -65,9 +66,13 @@ def null_decision(cfg: PlannerConfig, ctx: PlanningContext, t0: float) -> Decisi
 
 
 def classical_decision(cfg: PlannerConfig, ctx: PlanningContext, t0: float) -> Decision:
-    oracle = Oracle(ctx.domain, ctx.objects)
     problem = ctx.problem_text()
-    plan = oracle.plan(ctx.state, ctx.goal)
+    try:
+        plan = Oracle(ctx.domain, ctx.objects).plan(ctx.state, ctx.goal)
+    except IalpError as e:  # a search space too large for breadth-first search
+        if "gave up" not in str(e):
+            raise
+        plan = Oracle(ctx.domain, ctx.objects, engine="fast-downward").plan(ctx.state, ctx.goal)
     if plan is None:
         action, why = GroundAction("alert"), "classical planner: the goal is unreachable"
     elif not plan.actions:
