@@ -50,9 +50,11 @@ no_amx_args() {
 if [[ -z "${CMAKE_ARGS:-}" ]] && grep -q amx_tile /proc/cpuinfo 2>/dev/null; then
   export CMAKE_ARGS="$(no_amx_args)"
 fi
+# Pinned to 0.3.36: the figures and the bit-exactness tests were made with it; 0.3.38 changes
+# exact-mode log-probabilities by ~3e-5 (tests/llm/test_llm_llamacpp.py shows it).
 if ! "$VENV/bin/python" -c "import llama_cpp" >/dev/null 2>&1; then
   say "building llama-cpp-python (about 9 minutes on 2 cores, once)"
-  "$VENV/bin/python" -m pip install $quiet "llama-cpp-python[server]>=0.3.36"
+  "$VENV/bin/python" -m pip install $quiet "llama-cpp-python[server]==0.3.36"
 fi
 if ! "$VENV/bin/python" -c "import torch" >/dev/null 2>&1; then
   # CPU build of PyTorch for the text-embedding model (on this kind of machine the wheel is
@@ -77,7 +79,7 @@ if ! "$VENV/bin/python" -c "$probe" >/dev/null 2>&1; then
   say "llama-cpp-python cannot decode on this CPU: rebuilding it without AMX (about 9 minutes)"
   export CMAKE_ARGS="$(no_amx_args)"
   "$VENV/bin/python" -m pip install $quiet --no-cache-dir --force-reinstall --no-deps \
-    "llama-cpp-python>=0.3.36"
+    "llama-cpp-python==0.3.36"
   "$VENV/bin/python" -c "$probe" >/dev/null
 fi
 say "done: $VENV/bin/ialp"
