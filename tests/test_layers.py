@@ -27,10 +27,12 @@ LAYERS = {
     "ialp.planner": 6,
     "ialp.loop": 7,
     "ialp.world": 7,
+    "ialp.sim": 7,
     "ialp.bench": 8,
     "ialp.settings": 9,
     "ialp.cli": 9,
     "ialp.cli_loop": 9,
+    "ialp.cli_sim": 9,
 }
 #: Same-layer imports across packages that the design allows.
 BESIDE = {("ialp.loop", "ialp.world"), ("ialp.cli_loop", "ialp.settings")}

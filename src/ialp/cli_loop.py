@@ -271,7 +271,25 @@ def cmd_run(args: argparse.Namespace, out: Console) -> int:
         f"wall {time.perf_counter() - t_start:.1f} s"
     )
     out.print(f"trace: {trace}")
+    episode_files(world, trace, frames=args.save_frames, out=out)
+    world.close()
     return 0 if res.success else 1
+
+
+def episode_files(world: Any, trace: Path, *, frames: bool, out: Console) -> None:
+    """After an episode in a world with a camera: the frames (when asked) next to the trace
+    and the top-down map of the room with the robot's path."""
+    if not hasattr(world, "frames_log"):
+        if frames:
+            out.print(f"[yellow]--save-frames: the {world.name} world has no camera[/yellow]")
+        return
+    from ialp.sim.report import save_frames, top_down_map
+
+    stem = trace.with_suffix("")
+    if frames:
+        files = save_frames(world, Path(f"{stem}-frames"))
+        out.print(f"frames: {len(files)} images in {stem}-frames/")
+    out.print(f"map: {top_down_map(world, Path(f'{stem}-map.png'))}")
 
 
 def _default_trace(task: str) -> Path:
@@ -460,6 +478,11 @@ def register(sub: argparse._SubParsersAction, bsub: argparse._SubParsersAction) 
     s.add_argument("--max-steps", type=int, help="step limit of the episode (default 25)")
     s.add_argument("--seed", type=int, default=0)
     s.add_argument("--trace", help="trace file (default: runs/TASK-TIME.jsonl)")
+    s.add_argument(
+        "--save-frames",
+        action="store_true",
+        help="write the camera images of each step next to the trace (worlds with a camera)",
+    )
     add_llm_options(s)
     add_planner_options(s)
     s.set_defaults(func=cmd_run)

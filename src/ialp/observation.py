@@ -74,6 +74,7 @@ FAILURES: Mapping[str, str] = {
     "no_path": "no path to {0} was found",
     "blocked": "the motion towards {0} was stopped: something was in the way",
     "no_free_surface": "no free place was found on {0}",
+    "not_placed": "{0} did not stay where it was put down",
     "already_there": "the robot is already at {0}",
     "already_seen": "{0} is already in view",
     "already_open": "{0} is already open",
@@ -85,7 +86,9 @@ FAILURES: Mapping[str, str] = {
 def describe_failure(failure: str, about: tuple[str, ...] = ()) -> str:
     """The canonical text of a failure code (what the planner reads)."""
     if failure not in FAILURES:
-        raise UnknownNameError("skill failure", failure, FAILURES)
+        err = UnknownNameError("skill failure", failure, FAILURES)
+        err.args = (f"unknown skill failure {failure!r}; accepted: {', '.join(FAILURES)}",)
+        raise err
     template = FAILURES[failure]
     if "{0}" in template:
         return template.format(about[0].replace("_", " ") if about else "the object")
@@ -154,7 +157,9 @@ class Observation:
 
     ``percepts`` are the outputs of its perception and sensors as :class:`~ialp.facts.Fact`
     values (source ``perception:<mechanism>`` or ``world-sensor:<sensor>``, with evidence and
-    confidence); ``frames`` its camera images; ``visited`` the places it drove to."""
+    confidence); ``frames`` its camera images; ``robot_pose`` where it believes its base is
+    (x, y, yaw in the map frame); ``visited`` the places it drove to; ``proprioception`` its
+    joint positions and gripper closures by name."""
 
     step: int
     objects: tuple[TypedObject, ...]
@@ -164,6 +169,7 @@ class Observation:
     visited: tuple[str, ...] = ()
     last_result: SkillResult | None = None
     world: str = ""
+    proprioception: Mapping[str, float] = field(default_factory=dict)
 
     def percept(self, predicate: str, args: tuple[str, ...]) -> Fact | None:
         """The latest percept about ``(predicate *args)``, if the robot has one."""

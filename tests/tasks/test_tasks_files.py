@@ -209,7 +209,7 @@ def test_init_must_be_a_list(tmp_path):
             r"is not a task field; accepted: goal, reference_plan",
         ),
         ("[state]", "[state]\ngoal = 3", "state.goal", r"is not a task field; accepted: init"),
-        ("[judge]", "[scene]\nx = 1\n[judge]", "scene", r"is not a task field"),
+        ("[judge]", "[room]\nx = 1\n[judge]", "room", r"is not a task field"),
     ],
 )
 def test_unknown_field(tmp_path, old, new, field, pattern):

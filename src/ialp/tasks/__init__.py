@@ -43,7 +43,7 @@ __all__ = [
 ]
 
 _PDDL_NAME = re.compile(r"[A-Za-z][A-Za-z0-9_\-]*")
-_TOP = {"name", "title", "instruction", "domain", "summary", "objects", "state", "judge"}
+_TOP = {"name", "title", "instruction", "domain", "summary", "scene", "objects", "state", "judge"}
 _STATE = {"init"}
 _JUDGE = {"goal", "reference_plan"}
 
@@ -62,6 +62,7 @@ class Task:
     reference_plan: tuple[GroundAction, ...] = ()
     summary: str = ""
     source: str = ""
+    scene: str = ""  # the simulated world's scene (a name or a path); "" = the world's default
 
     def object_names(self) -> list[str]:
         return [o.name for o in self.objects]
@@ -212,6 +213,7 @@ def parse_task(data: dict[str, Any], *, source: str, base: Path | None = None) -
         goal=goal,
         reference_plan=tuple(plan),
         summary=_str(data, "summary", path, required=False),
+        scene=_str(data, "scene", path, required=False),
         source=source,
     )
 

@@ -21,6 +21,11 @@ WORLDS.register(
     "ialp.world.symbolic:make_symbolic_world",
     summary="the domain's semantics as physics, with seeded skill failures and percept noise",
 )
+WORLDS.register(
+    "sim",
+    "ialp.sim.world:make_sim_world",
+    summary="a MuJoCo room with TIAGo++: head RGB-D camera, kinematic skills, physics for objects",
+)
 
 __all__ = [
     "FAILURES",

@@ -1,0 +1,604 @@
+"""The skills of the simulated TIAGo++: one function per action of the room domain.
+
+Each takes the world and the ground action and returns a :class:`~ialp.observation.SkillResult`
+or raises ``_SkillFailure`` with a failure code the skill itself senses (no IK solution: the
+arm could not reach; a collision on the way: blocked; fingers that close on nothing: the
+object slipped). Durations are computed from the motion: path length and turns at the base's
+speed, joint travel at the arm's, fixed times for closing the hand and capturing a frame.
+Seeded noise (``SimConfig.noise``) adds the faults a real robot has: a grasp that slips, a
+base that ends a few centimetres from where it believes it is.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from itertools import pairwise, product
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+from ialp.observation import SkillResult
+from ialp.pddl.model import GroundAction
+from ialp.sim import perception
+from ialp.sim.world import (
+    _ARM_TUCK,
+    BASE_SPEED,
+    GRIPPER_SECONDS,
+    HEAD_SPEED,
+    JOINT_SPEED,
+    SCAN_SECONDS,
+    TURN_SPEED,
+    _Held,
+    _SkillFailure,
+)
+
+if TYPE_CHECKING:
+    from ialp.sim.world import SimWorld
+
+__all__ = ["SKILLS"]
+
+_PENETRATION = 0.015  # deeper contacts than this between robot and scene are collisions
+
+
+class _Clock:
+    def __init__(self) -> None:
+        self.d: dict[str, float] = {}
+
+    def add(self, phase: str, s: float) -> None:
+        self.d[phase] = self.d.get(phase, 0.0) + float(s)
+
+
+def _fail(
+    code: str, action: GroundAction, why: str, clock: _Clock, about: int = 0
+) -> _SkillFailure:
+    return _SkillFailure(code, action.args[about : about + 1], why, clock.d)
+
+
+def _arm_q(w: SimWorld, arm: str) -> np.ndarray:
+    j = w._robot.joints
+    return np.array([j["torso_lift_joint"], *(j[n] for n in w._spec.arm_joints(arm))])
+
+
+def _set_arm(w: SimWorld, arm: str, q: np.ndarray) -> None:
+    j = w._robot.joints
+    j["torso_lift_joint"] = float(q[0])
+    for n, v in zip(w._spec.arm_joints(arm), q[1:], strict=True):
+        j[n] = float(v)
+
+
+def _collisions(w: SimWorld, allowed: set[str]) -> list[tuple[str, float]]:
+    """Robot-scene contacts deeper than the tolerance, except with ``allowed`` objects."""
+    b = w._built
+    d = b.data
+    out = []
+    held = w._held.obj if w._held is not None else None
+    for i in range(d.ncon):
+        c = d.contact[i]
+        b1, b2 = int(b.model.geom_bodyid[c.geom1]), int(b.model.geom_bodyid[c.geom2])
+        r1, r2 = b1 in b.robot_bodies, b2 in b.robot_bodies
+        if r1 == r2:
+            other_body = None
+            if not r1 and held is not None:  # the held object against the scene
+                o1, o2 = b.object_of_body.get(b1), b.object_of_body.get(b2)
+                if held in (o1, o2):
+                    other = o2 if o1 == held else o1
+                    if (
+                        other
+                        and other not in allowed
+                        and other != "floor"
+                        and -c.dist > _PENETRATION
+                    ):
+                        out.append((other, -c.dist))
+            _ = other_body
+            continue
+        other = b.object_of_body.get(b2 if r1 else b1)
+        if other is None or other in allowed or other == "floor" or other == held:
+            continue
+        if -c.dist > _PENETRATION:
+            out.append((other, float(-c.dist)))
+    return out
+
+
+def _move_arm(
+    w: SimWorld,
+    arm: str,
+    target: np.ndarray,
+    allowed: set[str],
+    clock: _Clock,
+    action: GroundAction,
+    steps: int = 8,
+    check: bool = True,
+) -> None:
+    """Interpolate the torso and ``arm`` to ``target``, checking collisions at each waypoint;
+    on a collision the arm stays at the last free waypoint and the skill fails (blocked)."""
+    q0 = _arm_q(w, arm)
+    travel = float(np.max(np.abs(target - q0)))
+    last = q0
+    for k in range(1, steps + 1):
+        q = q0 + (target - q0) * k / steps
+        _set_arm(w, arm, q)
+        w._apply_robot()
+        hits = _collisions(w, allowed) if check else []
+        if hits:
+            _set_arm(w, arm, last)
+            w._apply_robot()
+            clock.add("manipulation", travel * k / steps / JOINT_SPEED)
+            w._private["collision"] = hits[:3]
+            raise _fail("blocked", action, f"arm {arm} hit {hits[0][0]}", clock)
+        last = q
+    clock.add("manipulation", travel / JOINT_SPEED)
+
+
+def _tuck(w: SimWorld, arm: str, clock: _Clock, action: GroundAction) -> None:
+    q = np.array([w._robot.joints["torso_lift_joint"], *_ARM_TUCK])
+    _move_arm(w, arm, q, set(), clock, action, check=False)  # unchecked: never raises
+
+
+def _hand_contacts(w: SimWorld, obj: str, arm: str) -> set[int]:
+    b = w._built
+    geoms = set(b.object_geoms(obj))
+    hand = b.hand_bodies.get(arm, set())
+    touched = set()
+    for i in range(b.data.ncon):
+        c = b.data.contact[i]
+        g1, g2 = int(c.geom1), int(c.geom2)
+        for g, other in ((g1, g2), (g2, g1)):
+            if g in geoms and int(b.model.geom_bodyid[other]) in hand:
+                touched.add(int(b.model.geom_bodyid[other]))
+    return touched
+
+
+def _close_hand(w: SimWorld, arm: str, clock: _Clock, to: float = 1.0) -> None:
+    w._closure[arm] = to
+    w._apply_robot()
+    clock.add("manipulation", GRIPPER_SECONDS)
+
+
+def _open_hand(w: SimWorld, arm: str, clock: _Clock) -> None:
+    w._closure[arm] = 0.0
+    w._apply_robot()
+    clock.add("manipulation", GRIPPER_SECONDS * 0.6)
+
+
+def _look_at(w: SimWorld, p: np.ndarray, clock: _Clock) -> None:
+    local = w.base_frame_point(p)
+    head = np.array([0.18, 0.0, 1.1 + w._robot.joints["torso_lift_joint"]])
+    v = local - head
+    pan = float(np.clip(math.atan2(v[1], v[0]), -1.3, 1.3))
+    tilt = float(np.clip(math.atan2(v[2], math.hypot(v[0], v[1])), -1.0, 0.75))
+    j = w._robot.joints
+    travel = max(abs(pan - j["head_1_joint"]), abs(tilt - j["head_2_joint"]))
+    j["head_1_joint"], j["head_2_joint"] = pan, tilt
+    w._apply_robot()
+    clock.add("perception", travel / HEAD_SPEED)
+
+
+def _drive(w: SimWorld, pose: np.ndarray, clock: _Clock, action: GroundAction, target: str) -> None:
+    start = w._true_base()
+    path = w._grid.path(tuple(start[:2]), tuple(pose[:2]))
+    if path is None:
+        raise _fail("no_path", action, f"no path from {start[:2]} to {pose[:2]}", clock)
+    pts = np.asarray(path.points)
+    turn = 0.0
+    heading = start[2]
+    for a, b in pairwise(pts):
+        if np.linalg.norm(b - a) < 1e-6:
+            continue
+        h = math.atan2(b[1] - a[1], b[0] - a[0])
+        turn += abs(_wrap(h - heading))
+        heading = h
+    turn += abs(_wrap(pose[2] - heading))
+    clock.add("navigation", path.length / BASE_SPEED + turn / TURN_SPEED)
+    w.path_log.extend((float(x), float(y)) for x, y in pts[1:])
+    w._robot.base = np.array(pose, float)
+    if w.config.noise and w.config.localisation > 0:
+        err = w._rng.normal(0.0, w.config.localisation, 2)
+        yaw_err = w._rng.normal(0.0, math.radians(2.0) * w.config.localisation / 0.03)
+        w._base_error = np.array([err[0], err[1], yaw_err])
+        w._private["localisation_error"] = [round(float(v), 3) for v in w._base_error]
+    else:
+        w._base_error = np.zeros(3)
+    w._apply_robot()
+    w._grid.invalidate()
+
+
+def _wrap(a: float) -> float:
+    return (a + math.pi) % (2 * math.pi) - math.pi
+
+
+def _require_seen(w: SimWorld, action: GroundAction, obj: str, about: int = 0) -> None:
+    """What the skill checks with its own sensors first: the robot stands near ``obj`` (its
+    localisation) and has segmented it in the current view (its last scan)."""
+    if not perception.near(w, obj):
+        raise _fail("too_far", action, f"not near {obj}", _Clock(), about)
+    if obj not in w._detected and not (w._held is not None and w._held.obj == obj):
+        raise _fail("not_seen", action, f"{obj} not segmented since the last move", _Clock(), about)
+
+
+# --- the skills -------------------------------------------------------------------------------
+def move(w: SimWorld, action: GroundAction) -> SkillResult:
+    (target,) = action.args
+    clock = _Clock()
+    if perception.near(w, target):
+        raise _fail("already_there", action, f"already near {target}", clock)
+    for arm in w._spec.arms:
+        if w._held is None or arm not in w._held.arms:
+            _tuck(w, arm, clock, action)
+    poses = w.approach_poses(target)
+    if not poses:
+        raise _fail("no_path", action, f"no free base pose faces {target}", clock)
+    _drive(w, poses[0], clock, action, target)
+    w._detected.clear()
+    j = w._robot.joints
+    j["head_1_joint"], j["head_2_joint"] = 0.0, -0.3
+    w._apply_robot()
+    w._visited.append(target)
+    return SkillResult(action, True, durations=clock.d)
+
+
+def scan(w: SimWorld, action: GroundAction) -> SkillResult:
+    (target,) = action.args
+    clock = _Clock()
+    if target in w._detected:
+        raise _fail("already_seen", action, f"{target} is segmented already", clock)
+    if not perception.near(w, target):
+        raise _fail("too_far", action, f"not near {target}", clock)
+    lo, hi = w.object_aabb(target)
+    _look_at(w, (lo + hi) / 2, clock)
+    frame = w.render()
+    w.frames_log.append((w._step, f"scan {target}", frame))
+    clock.add("perception", SCAN_SECONDS)
+    ids = [i for i, n in frame.labels.items() if n == target]
+    pixels = int(np.isin(frame.segmentation, ids).sum()) if ids else 0
+    w._private["pixels"] = pixels
+    if pixels < 30:
+        raise _fail("not_seen", action, f"{pixels} pixels of {target}", clock)
+    w._detected.add(target)
+    return SkillResult(action, True, durations=clock.d)
+
+
+def grasp(w: SimWorld, action: GroundAction) -> SkillResult:
+    (obj,) = action.args
+    clock = _Clock()
+    so = w._built.scene.object(obj)
+    if w._held is not None:
+        raise _fail("gripper_full", action, f"holding {w._held.obj}", clock)
+    if not so.free:
+        raise _fail("not_graspable", action, f"{obj} is not a loose object", clock)
+    _require_seen(w, action, obj)
+    if perception.enclosed_in_closed(w, obj):
+        raise _fail("not_seen", action, f"{obj} is inside a closed drawer", clock)
+    if so.type == "heavy":
+        return _grasp_two(w, action, obj, clock)
+    if not perception.fits_hand(w, obj):
+        raise _fail("not_graspable", action, f"{obj} is wider than the hand", clock)
+    tried = 0
+    for arm in w._spec.arms:
+        for p, a in perception.grasp_candidates(w, obj, arm):
+            pre = p - 0.12 * a
+            ik_pre = w.ik(arm, pre, a)
+            ik_at = w.ik(arm, p, a)
+            if not (ik_pre.ok and ik_at.ok):
+                continue
+            tried += 1
+            try:
+                _move_arm(w, arm, ik_pre.q, {obj}, clock, action)
+                support = so.on or so.inside
+                allowed = {obj} | ({support} if support else set()) | _resting_on(w, obj)
+                _move_arm(w, arm, ik_at.q, allowed, clock, action, steps=5)
+            except _SkillFailure:
+                _tuck(w, arm, clock, action)
+                continue
+            _close_hand(w, arm, clock)
+            touched = _hand_contacts(w, obj, arm)
+            w._private["hand_links_touching"] = len(touched)
+            if len(touched) < 2:
+                _open_hand(w, arm, clock)
+                _move_arm(w, arm, ik_pre.q, {obj}, clock, action, check=False)
+                _tuck(w, arm, clock, action)
+                continue
+            hand = w._hand_T(arm)
+            rot = w.hand_rotation_base(arm)
+            w._held = _Held(obj, (arm,), np.linalg.inv(hand) @ w.object_T(obj), {arm: rot})
+            lift = w.ik(arm, p + np.array([0, 0, 0.08]), a, rotation=rot)
+            if lift.ok:
+                _move_arm(w, arm, lift.q, {obj}, clock, action, check=False)
+            if w.config.noise and w._rng.random() < w.config.slip:
+                w._held = None
+                _open_hand(w, arm, clock)
+                w._settle(w.config.settle_seconds)
+                w._private["injected"] = "slip"
+                _tuck(w, arm, clock, action)
+                w._rasterise(w._grid)
+                raise _fail("grasp_slipped", action, "injected slip", clock)
+            _carry(w, arm, clock, action)
+            w._rasterise(w._grid)
+            return SkillResult(action, True, durations=clock.d)
+    if tried:
+        raise _fail("grasp_slipped", action, "the hand closed without holding", clock)
+    raise _fail("not_in_reach", action, "no IK solution for any grasp", clock)
+
+
+def _resting_on(w: SimWorld, obj: str) -> set[str]:
+    return {
+        o.name for o in w._built.scene.objects if o.takes_objects and w._rests(obj, o.name, "on")
+    }
+
+
+def _carry(w: SimWorld, arm: str, clock: _Clock, action: GroundAction) -> None:
+    """Bring the held object close to the body for driving."""
+    p = w._base_T() @ np.array([0.5, -0.25 if arm == "right" else 0.25, 0.95, 1.0])
+    x = w._hand_T(arm)[:3, 0]
+    rot = w._held.hand_rot.get(arm) if w._held is not None else None
+    r = w.ik(arm, p[:3], x, rotation=rot)
+    if r.ok:
+        _move_arm(w, arm, r.q, set(), clock, action, check=False)
+
+
+def _grasp_two(w: SimWorld, action: GroundAction, obj: str, clock: _Clock) -> SkillResult:
+    if len(w._spec.arms) < 2:
+        raise _fail("not_graspable", action, "a heavy object needs two arms", clock)
+    sols = w.two_hand_solutions(obj)
+    if sols is None:
+        raise _fail("not_in_reach", action, "no two-arm IK solution", clock)
+    for arm, (pre, _at, _p, _a) in sols.items():
+        _move_arm(w, arm, pre, {obj}, clock, action, check=False)
+    for arm, (_pre, at, _p, _a) in sols.items():
+        _move_arm(w, arm, at, {obj}, clock, action, steps=5, check=False)
+        _close_hand(w, arm, clock, to=0.6)
+    touching = {arm: len(_hand_contacts(w, obj, arm)) for arm in sols}
+    w._private["hand_links_touching"] = touching
+    if min(touching.values()) < 1:
+        for arm in sols:
+            _open_hand(w, arm, clock)
+            _tuck(w, arm, clock, action)
+        raise _fail("grasp_slipped", action, "a hand does not touch the object", clock)
+    first = next(iter(sols))
+    rots = {arm: w.hand_rotation_base(arm) for arm in sols}
+    w._held = _Held(obj, tuple(sols), np.linalg.inv(w._hand_T(first)) @ w.object_T(obj), rots)
+    _raise_both(w, 0.12, clock, action)
+    w._rasterise(w._grid)
+    return SkillResult(action, True, durations=clock.d)
+
+
+def _raise_both(w: SimWorld, dz: float, clock: _Clock, action: GroundAction) -> bool:
+    if w._held is None:
+        return False
+    qs = {}
+    for arm in w._held.arms:
+        T = w._hand_T(arm)
+        r = w.ik(arm, T[:3, 3] + np.array([0, 0, dz]), T[:3, 0], rotation=w._held.hand_rot.get(arm))
+        if not r.ok:
+            return False
+        qs[arm] = r.q
+    torso = min(q[0] for q in qs.values())
+    for arm, q in qs.items():
+        q = q.copy()
+        q[0] = torso
+        _move_arm(w, arm, q, set(), clock, action, check=False)
+    return True
+
+
+def _put(w: SimWorld, action: GroundAction, sideways: bool) -> SkillResult:
+    obj, surface = action.args
+    clock = _Clock()
+    if w._held is None or w._held.obj != obj:
+        raise _fail("gripper_empty", action, f"not holding {obj}", clock)
+    _require_seen(w, action, surface, about=1)
+    spots = perception.find_spots(w, surface, obj)
+    if not spots:
+        raise _fail("no_free_surface", action, f"no free spot on {surface}", clock, about=1)
+    held = w._held
+    lo, hi = w.object_aabb(obj)
+    first = held.arms[0]
+    others = {arm: np.linalg.inv(w._hand_T(first)) @ w._hand_T(arm) for arm in held.arms}
+    B = w._base_T()[:3, :3]
+    for (spot, _clear), turn in product(spots[:6], (0.0, 0.4, -0.4, 0.8, -0.8)):
+        c, s_ = math.cos(turn), math.sin(turn)
+        Rz = np.array([[c, -s_, 0.0], [s_, c, 0.0], [0.0, 0.0, 1.0]])
+        R1 = B @ Rz @ held.hand_rot.get(first, w.hand_rotation_base(first))
+        # where the first hand must be for the object's bottom to sit just above the spot
+        bottom = np.array([(lo[0] + hi[0]) / 2, (lo[1] + hi[1]) / 2, lo[2]])
+        off = B @ Rz @ B.T @ (bottom - w._hand_T(first)[:3, 3])
+        hand1 = spot + np.array([0.0, 0.0, 0.012]) - off
+        plan = {}
+        for arm in held.arms:
+            T1 = np.eye(4)
+            T1[:3, :3], T1[:3, 3] = R1, hand1
+            Ta = T1 @ others[arm]
+            # one hand keeps its whole orientation (the object stays upright); two hands
+            # keep their approach axes only (their common rotation is over-constrained)
+            rot = B.T @ Ta[:3, :3] if len(held.arms) == 1 else None
+            a = Ta[:3, 0]
+            at = w.ik(arm, Ta[:3, 3], a, rotation=rot)
+            if sideways:
+                back = -np.array([a[0], a[1], 0.0]) / (np.linalg.norm(a[:2]) or 1)
+                pre = w.ik(arm, Ta[:3, 3] + 0.12 * back, a, rotation=rot)
+            else:
+                pre = w.ik(arm, Ta[:3, 3] + np.array([0, 0, 0.08]), a, rotation=rot)
+            if not (at.ok and pre.ok):
+                break
+            plan[arm] = (pre.q, at.q)
+        if len(plan) != len(held.arms):
+            continue
+        try:
+            for arm, (pre, _at) in plan.items():
+                _move_arm(w, arm, pre, {surface}, clock, action)
+            for arm, (_pre, at) in plan.items():
+                _move_arm(w, arm, at, {surface}, clock, action, steps=5)
+        except _SkillFailure:
+            continue
+        w._held = None
+        for arm in plan:
+            _open_hand(w, arm, clock)
+        w._settle(0.05)
+        for arm, (pre, _at) in plan.items():
+            _move_arm(w, arm, pre, set(), clock, action, check=False)
+            _tuck(w, arm, clock, action)
+        w._settle(w.config.settle_seconds)
+        w._rasterise(w._grid)
+        if not w._rests(obj, surface, "on"):
+            w._private["came_to_rest"] = [round(float(v), 3) for v in w.object_T(obj)[:3, 3]]
+            raise _fail("not_placed", action, f"{obj} did not stay on {surface}", clock)
+        return SkillResult(action, True, durations=clock.d)
+    raise _fail("not_in_reach", action, f"no IK solution to put {obj} on {surface}", clock, about=1)
+
+
+def place(w: SimWorld, action: GroundAction) -> SkillResult:
+    return _put(w, action, sideways=False)
+
+
+def insert(w: SimWorld, action: GroundAction) -> SkillResult:
+    return _put(w, action, sideways=True)
+
+
+def lift(w: SimWorld, action: GroundAction) -> SkillResult:
+    obj = action.args[0]
+    if w._held is not None and w._held.obj == obj and len(w._held.arms) < 2:
+        clock = _Clock()
+        raise _fail("not_graspable", action, "lift needs the object in both hands", clock)
+    return _put(w, action, sideways=False)
+
+
+def _articulate(w: SimWorld, action: GroundAction, goal: float, *, grip: bool) -> SkillResult:
+    """Move a drawer or door joint towards ``goal`` with the hand on its handle; stop where
+    the arm can no longer follow."""
+    (obj,) = action.args
+    clock = _Clock()
+    so = w._built.scene.object(obj)
+    if so.articulation is None:
+        raise _fail("not_graspable", action, f"{obj} has no joint", clock)
+    if grip and w._held is not None:
+        raise _fail("gripper_full", action, f"holding {w._held.obj}", clock)
+    arm = next((a for a in w._spec.arms if w._held is None or a not in w._held.arms), None)
+    if arm is None:
+        raise _fail("gripper_full", action, "no free arm", clock)
+    _require_seen(w, action, obj)
+    adr = w._built.joint_qpos[obj]
+    q0 = float(w._built.data.qpos[adr])
+    front = w.front_axis(obj)
+    h = w.handle_point(obj)
+    a = -front if so.articulation.joint == "slide" else -w.object_T(obj)[:3, 0]
+    start = w.ik(arm, h - 0.03 * a, a)
+    pre = w.ik(arm, h - 0.15 * a, a)
+    if not (start.ok and pre.ok):
+        raise _fail("not_in_reach", action, f"no IK solution to the handle of {obj}", clock)
+    _move_arm(w, arm, pre.q, {obj}, clock, action)
+    _move_arm(w, arm, start.q, {obj}, clock, action, steps=4, check=False)
+    if grip:
+        _close_hand(w, arm, clock, to=0.7)
+    steps = 8
+    reached = q0
+    inside = [o.name for o in w._built.scene.objects if o.free and w._rests(o.name, obj, "in")]
+    for k in range(1, steps + 1):
+        q = q0 + (goal - q0) * k / steps
+        prev_h = w.handle_point(obj)
+        old = w._joint_targets[obj]
+        w._joint_targets[obj] = q
+        w._apply_robot()
+        new_h = w.handle_point(obj)
+        r = w.ik(
+            arm, new_h - 0.03 * (a if so.articulation.joint == "slide" else -w.front_axis(obj)), a
+        )
+        if not r.ok:
+            w._joint_targets[obj] = old
+            w._apply_robot()
+            break
+        _set_arm(w, arm, r.q)
+        for o in inside:  # what lies in a drawer rides along
+            adr_o = w._built.free_qpos[o]
+            w._built.data.qpos[adr_o : adr_o + 3] += new_h - prev_h
+        w._apply_robot()
+        reached = q
+    clock.add("manipulation", abs(reached - q0) / 0.1 + 2.0)
+    if grip:
+        _open_hand(w, arm, clock)
+    _move_arm(w, arm, pre.q, set(), clock, action, check=False)
+    _tuck(w, arm, clock, action)
+    w._settle(0.3)
+    w._rasterise(w._grid)
+    w._private["joint"] = round(reached, 3)
+    opened = perception.is_open(w, obj)
+    if (goal > q0 and not opened) or (goal <= q0 and abs(reached - goal) > 0.02):
+        raise _fail("blocked", action, f"{obj} stopped at {reached:.2f}", clock)
+    return SkillResult(action, True, durations=clock.d)
+
+
+def pull(w: SimWorld, action: GroundAction) -> SkillResult:
+    so = w._built.scene.object(action.args[0])
+    if so.articulation is None or so.articulation.joint != "slide":
+        raise _fail("not_graspable", action, "pull opens drawers", _Clock())
+    if perception.is_open(w, so.name):
+        raise _fail("already_open", action, "open", _Clock())
+    return _articulate(w, action, so.articulation.range[1], grip=True)
+
+
+def rotate(w: SimWorld, action: GroundAction) -> SkillResult:
+    so = w._built.scene.object(action.args[0])
+    if so.articulation is None or so.articulation.joint != "hinge":
+        raise _fail("not_graspable", action, "rotate opens hinged objects", _Clock())
+    if perception.is_open(w, so.name):
+        raise _fail("already_open", action, "open", _Clock())
+    return _articulate(w, action, so.articulation.range[1] * 0.8, grip=True)
+
+
+def push(w: SimWorld, action: GroundAction) -> SkillResult:
+    so = w._built.scene.object(action.args[0])
+    if so.articulation is None:
+        raise _fail("not_graspable", action, "push closes drawers and doors", _Clock())
+    if not perception.is_open(w, so.name):
+        raise _fail("already_closed", action, "closed", _Clock())
+    return _articulate(w, action, so.articulation.range[0], grip=False)
+
+
+def reach(w: SimWorld, action: GroundAction) -> SkillResult:
+    (obj,) = action.args
+    clock = _Clock()
+    _require_seen(w, action, obj)
+    p = w.target_point(obj)
+    a = p - np.array([*w._true_base()[:2], p[2]])
+    a = a / (np.linalg.norm(a) or 1)
+    arm = next((x for x in w._spec.arms if w._held is None or x not in w._held.arms), None)
+    if arm is None:
+        raise _fail("gripper_full", action, "no free arm", clock)
+    r = w.ik(arm, p - 0.02 * a, a)
+    if not r.ok:
+        raise _fail("not_in_reach", action, "no IK solution", clock)
+    _move_arm(w, arm, r.q, {obj}, clock, action)
+    _tuck(w, arm, clock, action)
+    return SkillResult(action, True, durations=clock.d)
+
+
+def adjust(w: SimWorld, action: GroundAction) -> SkillResult:
+    (obj,) = action.args
+    clock = _Clock()
+    _require_seen(w, action, obj)
+    p = w.target_point(obj)
+    poses = w.approach_poses(obj, standoff=(0.45, -0.12))
+    if not poses:
+        raise _fail("blocked", action, "no closer free base pose", clock)
+    _drive(w, poses[0], clock, action, obj)
+    torso = 0.35 if p[2] > 0.95 else (0.0 if p[2] < 0.5 else 0.2)
+    j = w._robot.joints
+    clock.add("manipulation", abs(torso - j["torso_lift_joint"]) / 0.05)
+    j["torso_lift_joint"] = torso
+    _look_at(w, p, clock)
+    return SkillResult(action, True, durations=clock.d)
+
+
+SKILLS: dict[str, Callable[[SimWorld, GroundAction], SkillResult]] = {
+    "move": move,
+    "scan": scan,
+    "grasp": grasp,
+    "place": place,
+    "insert": insert,
+    "lift": lift,
+    "pull": pull,
+    "push": push,
+    "rotate": rotate,
+    "reach": reach,
+    "adjust": adjust,
+}
+
+_ = Any
