@@ -35,7 +35,11 @@ LAYERS = {
     "ialp.cli_sim": 9,
 }
 #: Same-layer imports across packages that the design allows.
-BESIDE = {("ialp.loop", "ialp.world"), ("ialp.cli_loop", "ialp.settings")}
+BESIDE = {
+    ("ialp.loop", "ialp.world"),
+    ("ialp.cli_loop", "ialp.settings"),
+    ("ialp.cli_sim", "ialp.cli_loop"),
+}
 
 
 def _module(path: Path) -> str:

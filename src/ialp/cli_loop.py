@@ -416,15 +416,26 @@ def cmd_bench_episodes(args: argparse.Namespace, out: Console) -> int:
 
     settings = settings_from(args)
     cfg = settings.planner
+    world = args.world or "symbolic"
     if args.vlm:
-        raise ConfigError("--vlm has no effect here: the symbolic world has no camera")
+        raise ConfigError(
+            "--vlm has no effect in bench episodes: its worlds report no images to a VLM"
+        )
+    world_options = _options(args.world_option, "--world-option")
+    if world != "symbolic" and (args.skill_failure is not None or args.percept_noise is not None):
+        raise ConfigError(
+            "--skill-failure/--percept-noise are the symbolic world's; for the "
+            f"{world} world use --world-option (e.g. noise=true)"
+        )
     backend = make_llm(args)  # augmentation needs it for every variant
     model = f"{backend.name}:{backend.model}"
     common: dict[str, Any] = {
         "tasks": args.tasks or None,
         "episodes": args.episodes,
-        "skill_failure": args.skill_failure,
-        "percept_noise": args.percept_noise,
+        "skill_failure": 0.1 if args.skill_failure is None else args.skill_failure,
+        "percept_noise": 0.0 if args.percept_noise is None else args.percept_noise,
+        "world": world,
+        "world_options": world_options,
         "seed": args.seed,
         "max_steps": args.max_steps,
         "faithful": settings.augment.faithful,
@@ -516,11 +527,23 @@ def register(sub: argparse._SubParsersAction, bsub: argparse._SubParsersAction) 
     add_llm_options(b)
     b.set_defaults(func=cmd_bench_ablation)
 
-    b = bsub.add_parser("episodes", help="seeded whole episodes in the symbolic world")
+    b = bsub.add_parser("episodes", help="seeded whole episodes in a world (default: symbolic)")
     b.add_argument("--tasks", nargs="*", help="tasks (default: all five)")
     b.add_argument("--episodes", type=int, default=5, help="episodes per task")
-    b.add_argument("--skill-failure", type=float, default=0.1)
-    b.add_argument("--percept-noise", type=float, default=0.0)
+    b.add_argument("--world", help="world: symbolic (default) or sim")
+    b.add_argument(
+        "--world-option",
+        metavar="KEY=VALUE",
+        action="append",
+        default=[],
+        help="an option of the world (repeatable), e.g. noise=true for sim",
+    )
+    b.add_argument(
+        "--skill-failure", type=float, help="symbolic world: skill failure probability (0.1)"
+    )
+    b.add_argument(
+        "--percept-noise", type=float, help="symbolic world: percept flip probability (0)"
+    )
     b.add_argument("--max-steps", type=int, default=25)
     b.add_argument("--seed", type=int, default=0)
     b.add_argument("--out", default="runs/bench", help="output folder")

@@ -61,8 +61,9 @@ def cmd_replay(args: argparse.Namespace, out: Console) -> int:
             res = world.execute(action)
             wall = time.perf_counter() - t1
             outcome = "[green]ok[/green]" if res.ok else f"[red]{res.reason}[/red]"
-            table.add_row(str(i), str(action), outcome, f"{sum(res.durations.values()):.1f}",
-                          f"{wall:.2f}")  # fmt: skip
+            table.add_row(
+                str(i), str(action), outcome, f"{sum(res.durations.values()):.1f}", f"{wall:.2f}"
+            )
             if not res.ok:
                 failed += 1
                 if not args.keep_going:
@@ -97,22 +98,40 @@ def cmd_bench_sim(args: argparse.Namespace, out: Console) -> int:
         t = time.perf_counter()
         built = build_scene(load_scene("room"))
         builds.append(time.perf_counter() - t)
-    rows.append({"figure": "scene build + compile (room, TIAGo++)", "value": statistics.median(builds),
-                 "unit": "s", "target": "<= 5"})  # fmt: skip
+    rows.append(
+        {
+            "figure": "scene build + compile (room, TIAGo++)",
+            "value": statistics.median(builds),
+            "unit": "s",
+            "target": "<= 5",
+        }
+    )
     _ = built
     world = SimWorld()
     task = get_task("place_box")
     t = time.perf_counter()
     world.reset(task)
-    rows.append({"figure": "first reset (build, kinematics, settle, first frame)",
-                 "value": time.perf_counter() - t, "unit": "s", "target": ""})  # fmt: skip
+    rows.append(
+        {
+            "figure": "first reset (build, kinematics, settle, first frame)",
+            "value": time.perf_counter() - t,
+            "unit": "s",
+            "target": "",
+        }
+    )
     frames = []
     for _ in range(20):
         t = time.perf_counter()
         world.render()
         frames.append(time.perf_counter() - t)
-    rows.append({"figure": f"head frame {world.config.width}x{world.config.height} RGB+depth+seg",
-                 "value": statistics.median(frames) * 1000, "unit": "ms", "target": "<= 50"})  # fmt: skip
+    rows.append(
+        {
+            "figure": f"head frame {world.config.width}x{world.config.height} RGB+depth+seg",
+            "value": statistics.median(frames) * 1000,
+            "unit": "ms",
+            "target": "<= 50",
+        }
+    )
     skill_walls: dict[str, float] = {}
     for name in [t.name for t in iter_tasks(None)]:
         tk = get_task(name)
@@ -125,8 +144,14 @@ def cmd_bench_sim(args: argparse.Namespace, out: Console) -> int:
             world.observe()
     steps = sorted(skill_walls.items(), key=lambda kv: -kv[1])
     all_walls = list(skill_walls.values())
-    rows.append({"figure": "skill step wall time, median over skills (worst of 5 replays)",
-                 "value": statistics.median(all_walls), "unit": "s", "target": "<= 0.5"})  # fmt: skip
+    rows.append(
+        {
+            "figure": "skill step wall time, median over skills (worst of 5 replays)",
+            "value": statistics.median(all_walls),
+            "unit": "s",
+            "target": "<= 0.5",
+        }
+    )
     for k, v in steps:
         rows.append({"figure": f"  {k}", "value": v, "unit": "s", "target": "<= 0.5"})
     world.close()
@@ -160,15 +185,25 @@ def _episode_rows(args: argparse.Namespace, out: Console) -> list[dict[str, Any]
     try:
         for task in iter_tasks(None):
             planner = IALPPlanner(
-                backend, task.domain, PlannerConfig(variant="heuristic"), AugmentConfig(),
+                backend,
+                task.domain,
+                PlannerConfig(variant="heuristic"),
+                AugmentConfig(),
                 task_name=task.name,
-            )  # fmt: skip
+            )
             t = time.perf_counter()
             res = run_episode(world, planner, task, max_steps=25, seed=0)
             wall = time.perf_counter() - t
             out.print(f"{task.name}: success {res.success}, {res.steps} steps, {wall:.1f} s")
-            rows.append({"figure": f"episode {task.name} (heuristic; success {res.success}, "
-                         f"{res.steps} steps)", "value": wall, "unit": "s", "target": ""})  # fmt: skip
+            rows.append(
+                {
+                    "figure": f"episode {task.name} (heuristic; success {res.success}, "
+                    f"{res.steps} steps)",
+                    "value": wall,
+                    "unit": "s",
+                    "target": "",
+                }
+            )
     finally:
         world.close()
         if backend is not None:
@@ -185,8 +220,13 @@ def register(sub: argparse._SubParsersAction, bsub: argparse._SubParsersAction) 
     s.add_argument("task", help="task name (see `ialp tasks`) or a task .toml file")
     s.add_argument("--world", default="sim", help="world to run in (default: sim)")
     s.add_argument("--plan", help="plan file: one action per line, e.g. (move book)")
-    s.add_argument("--world-option", metavar="KEY=VALUE", action="append", default=[],
-                   help="an option of the world (repeatable), e.g. noise=true")  # fmt: skip
+    s.add_argument(
+        "--world-option",
+        metavar="KEY=VALUE",
+        action="append",
+        default=[],
+        help="an option of the world (repeatable), e.g. noise=true",
+    )
     s.add_argument("--seed", type=int, default=0)
     s.add_argument("--keep-going", action="store_true", help="go on after a failed step")
     s.add_argument("--save-frames", action="store_true", help="write the camera images too")
@@ -194,8 +234,12 @@ def register(sub: argparse._SubParsersAction, bsub: argparse._SubParsersAction) 
     s.set_defaults(func=cmd_replay)
 
     b = bsub.add_parser("sim", help="simulator figures: build, frame, skill step, episodes")
-    b.add_argument("--episodes", action=argparse.BooleanOptionalAction, default=True,
-                   help="also run the five tasks with the heuristic planner (default: on)")  # fmt: skip
+    b.add_argument(
+        "--episodes",
+        action=argparse.BooleanOptionalAction,
+        default=True,
+        help="also run the five tasks with the heuristic planner (default: on)",
+    )
     b.add_argument("--out", default="runs/bench", help="output folder")
     add_llm_options(b)
     b.set_defaults(func=cmd_bench_sim)

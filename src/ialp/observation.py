@@ -35,7 +35,9 @@ class CameraFrame:
     ``rgb`` is H×W×3 uint8, ``depth`` H×W float32 in metres, ``segmentation`` H×W int32 ids
     with ``labels`` mapping an id to an object name where the world knows it (simulators do;
     a real robot fills it from its segmentation model). ``intrinsics`` is (fx, fy, cx, cy);
-    ``pose`` the camera pose in the map frame as (x, y, z, qw, qx, qy, qz).
+    ``pose`` the camera pose in the map frame as (x, y, z, qw, qx, qy, qz), in the optical
+    convention (x right, y down, z along the view, as ROS ``*_optical_frame``). A depth of 0
+    means no return.
     """
 
     name: str
@@ -46,6 +48,29 @@ class CameraFrame:
     intrinsics: tuple[float, float, float, float] | None = None
     pose: tuple[float, ...] | None = None
     stamp: float = 0.0
+
+    def point_cloud(self, stride: int = 1) -> np.ndarray:
+        """The depth image as points in the map frame (N x 3), every ``stride``-th pixel,
+        pixels without a return left out."""
+        import numpy as np
+
+        if self.depth is None or self.intrinsics is None or self.pose is None:
+            raise ValueError(f"camera {self.name!r} needs depth, intrinsics and pose for points")
+        fx, fy, cx, cy = self.intrinsics
+        d = self.depth[::stride, ::stride]
+        v, u = np.mgrid[0 : self.depth.shape[0] : stride, 0 : self.depth.shape[1] : stride]
+        ok = d > 0
+        z = d[ok]
+        cam = np.stack([(u[ok] + 0.5 - cx) / fx * z, (v[ok] + 0.5 - cy) / fy * z, z], axis=1)
+        w, x, y, zq = self.pose[3:7]
+        rot = np.array(
+            [
+                [1 - 2 * (y * y + zq * zq), 2 * (x * y - zq * w), 2 * (x * zq + y * w)],
+                [2 * (x * y + zq * w), 1 - 2 * (x * x + zq * zq), 2 * (y * zq - x * w)],
+                [2 * (x * zq - y * w), 2 * (y * zq + x * w), 1 - 2 * (x * x + y * y)],
+            ]
+        )
+        return cam @ rot.T + np.asarray(self.pose[:3])
 
     def png(self) -> bytes:
         """The RGB image as PNG bytes (for a vision-language backend)."""

@@ -48,8 +48,9 @@ PLANNERS = {
 }
 
 
-def _planner_factory(name):
+def _planner_factory(name, seed=0):
     cfg, augment = PLANNERS[name]
+    cfg = replace(cfg, seed=seed)  # the uniform null's draws
 
     def make(backend):
         return IALPPlanner(
@@ -71,6 +72,8 @@ def _world_factories():
         if name == "symbolic":  # seed 1: the first move fails, so refusals are audited
             out[name] = lambda: SymbolicWorld(SymbolicWorldConfig(0.3, 0.0))
             out["symbolic+noise"] = lambda: SymbolicWorld(SymbolicWorldConfig(0.3, 0.05))
+        elif name == "sim":  # slips and localisation errors drawn, as a leak would show them
+            out[name] = lambda: WORLDS.make("sim", noise=True, slip=0.3)
         else:  # pragma: no cover - worlds added later are audited the same way
             out[name] = lambda name=name: WORLDS.make(name)
     return out
@@ -79,15 +82,20 @@ def _world_factories():
 @pytest.mark.parametrize("world", sorted(_world_factories()))
 @pytest.mark.parametrize("planner", sorted(PLANNERS))
 def test_planning_reads_only_observations(world, planner):
-    report = audit_planning(
-        _world_factories()[world],
-        _planner_factory(planner),
-        TASK,
-        make_backend=_backend,
-        max_steps=8,
-        seed=1,
-    )
-    assert report.ok, report.problems
+    # every audited episode must hold the guard; a planner that may stop or alert at once
+    # (the uniform null) gets up to three seeds to reach a second step
+    for seed in (1, 2, 3):
+        report = audit_planning(
+            _world_factories()[world],
+            _planner_factory(planner, seed),
+            TASK,
+            make_backend=_backend,
+            max_steps=8,
+            seed=seed,
+        )
+        assert report.ok, report.problems
+        if report.steps >= 2:
+            break
     assert report.steps >= 2 and report.prompts >= 2
 
 

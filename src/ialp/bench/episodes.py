@@ -1,5 +1,6 @@
-"""Seeded whole episodes in the symbolic world: success with a confidence interval, steps,
-LLM calls, tokens and time per step, and a time table shaped like the paper's."""
+"""Seeded whole episodes in a world (the symbolic world by default, or the simulated room):
+success with a confidence interval, steps, LLM calls, tokens and time per step, and a time
+table shaped like the paper's."""
 
 from __future__ import annotations
 
@@ -43,6 +44,8 @@ class EpisodesReport:
     percept_noise: float
     results: list[EpisodeResult] = field(default_factory=list)
     faithful: list[EpisodeResult] = field(default_factory=list)
+    world: str = "symbolic"
+    world_options: dict[str, Any] = field(default_factory=dict)
 
     def rows(self) -> list[dict[str, Any]]:
         out = []
@@ -100,9 +103,16 @@ class EpisodesReport:
 
     def markdown(self, *, model: str = "") -> str:
         rows = self.rows()
+        if self.world == "symbolic":
+            where = (
+                f"symbolic world, skill failure {self.skill_failure}, percept noise "
+                f"{self.percept_noise}"
+            )
+        else:
+            opts = ", ".join(f"{k}={v}" for k, v in self.world_options.items())
+            where = f"{self.world} world" + (f" ({opts})" if opts else "")
         lines = [
-            f"Episodes: planner {self.config}, LLM {model}, symbolic world, skill failure "
-            f"{self.skill_failure}, percept noise {self.percept_noise}",
+            f"Episodes: planner {self.config}, LLM {model}, {where}",
             "",
             "| task | episodes | success (95% CI) | steps | LLM calls/step | prompt tok "
             "(cached) | generated tok | planning s/step (median) |",
@@ -118,8 +128,14 @@ class EpisodesReport:
             )
         lines += [
             "",
-            "Time per episode, seconds (navigation and manipulation are the symbolic world's "
-            "modelled skill durations; planning is measured):",
+            (
+                "Time per episode, seconds (navigation and manipulation are the symbolic "
+                "world's modelled skill durations; planning is measured):"
+                if self.world == "symbolic"
+                else f"Time per episode, seconds (navigation and manipulation computed by the "
+                f"{self.world} world from path lengths, joint travel and speeds; planning is "
+                "measured):"
+            ),
             "",
             "| | " + " | ".join(r["task"] for r in rows) + " |",
             "|---|" + "---|" * len(rows),
@@ -155,12 +171,26 @@ def run_episodes(
     console: Console | None = None,
     trace_dir: Path | None = None,
     goal: str | None = "score-pmi",
+    world: str = "symbolic",
+    world_options: dict[str, Any] | None = None,
 ) -> EpisodesReport:
     """``episodes`` seeded episodes per task (seeds ``seed .. seed+episodes-1``); ``goal`` is
-    the augmenter's goal method (:data:`ialp.augment.goal.GOAL_METHODS`)."""
+    the augmenter's goal method (:data:`ialp.augment.goal.GOAL_METHODS`); ``world`` a
+    registered world with its ``world_options`` (``skill_failure``/``percept_noise`` are the
+    symbolic world's)."""
+    from ialp.world import WORLDS
+
     task_list = iter_tasks(tasks)
-    report = EpisodesReport(f"{config.label()}; goal {goal}", skill_failure, percept_noise)
-    world = SymbolicWorld(SymbolicWorldConfig(skill_failure, percept_noise))
+    report = EpisodesReport(
+        f"{config.label()}; goal {goal}", skill_failure, percept_noise, world=world,
+        world_options=dict(world_options or {}),
+    )  # fmt: skip
+    if world == "symbolic":
+        the_world: Any = SymbolicWorld(
+            SymbolicWorldConfig(skill_failure, percept_noise, **(world_options or {}))
+        )
+    else:
+        the_world = WORLDS.make(world, **(world_options or {}))
     total = len(task_list) * episodes + (len(task_list) if compare_faithful else 0)
     with Progress(console=console, disable=console is None) as progress:
         bar = progress.add_task("episodes", total=total)
@@ -186,11 +216,12 @@ def run_episodes(
                         else trace_dir / f"{mode}-{task.name}-{seed + e}.jsonl"
                     )
                     res = run_episode(
-                        world, planner, task, max_steps=max_steps, seed=seed + e,
+                        the_world, planner, task, max_steps=max_steps, seed=seed + e,
                         trace_path=trace,
                     )  # fmt: skip
                     (report.results if mode == "default" else report.faithful).append(res)
                     progress.advance(bar)
+    the_world.close()
     return report
 
 

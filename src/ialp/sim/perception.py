@@ -13,7 +13,6 @@ from the simulator: privileged.
 
 from __future__ import annotations
 
-import math
 from itertools import product
 from typing import TYPE_CHECKING, Any
 
@@ -67,13 +66,13 @@ def is_open(world: SimWorld, name: str) -> bool:
 
 
 def grasp_candidates(
-    world: SimWorld, name: str, arm: str = "right"
+    world: SimWorld, name: str, arm: str = "right", base: np.ndarray | None = None
 ) -> list[tuple[np.ndarray, np.ndarray]]:
     """Grasping-frame positions and approach directions (world) on a loose object: from the
     side, horizontally from the robot, at three heights; and from above."""
     lo, hi = world.object_aabb(name)
     c = (lo + hi) / 2
-    base = world._true_base()
+    base = world._true_base() if base is None else base
     d = c[:2] - base[:2]
     n = np.linalg.norm(d)
     ahead = np.array([d[0] / n, d[1] / n, 0.0]) if n > 1e-6 else np.array([1.0, 0, 0])
@@ -93,28 +92,47 @@ def fits_hand(world: SimWorld, name: str) -> bool:
     return float(min(size[0], size[1])) <= HAND_APERTURE or float(size[2]) <= HAND_APERTURE
 
 
-def reachable(world: SimWorld, name: str) -> tuple[bool, dict[str, Any]]:
-    """An inverse-kinematics solution exists, from where the base is, for a grasp or place
-    pose on ``name`` (both hands for a heavy object)."""
+def reachable(
+    world: SimWorld, name: str, base: np.ndarray | None = None
+) -> tuple[bool, dict[str, Any]]:
+    """An inverse-kinematics solution exists, from the base pose ``base`` (default: where the
+    base is), for a grasp or place pose on ``name`` (both hands for a heavy object)."""
     so = world._built.scene.object(name)
     if so.type == "heavy":
-        sols = world.two_hand_solutions(name)
+        sols = world.two_hand_solutions(name, base=base)
         return sols is not None, {"arms": 2}
     if so.free:
         for arm in world._spec.arms:
-            for p, a in grasp_candidates(world, name, arm):
-                if world.ik(arm, p, a).ok:
+            for p, a in grasp_candidates(world, name, arm, base):
+                if world.ik(arm, p, a, base=base).ok:
                     return True, {"arm": arm}
         return False, {}
-    p = world.target_point(name)
+    p = world.target_point(name, base=base)
     if so.takes_objects:
         p = p + np.array([0, 0, 0.12])
-    a = p - np.array([*world._true_base()[:2], p[2]])
+    b = world._true_base() if base is None else base
+    a = p - np.array([b[0], b[1], p[2]])
     a = a / (np.linalg.norm(a) or 1)
     for arm in world._spec.arms:
-        if world.ik(arm, p, a).ok:
+        if world.ik(arm, p, a, base=base).ok:
             return True, {"arm": arm}
     return False, {}
+
+
+def predicted_reachable(world: SimWorld, name: str) -> tuple[bool, dict[str, Any]]:
+    """The reachability map's answer for an object the robot is not near: whether ``name``
+    will be reachable from the base pose ``move`` would drive to (cached while the object
+    stays where it is)."""
+    poses = world.approach_poses(name)
+    if not poses:
+        return False, {"approach_poses": 0}
+    lo, hi = world.object_aabb(name)
+    key = (name, tuple(np.round(lo, 2)), tuple(np.round(hi, 2)), tuple(np.round(poses[0], 2)))
+    cache = world._reach_cache
+    if key not in cache:
+        ok, ev = reachable(world, name, base=poses[0])
+        cache[key] = (ok, {**ev, "from": "approach pose"})
+    return cache[key]
 
 
 def find_spot(world: SimWorld, surface_of: str, obj: str) -> tuple[np.ndarray, float] | None:
@@ -142,34 +160,36 @@ def find_spots(world: SimWorld, surface_of: str, obj: str) -> list[tuple[np.ndar
             others.append(world.object_aabb(so.name))
     found: list[tuple[float, np.ndarray, float]] = []
     surfs = world.surfaces_world(surface_of)
-    for _i, (c, rot, half, z) in enumerate(surfs):
+    boxes = np.array([[*lo_, *hi_] for lo_, hi_ in others]) if others else np.zeros((0, 6))
+    inv = np.linalg.inv(world._base_T())
+    side = 0.0 if world._holding_heavy() else -0.15
+    for c, rot, half, z in surfs:
         above = [s[3] for s in surfs if s[3] > z + 1e-3]
         clearance = (min(above) - z - 0.02) if above else 1.0
         if clearance < size[2] + 0.03:
             continue
-        for u, v in product(
-            np.arange(-half[0] + r, half[0] - r + 1e-6, 0.04),
-            np.arange(-half[1] + r, half[1] - r + 1e-6, 0.04),
-        ):
-            p = c + rot @ np.array([u, v, 0.0])
-            clash = False
-            for olo, ohi in others:
-                if olo[2] > z + size[2] + 0.05 or ohi[2] < z - 0.01:
-                    continue
-                if (
-                    p[0] + r > olo[0]
-                    and p[0] - r < ohi[0]
-                    and p[1] + r > olo[1]
-                    and p[1] - r < ohi[1]
-                ):
-                    clash = True
-                    break
-            if clash:
-                continue
-            local = world.base_frame_point(p)
-            side = 0.0 if world._holding_heavy() else -0.15
-            cost = math.hypot(local[0] - 0.55, local[1] - side) + abs(float(p[2]) - 0.85)
-            found.append((cost, p, clearance))
+        us = np.arange(-half[0] + r, half[0] - r + 1e-6, 0.04)
+        vs = np.arange(-half[1] + r, half[1] - r + 1e-6, 0.04)
+        if not len(us) or not len(vs):
+            continue
+        uu, vv = np.meshgrid(us, vs, indexing="ij")
+        local = np.stack([uu.ravel(), vv.ravel(), np.zeros(uu.size)], axis=1)
+        pts = c + local @ rot.T
+        if len(boxes):
+            level = (boxes[:, 2] <= z + size[2] + 0.05) & (boxes[:, 5] >= z - 0.01)
+            bx = boxes[level]
+            clash = (
+                (pts[:, None, 0] + r > bx[None, :, 0])
+                & (pts[:, None, 0] - r < bx[None, :, 3])
+                & (pts[:, None, 1] + r > bx[None, :, 1])
+                & (pts[:, None, 1] - r < bx[None, :, 4])
+            ).any(axis=1)
+            pts = pts[~clash]
+        if not len(pts):
+            continue
+        inb = pts @ inv[:3, :3].T + inv[:3, 3]
+        cost = np.hypot(inb[:, 0] - 0.55, inb[:, 1] - side) + np.abs(pts[:, 2] - 0.85)
+        found += [(float(k), p, clearance) for k, p in zip(cost, pts, strict=True)]
     found.sort(key=lambda t: t[0])
     return [(p, c) for _, p, c in found]
 
@@ -225,7 +245,7 @@ def _evaluate(world: SimWorld, pred: str, name: str) -> tuple[bool, dict[str, An
         return fits_hand(world, name), {}
     if pred == "reachable":
         if not near(world, name):
-            return False, {"near": False}
+            return predicted_reachable(world, name)
         if world._held is not None and world._held.obj == name:
             return True, {"held": True}
         return reachable(world, name)

@@ -69,9 +69,10 @@ def top_down_map(world: SimWorld, path: str | Path, *, title: str = "") -> Path:
         lo, hi = world.object_aabb(o.name)
         colour = o.color[:3]
         ax.add_patch(
-            Rectangle((lo[0], lo[1]), hi[0] - lo[0], hi[1] - lo[1], fc=colour, ec="k", lw=0.6,
-                      alpha=0.8)
-        )  # fmt: skip
+            Rectangle(
+                (lo[0], lo[1]), hi[0] - lo[0], hi[1] - lo[1], fc=colour, ec="k", lw=0.6, alpha=0.8
+            )
+        )
         if o.type:
             ax.annotate(o.name, ((lo[0] + hi[0]) / 2, hi[1] + 0.04), ha="center", fontsize=7)
     pts = np.asarray(world.path_log)
@@ -80,8 +81,14 @@ def top_down_map(world: SimWorld, path: str | Path, *, title: str = "") -> Path:
         ax.plot(*pts[0], "o", color="tab:green", ms=8, label="start")
         ax.plot(*pts[-1], "s", color="tab:red", ms=8, label="end")
     base = world._true_base()
-    ax.arrow(base[0], base[1], 0.35 * np.cos(base[2]), 0.35 * np.sin(base[2]), width=0.03,
-             color="tab:red")  # fmt: skip
+    ax.arrow(
+        base[0],
+        base[1],
+        0.35 * np.cos(base[2]),
+        0.35 * np.sin(base[2]),
+        width=0.03,
+        color="tab:red",
+    )
     ax.set_xlim(ext[0], ext[1])
     ax.set_ylim(ext[2], ext[3])
     ax.set_aspect("equal")

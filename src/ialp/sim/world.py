@@ -136,6 +136,7 @@ class SimWorld:
         self.path_log: list[tuple[float, float]] = []
         self._held: _Held | None = None
         self._detected: set[str] = set()
+        self._reach_cache: dict[Any, Any] = {}
 
     # --- World protocol -----------------------------------------------------------------------
     def reset(
@@ -240,14 +241,13 @@ class SimWorld:
 
         b = self._built
         r = self._renderer_for()
-        r.update_scene(b.data, camera="head")
+        r.update_scene(b.data, camera="head")  # one scene, three passes
         rgb = r.render().copy()
         r.enable_depth_rendering()
-        r.update_scene(b.data, camera="head")
         depth = r.render().astype(np.float32)
+        depth[depth > 20.0] = 0.0  # nothing within range: no return, as on a real sensor
         r.disable_depth_rendering()
         r.enable_segmentation_rendering()
-        r.update_scene(b.data, camera="head")
         seg_raw = r.render()
         r.disable_segmentation_rendering()
         geom = seg_raw[..., 0].astype(np.int64)
@@ -269,7 +269,8 @@ class SimWorld:
         fovy = math.radians(float(b.model.cam_fovy[cam]))
         fy = (h / 2) / math.tan(fovy / 2)
         pos = b.data.cam_xpos[cam].copy()
-        rot = b.data.cam_xmat[cam].reshape(3, 3).copy()
+        # MuJoCo cameras look along -z with y up; frames carry the optical convention
+        rot = b.data.cam_xmat[cam].reshape(3, 3) @ np.diag([1.0, -1.0, -1.0])
         q = _mat_to_quat(rot)
         return CameraFrame(
             name="head",
@@ -309,6 +310,7 @@ class SimWorld:
             self._spec = robot_spec(scene.robot)
             self._kin = {arm: Kinematics(scene.robot, arm) for arm in self._spec.arms}
             self._initial_qpos = self._built.data.qpos.copy()
+            self._reach_cache = {}
             self._grid = self._make_grid()
         else:
             self._check_task(task, self._built.scene)
@@ -533,7 +535,7 @@ class SimWorld:
                 return True
         return False
 
-    def target_point(self, name: str) -> np.ndarray:
+    def target_point(self, name: str, base: np.ndarray | None = None) -> np.ndarray:
         """Where the robot works on ``name``: its centre for loose objects; for furniture the
         point of its top (or handle) nearest the robot."""
         so = self._built.scene.object(name)
@@ -543,7 +545,7 @@ class SimWorld:
         if so.shape in ("drawer", "door"):
             return self.handle_point(name)
         surfs = self.surfaces_world(name)
-        robot = self._true_base()[:2]
+        robot = (self._true_base() if base is None else base)[:2]
         if surfs and so.shape != "static_box":
             best = None
             for c, rot, half, z in surfs:
@@ -604,14 +606,16 @@ class SimWorld:
         out.sort(key=lambda t: t[0])
         return [pose for _, pose in out]
 
-    def two_hand_solutions(self, name: str) -> dict[str, tuple[Any, Any, Any, Any]] | None:
+    def two_hand_solutions(
+        self, name: str, base: np.ndarray | None = None
+    ) -> dict[str, tuple[Any, Any, Any, Any]] | None:
         """Both hands on opposite sides of ``name`` (a heavy object) from the base pose now:
         arm -> (pre-grasp q, grasp q, point, approach); ``None`` without a solution."""
         if len(self._spec.arms) < 2:
             return None
         lo, hi = self.object_aabb(name)
         c = (lo + hi) / 2
-        T = self._base_T()
+        T = self._base_T(base)
         left = T[:3, 1]
         r = float(max(hi[0] - lo[0], hi[1] - lo[1])) / 2
         so = self._built.scene.object(name)
@@ -623,8 +627,8 @@ class SimWorld:
                 p = np.array([c[0], c[1], z]) + side * left * (r - 0.01)
                 a = -side * left + tilt * down
                 a = a / np.linalg.norm(a)
-                at = self.ik(arm, p, a)
-                pre = self.ik(arm, p - 0.1 * a, a)
+                at = self.ik(arm, p, a, base=base)
+                pre = self.ik(arm, p - 0.1 * a, a, base=base)
                 if not (at.ok and pre.ok):
                     break
                 out[arm] = (pre.q, at.q, p, a)
@@ -659,7 +663,9 @@ class SimWorld:
                 *(self._robot.joints[n] for n in self._spec.arm_joints(arm)),
             ]
         )
-        return self._kin[arm].ik(p, a, rotation=rotation, q0=q0, seed=self._step)
+        # from a hypothetical base pose the answer depends on the geometry alone
+        start = None if base is not None else q0
+        return self._kin[arm].ik(p, a, rotation=rotation, q0=start, seed=0)
 
     def hand_rotation_base(self, arm: str) -> np.ndarray:
         """The hand's rotation in the base frame now."""
