@@ -139,9 +139,13 @@ class Scene:
         return {o.name: o.type for o in self.objects if o.type}
 
     def init_relations(self) -> tuple[Atom, ...]:
-        """The ``(on X Y)`` / ``(in X Y)`` atoms the scene places its objects in."""
+        """The ``(on X Y)`` / ``(in X Y)`` atoms the scene places its domain objects in
+        (scenery such as the mug is left out)."""
+        typed = self.typed()
         out = []
         for o in self.objects:
+            if o.name not in typed or (o.on or o.inside) not in typed:
+                continue
             if o.on:
                 out.append(Atom("on", (o.name, o.on)))
             if o.inside:

@@ -481,7 +481,8 @@ def _articulate(w: SimWorld, action: GroundAction, goal: float, *, grip: bool) -
     h = w.handle_point(obj)
     a = -front if so.articulation.joint == "slide" else -w.object_T(obj)[:3, 0]
     start = w.ik(arm, h - 0.03 * a, a)
-    pre = w.ik(arm, h - 0.15 * a, a)
+    back = 0.15 if so.articulation.joint == "slide" else 0.08  # a door handle is close
+    pre = w.ik(arm, h - back * a, a)
     if not (start.ok and pre.ok):
         raise _fail("not_in_reach", action, f"no IK solution to the handle of {obj}", clock)
     _move_arm(w, arm, pre.q, {obj}, clock, action)

@@ -588,6 +588,8 @@ class SimWorld:
         p = self.target_point(name)
         if so.type == "person":
             standoff = (0.9, 0.0)
+        elif so.shape == "door":  # close: the handle moves away as the door swings out
+            standoff = (0.52, -0.15)
         elif self._holding_heavy():  # both hands, the load close to the body
             standoff = (0.47, 0.0)
         elif so.type == "heavy":  # both hands: the object straight ahead
