@@ -25,8 +25,13 @@ def test_the_urdf_is_converted_at_load_time():
     assert root.find("gazebo") is None and root.find("transmission") is None
     for inertia in root.iter("inertia"):
         g = {k: float(inertia.get(k, 0)) for k in ("ixx", "ixy", "ixz", "iyy", "iyz", "izz")}
-        t = np.array([[g["ixx"], g["ixy"], g["ixz"]], [g["ixy"], g["iyy"], g["iyz"]],
-                      [g["ixz"], g["iyz"], g["izz"]]])  # fmt: skip
+        t = np.array(
+            [
+                [g["ixx"], g["ixy"], g["ixz"]],
+                [g["ixy"], g["iyy"], g["iyz"]],
+                [g["ixz"], g["iyz"], g["izz"]],
+            ]
+        )
         assert np.linalg.eigvalsh(t).min() > 0
 
 

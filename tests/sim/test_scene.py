@@ -80,17 +80,37 @@ def _bad(text: str, *patterns: str) -> str:
 @pytest.mark.parametrize(
     ("old", "new", "patterns"),
     [
-        ('shape = "table"', 'shape = "tabel"', [r"object 'table' field 'shape'", "did you mean 'table'"]),
+        (
+            'shape = "table"',
+            'shape = "tabel"',
+            [r"object 'table' field 'shape'", "did you mean 'table'"],
+        ),
         ("size = [0.6, 0.6, 0.75]", "size = [0.6, 0.75]", [r"'size' must be a list of 3 numbers"]),
         ("size = [0.6, 0.6, 0.75]", "size = [0.6, -0.6, 0.75]", [r"every number must be positive"]),
-        ('on = "table"', 'on = "tabel"', [r"field 'on': no object 'tabel'", "did you mean 'table'"]),
-        ('type = "portable"', 'type = "portable"\ncolour = [1, 0, 0]', [r"unknown field 'colour'", "did you mean 'color'"]),
+        (
+            'on = "table"',
+            'on = "tabel"',
+            [r"field 'on': no object 'tabel'", "did you mean 'table'"],
+        ),
+        (
+            'type = "portable"',
+            'type = "portable"\ncolour = [1, 0, 0]',
+            [r"unknown field 'colour'", "did you mean 'color'"],
+        ),
         ("pose = [1.0, 0.1, 0]", "pose = [1.0]", [r"field 'pose' \(\[x, y, yaw\]"]),
-        ('[robot]', '[robot]\nmodel = "pr2"', [r"model 'pr2' is unknown; accepted: tiago_dual, tiago"]),
+        (
+            "[robot]",
+            '[robot]\nmodel = "pr2"',
+            [r"model 'pr2' is unknown; accepted: tiago_dual, tiago"],
+        ),
         ('name = "cup"', 'name = "table"', [r"object 'table' is defined twice"]),
-        ('shape = "cylinder"', 'shape = "cylinder"\nstatic = "yes"', [r"'static' must be true or false"]),
+        (
+            'shape = "cylinder"',
+            'shape = "cylinder"\nstatic = "yes"',
+            [r"'static' must be true or false"],
+        ),
     ],
-)  # fmt: skip
+)
 def test_malformed_scenes_name_the_field(old, new, patterns):
     assert old in MINIMAL
     _bad(MINIMAL.replace(old, new, 1), *patterns)

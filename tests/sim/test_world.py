@@ -77,7 +77,7 @@ def load_start():
 
 
 def test_the_point_cloud_lands_on_the_object(world):
-    obs, res = run(world, "place_box", "(move paper_box)", "(scan paper_box)")
+    _obs, res = run(world, "place_box", "(move paper_box)", "(scan paper_box)")
     assert codes(res) == ["ok", "ok"]
     frame = world.render()
     (box_id,) = [i for i, n in frame.labels.items() if n == "paper_box"]
@@ -102,8 +102,15 @@ def test_objects_rest_and_fall_under_gravity(world):
 
 
 def test_move_and_scan(world):
-    obs, res = run(world, "place_box", "(move paper_box)", "(move paper_box)",
-                   "(scan paper_box)", "(scan paper_box)", "(scan book)")  # fmt: skip
+    obs, res = run(
+        world,
+        "place_box",
+        "(move paper_box)",
+        "(move paper_box)",
+        "(scan paper_box)",
+        "(scan paper_box)",
+        "(scan book)",
+    )
     assert codes(res) == ["ok", "already_there", "ok", "already_seen", "too_far"]
     assert res[0].durations["navigation"] > 2.0
     assert percept(obs, "(at paper_box)").value
@@ -120,9 +127,16 @@ def test_scan_does_not_see_into_a_closed_drawer(world):
 
 
 def test_grasp_needs_to_be_near_and_to_have_seen(world):
-    _, res = run(world, "place_box", "(grasp paper_box)", "(move paper_box)",
-                 "(grasp paper_box)", "(scan paper_box)", "(grasp paper_box)",
-                 "(grasp paper_box)")  # fmt: skip
+    _, res = run(
+        world,
+        "place_box",
+        "(grasp paper_box)",
+        "(move paper_box)",
+        "(grasp paper_box)",
+        "(scan paper_box)",
+        "(grasp paper_box)",
+        "(grasp paper_box)",
+    )
     assert codes(res) == ["too_far", "ok", "not_seen", "ok", "ok", "gripper_full"]
     truth = world.true_state().atoms
     assert Atom("holding", ("paper_box",)) in truth
@@ -150,8 +164,15 @@ def test_grasp_of_furniture_and_of_a_box_out_of_reach(world):
 
 
 def test_an_injected_slip_looks_like_a_slip(world):
-    obs, res = run(world, "place_box", "(move paper_box)", "(scan paper_box)",
-                   "(grasp paper_box)", noise=True, slip=1.0)  # fmt: skip
+    obs, res = run(
+        world,
+        "place_box",
+        "(move paper_box)",
+        "(scan paper_box)",
+        "(grasp paper_box)",
+        noise=True,
+        slip=1.0,
+    )
     assert codes(res) == ["ok", "ok", "grasp_slipped"]
     assert res[2].reason == "grasp_slipped: the gripper closed but paper box slipped out"
     assert world.privileged()["injected"] == "slip"
@@ -170,12 +191,30 @@ def test_localisation_error_stays_out_of_the_observation(world):
 
 
 def test_place_and_its_failures(world):
-    _, res = run(world, "place_box", "(place paper_box black_table)", "(move paper_box)",
-                 "(scan paper_box)", "(grasp paper_box)", "(move black_table)",
-                 "(place paper_box black_table)", "(scan black_table)",
-                 "(place paper_box black_table)", "(place paper_box black_table)")  # fmt: skip
-    assert codes(res) == ["gripper_empty", "ok", "ok", "ok", "ok", "not_seen", "ok", "ok",
-                          "gripper_empty"]  # fmt: skip
+    _, res = run(
+        world,
+        "place_box",
+        "(place paper_box black_table)",
+        "(move paper_box)",
+        "(scan paper_box)",
+        "(grasp paper_box)",
+        "(move black_table)",
+        "(place paper_box black_table)",
+        "(scan black_table)",
+        "(place paper_box black_table)",
+        "(place paper_box black_table)",
+    )
+    assert codes(res) == [
+        "gripper_empty",
+        "ok",
+        "ok",
+        "ok",
+        "ok",
+        "not_seen",
+        "ok",
+        "ok",
+        "gripper_empty",
+    ]
     truth = world.true_state().atoms
     assert Atom("on", ("paper_box", "black_table")) in truth
     lo, _ = world.object_aabb("paper_box")
@@ -187,8 +226,15 @@ def test_a_surface_without_room_is_refused():
 
     w = SimWorld()
     try:
-        run(w, "place_box", "(move paper_box)", "(scan paper_box)", "(grasp paper_box)",
-            "(move door)", "(scan door)")  # fmt: skip
+        run(
+            w,
+            "place_box",
+            "(move paper_box)",
+            "(scan paper_box)",
+            "(grasp paper_box)",
+            "(move door)",
+            "(scan door)",
+        )
         r = w.execute(GroundAction("place", ("paper_box", "door")))
         assert r.failure == "no_free_surface" and r.about == ("door",)
     finally:
@@ -196,8 +242,9 @@ def test_a_surface_without_room_is_refused():
 
 
 def test_the_drawer_slides_and_carries_the_pill_box(world):
-    obs, res = run(world, "take_pillbox", "(move drawer)", "(scan drawer)", "(pull drawer)",
-                   "(pull drawer)")  # fmt: skip
+    obs, res = run(
+        world, "take_pillbox", "(move drawer)", "(scan drawer)", "(pull drawer)", "(pull drawer)"
+    )
     assert codes(res) == ["ok", "ok", "ok", "already_open"]
     truth = world.true_state().atoms
     assert Atom("opened", ("drawer",)) in truth
@@ -233,8 +280,14 @@ def test_reach_and_adjust(world):
 def test_a_heavy_object_needs_both_arms():
     w = SimWorld(SimConfig(robot="tiago"))
     try:
-        obs, res = run(w, "lift_bucket", "(move blue_bucket)", "(scan blue_bucket)",
-                       "(adjust blue_bucket)", "(grasp blue_bucket)")  # fmt: skip
+        obs, res = run(
+            w,
+            "lift_bucket",
+            "(move blue_bucket)",
+            "(scan blue_bucket)",
+            "(adjust blue_bucket)",
+            "(grasp blue_bucket)",
+        )
         assert codes(res) == ["ok", "ok", "ok", "not_graspable"]
         assert not percept(obs, "(graspable blue_bucket)").value
         assert "gripper_left_closed" not in obs.proprioception
