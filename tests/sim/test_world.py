@@ -297,9 +297,9 @@ def test_a_heavy_object_needs_both_arms():
 
 def test_options_and_task_checks():
     w = SimWorld()
-    with pytest.raises(ConfigError, match="unknown option.*nois.*accepted: scene, robot"):
+    with pytest.raises(ConfigError, match=r"unknown option.*nois.*accepted: scene, robot"):
         w.reset(get_task("place_box"), options={"nois": True})
-    with pytest.raises(ConfigError, match="noise=.*must be a bool"):
+    with pytest.raises(ConfigError, match=r"noise=.*must be a bool"):
         w.reset(get_task("place_box"), options={"noise": "maybe"})
     with pytest.raises(ConfigError, match="camera size"):
         SimConfig(width=4)
