@@ -45,6 +45,11 @@ def settings(*argv, environ=None):
         (["--max-steps", "9"], lambda s: s.agent.max_steps == 9),
         (["--seed", "7"], lambda s: s.planner.seed == 7 and s.augment.seed == 7),
         (["--world", "symbolic"], lambda s: s.world == "symbolic"),
+        (["--world", "sim"], lambda s: s.world == "sim"),
+        (
+            ["--world", "sim", "--world-option", "noise=true"],
+            lambda s: s.world == "sim" and s.world_options == {"noise": True},
+        ),
         (["--skill-failure", "0.2"], lambda s: s.world_options == {"skill_failure": 0.2}),
         (["--percept-noise", "0.1"], lambda s: s.world_options == {"percept_noise": 0.1}),
         (

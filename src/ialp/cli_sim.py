@@ -13,7 +13,7 @@ from typing import Any
 from rich.console import Console
 from rich.table import Table
 
-from ialp.errors import ConfigError
+from ialp.errors import ConfigError, IalpError
 
 __all__ = ["register"]
 
@@ -32,7 +32,10 @@ def _plan_of(args: argparse.Namespace, task: Any) -> list[Any]:
     for i, line in enumerate(p.read_text().splitlines(), 1):
         line = line.split(";")[0].strip()
         if line:
-            acts.append(parse_action(line, task.domain, task.objects, source=f"{p}:{i}"))
+            try:
+                acts.append(parse_action(line, task.domain, task.objects))
+            except IalpError as e:
+                raise ConfigError(f"{p}:{i}: {e}") from None
     if not acts:
         raise ConfigError(f"--plan: {p} holds no action (one per line, e.g. '(move book)')")
     return acts

@@ -48,7 +48,10 @@ class PerceptPredicate:
         if p is None:
             return Fact(atom, False, f"{self.source_prefix}:none", {"note": "no percept"})
         evidence = {"mechanism": p.mechanism, **dict(p.evidence)}
-        return Fact(atom, p.value, f"{self.source_prefix}:{p.mechanism}", evidence, p.confidence)
+        # a stand-in computed from a simulator's state keeps saying so, all the way to the trace
+        source = p.source if p.source.startswith("privileged:") else None
+        source = source or f"{self.source_prefix}:{p.mechanism}"
+        return Fact(atom, p.value, source, evidence, p.confidence)
 
 
 PREDICATES: Registry[Predicate] = Registry("predicate")
