@@ -62,6 +62,8 @@ def _observation_summary(obs: Observation) -> dict[str, Any]:
         "world": obs.world,
         "objects": [str(o) for o in obs.objects],
         "visited": list(obs.visited),
+        "robot_pose": None if obs.robot_pose is None else [round(v, 4) for v in obs.robot_pose],
+        "proprioception": dict(obs.proprioception),
         "frames": [
             {
                 "name": f.name,
