@@ -99,7 +99,7 @@ def cmd_bench_sim(args: argparse.Namespace, out: Console) -> int:
     builds = []
     for _ in range(3):
         t = time.perf_counter()
-        built = build_scene(load_scene("room"))
+        build_scene(load_scene("room"))
         builds.append(time.perf_counter() - t)
     rows.append(
         {
@@ -109,7 +109,6 @@ def cmd_bench_sim(args: argparse.Namespace, out: Console) -> int:
             "target": "<= 5",
         }
     )
-    _ = built
     world = SimWorld()
     task = get_task("place_box")
     t = time.perf_counter()

@@ -200,7 +200,6 @@ def percepts(world: SimWorld, task: Task, *, truth: bool = False) -> list[Fact]:
     pools = domain.objects_by_type(task.objects)
     out: list[Fact] = []
     cache: dict[tuple[str, str], tuple[bool, dict[str, Any]]] = {}
-    probe = task.objects[0].name if task.objects else ""
     for pred in (*domain.with_role("grounding"), *domain.with_role("sensed")):
         params = domain.predicates[pred]
         if len(params) != 1:
@@ -218,7 +217,6 @@ def percepts(world: SimWorld, task: Task, *, truth: bool = False) -> list[Fact]:
                 source = f"privileged:{mech}"
                 evidence = {"privileged": True, "from": "simulator state", **evidence}
             out.append(Fact(Atom(pred, (name,)), value, source, evidence))
-    _ = probe
     return out
 
 

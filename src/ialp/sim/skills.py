@@ -14,7 +14,7 @@ from __future__ import annotations
 import math
 from collections.abc import Callable
 from itertools import pairwise, product
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -78,7 +78,6 @@ def _collisions(w: SimWorld, allowed: set[str]) -> list[tuple[str, float]]:
         b1, b2 = int(b.model.geom_bodyid[c.geom1]), int(b.model.geom_bodyid[c.geom2])
         r1, r2 = b1 in b.robot_bodies, b2 in b.robot_bodies
         if r1 == r2:
-            other_body = None
             if not r1 and held is not None:  # the held object against the scene
                 o1, o2 = b.object_of_body.get(b1), b.object_of_body.get(b2)
                 if held in (o1, o2):
@@ -90,7 +89,6 @@ def _collisions(w: SimWorld, allowed: set[str]) -> list[tuple[str, float]]:
                         and -c.dist > _PENETRATION
                     ):
                         out.append((other, -c.dist))
-            _ = other_body
             continue
         other = b.object_of_body.get(b2 if r1 else b1)
         if other is None or other in allowed or other == "floor" or other == held:
@@ -601,5 +599,3 @@ SKILLS: dict[str, Callable[[SimWorld, GroundAction], SkillResult]] = {
     "reach": reach,
     "adjust": adjust,
 }
-
-_ = Any

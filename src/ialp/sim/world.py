@@ -25,18 +25,17 @@ from __future__ import annotations
 import logging
 import math
 import os
-import time
 from collections.abc import Mapping
 from dataclasses import dataclass, field, fields, replace
 from typing import Any
 
 import numpy as np
 
-from ialp.errors import ConfigError
+from ialp.errors import ConfigError, IalpError
 from ialp.facts import Fact
 from ialp.observation import CameraFrame, Observation, SkillResult
 from ialp.pddl.logic import Atom
-from ialp.pddl.model import GroundAction, State, TypedObject
+from ialp.pddl.model import GroundAction, State
 from ialp.tasks import Task
 
 log = logging.getLogger(__name__)
@@ -63,7 +62,7 @@ class SimConfig:
     ``localisation`` metres (standard deviation) away from where it believes it is.
     """
 
-    scene: str = "room"
+    scene: str = ""  # "" = the task's scene, else the room; a name or a scene file
     robot: str = ""  # "" = the scene's robot; tiago_dual or tiago
     width: int = 320
     height: int = 240
@@ -148,8 +147,7 @@ class SimWorld:
         options: Mapping[str, Any] | None = None,
     ) -> Observation:
         cfg = _config_with(self._base_config, options or {})
-        scene_name = scene or getattr(task, "scene", "") or cfg.scene
-        cfg = replace(cfg, scene=scene_name)
+        cfg = replace(cfg, scene=scene or cfg.scene or _task_scene(task) or "room")
         self.config = cfg
         self._setup(task, cfg)
         self._task = task
@@ -203,6 +201,9 @@ class SimWorld:
             except _SkillFailure as f:
                 res = SkillResult(action, False, f.code, f.about, f.durations)
                 self._private.setdefault("why", f.why)
+            except (IalpError, KeyError, ValueError) as e:  # objects or arity it cannot act on
+                res = SkillResult(action, False, "not_understood")
+                self._private["why"] = f"not an action of this world: {e}"
         self._stamp += sum(res.durations.values())
         self._last = res
         return res
@@ -733,9 +734,18 @@ def _config_with(config: SimConfig, options: Mapping[str, Any]) -> SimConfig:
     return replace(config, **out)
 
 
+def _task_scene(task: Task) -> str:
+    """The task's scene; a relative scene file is found next to the task file."""
+    from pathlib import Path
+
+    name = getattr(task, "scene", "") or ""
+    if name.endswith(".toml") and not Path(name).is_absolute() and task.source:
+        candidate = Path(task.source).parent / name
+        if candidate.is_file():
+            return str(candidate)
+    return name
+
+
 def make_sim_world(**options: Any) -> SimWorld:
     """The registry's factory (``WORLDS.make("sim", noise=True)``)."""
     return SimWorld(_config_with(SimConfig(), options))
-
-
-_ = (time, TypedObject)
