@@ -126,6 +126,16 @@ def test_scan_does_not_see_into_a_closed_drawer(world):
     assert world.privileged()["pixels"] < 30
 
 
+def test_a_grasp_never_holds_at_a_distance(world):
+    from ialp.sim import skills
+
+    run(world, "place_box", "(move paper_box)", "(scan paper_box)")
+    assert not skills._encloses(world, "right", "paper_box")  # the hand is tucked
+    _, res = run(world, "place_box", "(move paper_box)", "(scan paper_box)", "(grasp paper_box)")
+    assert res[2].ok and skills._encloses(world, "right", "paper_box")
+    assert world.privileged()["hand_links_touching"] >= 2
+
+
 def test_grasp_needs_to_be_near_and_to_have_seen(world):
     _, res = run(
         world,

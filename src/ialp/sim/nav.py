@@ -146,7 +146,29 @@ class NavGrid:
             node = int(pred[node])
         cells.append(divmod(int(self._source or 0), self.ny))
         pts = [tuple(start), *[self.center(c) for c in reversed(cells)][1:-1], tuple(goal)]
-        return Path2D(tuple((float(x), float(y)) for x, y in pts))
+        return Path2D(tuple((float(x), float(y)) for x, y in self._shortcut(pts)))
+
+    def segment_free(self, a: tuple[float, float], b: tuple[float, float]) -> bool:
+        """Whether the straight segment from ``a`` to ``b`` stays on free cells (its ends
+        excepted: the robot's own cell may be inside an inflated margin after an error)."""
+        n = max(2, int(math.hypot(b[0] - a[0], b[1] - a[1]) / (self.res / 2)) + 1)
+        for t in np.linspace(0.0, 1.0, n)[1:-1]:
+            if not self.is_free((a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1]))):
+                return False
+        return True
+
+    def _shortcut(self, pts: list[tuple[float, float]]) -> list[tuple[float, float]]:
+        """Drop the grid's staircase: keep a waypoint only where a straight line to a later
+        one would leave the free space."""
+        out = [pts[0]]
+        i = 0
+        while i < len(pts) - 1:
+            j = len(pts) - 1
+            while j > i + 1 and not self.segment_free(pts[i], pts[j]):
+                j -= 1
+            out.append(pts[j])
+            i = j
+        return out
 
     def invalidate(self) -> None:
         self._dist = None

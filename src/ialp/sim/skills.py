@@ -147,6 +147,13 @@ def _hand_contacts(w: SimWorld, obj: str, arm: str) -> set[int]:
     return touched
 
 
+def _encloses(w: SimWorld, arm: str, obj: str, margin: float = 0.03) -> bool:
+    """The hand's grasping point lies on or in the object (never a grasp at a distance)."""
+    lo, hi = w.object_aabb(obj)
+    p = w._hand_T(arm)[:3, 3]
+    return bool(np.all(p >= lo - margin) and np.all(p <= hi + margin))
+
+
 def _close_hand(w: SimWorld, arm: str, clock: _Clock, to: float = 1.0) -> None:
     w._closure[arm] = to
     w._apply_robot()
@@ -291,7 +298,7 @@ def grasp(w: SimWorld, action: GroundAction) -> SkillResult:
             _close_hand(w, arm, clock)
             touched = _hand_contacts(w, obj, arm)
             w._private["hand_links_touching"] = len(touched)
-            if len(touched) < 2:
+            if len(touched) < 2 or not _encloses(w, arm, obj):
                 _open_hand(w, arm, clock)
                 _move_arm(w, arm, ik_pre.q, {obj}, clock, action, check=False)
                 _tuck(w, arm, clock, action)
@@ -347,7 +354,7 @@ def _grasp_two(w: SimWorld, action: GroundAction, obj: str, clock: _Clock) -> Sk
         _close_hand(w, arm, clock, to=0.6)
     touching = {arm: len(_hand_contacts(w, obj, arm)) for arm in sols}
     w._private["hand_links_touching"] = touching
-    if min(touching.values()) < 1:
+    if min(touching.values()) < 1 or not all(_encloses(w, arm, obj) for arm in sols):
         for arm in sols:
             _open_hand(w, arm, clock)
             _tuck(w, arm, clock, action)

@@ -425,7 +425,11 @@ class SimWorld:
             q[adr : adr + 3] = T[:3, 3]
             q[adr + 3 : adr + 7] = _mat_to_quat(T[:3, :3])
             b.data.qvel[b.model.jnt_dofadr[self._free_joint(self._held.obj)] :][:6] = 0
-        mujoco.mj_forward(b.model, b.data)
+        # poses, cameras and contacts only: a kinematic update needs no constraint solver
+        # (with a hand closed around an object that would cost ~60 ms per call)
+        mujoco.mj_kinematics(b.model, b.data)
+        mujoco.mj_camlight(b.model, b.data)
+        mujoco.mj_collision(b.model, b.data)
 
     def _free_joint(self, obj: str) -> int:
         import mujoco
@@ -447,7 +451,9 @@ class SimWorld:
             b.data.qvel[dofs] = 0
             if self._held is not None:
                 self._apply_robot()
-        mujoco.mj_forward(b.model, b.data)
+        mujoco.mj_kinematics(b.model, b.data)
+        mujoco.mj_camlight(b.model, b.data)
+        mujoco.mj_collision(b.model, b.data)
 
     def _pinned_dofs(self) -> list[int]:
         b = self._built
