@@ -3,6 +3,7 @@ where the free space allows."""
 
 from __future__ import annotations
 
+import itertools
 import math
 
 import numpy as np
@@ -32,7 +33,7 @@ def test_a_path_goes_round_the_wall_and_is_straight_where_it_can_be():
     pts = np.asarray(p.points)
     assert pts[0].tolist() == [-1.0, 0.0] and pts[-1].tolist() == [1.0, 0.0]
     assert all(g.is_free(tuple(q)) for q in pts)
-    assert all(g.segment_free(tuple(a), tuple(b)) for a, b in zip(pts[:-1], pts[1:], strict=False))
+    assert all(g.segment_free(tuple(a), tuple(b)) for a, b in itertools.pairwise(pts))
     assert len(pts) <= 8  # a few corners, not a staircase of cells
     # round the end of the wall (it reaches y = ±1.0, inflated to ±1.3)
     assert np.abs(pts[:, 1]).max() >= 1.2
