@@ -190,6 +190,27 @@ def test_an_injected_slip_looks_like_a_slip(world):
     assert Atom("holding", ("paper_box",)) not in world.true_state().atoms
 
 
+def test_per_skill_faults_are_sensed_failures(world):
+    obs, res = run(
+        world,
+        "place_box",
+        "(move paper_box)",
+        noise=True,
+        slip=0.0,
+        localisation=0.0,
+        failures="move=1.0",
+    )
+    assert codes(res) == ["blocked"]
+    assert res[0].durations["navigation"] > 0.5  # it drove halfway
+    assert world.privileged()["injected"] == "interrupted move"
+    assert not percept(obs, "(at paper_box)").value
+    assert obs.robot_pose[:2] != pytest.approx(load_start()[:2])
+    with pytest.raises(ConfigError, match="'gasp' is not a skill; did you mean 'grasp'"):
+        SimConfig(failures="gasp=0.2")
+    with pytest.raises(ConfigError, match="not a probability"):
+        SimConfig(failures="grasp=2")
+
+
 def test_localisation_error_stays_out_of_the_observation(world):
     obs, res = run(world, "place_box", "(move paper_box)", noise=True, slip=0.0, seed=3)
     assert res[0].ok

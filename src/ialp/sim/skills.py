@@ -36,7 +36,22 @@ from ialp.sim.world import (
 if TYPE_CHECKING:
     from ialp.sim.world import SimWorld
 
-__all__ = ["SKILLS"]
+__all__ = ["INJECTED", "SKILLS", "interrupted"]
+
+#: What an interrupted skill senses (``SimConfig.failures``): the same codes as a real fault.
+INJECTED: dict[str, str] = {
+    "move": "blocked",
+    "adjust": "blocked",
+    "scan": "not_seen",
+    "grasp": "grasp_slipped",
+    "place": "not_placed",
+    "insert": "not_placed",
+    "lift": "not_placed",
+    "pull": "grasp_slipped",
+    "push": "blocked",
+    "rotate": "grasp_slipped",
+    "reach": "not_in_reach",
+}
 
 _PENETRATION = 0.015  # deeper contacts than this between robot and scene are collisions
 
@@ -591,6 +606,32 @@ def adjust(w: SimWorld, action: GroundAction) -> SkillResult:
     j["torso_lift_joint"] = torso
     _look_at(w, p, clock)
     return SkillResult(action, True, durations=clock.d)
+
+
+def interrupted(w: SimWorld, action: GroundAction) -> SkillResult:
+    """An injected fault: a drive stops halfway along its path; any other skill stops before
+    it changes anything. Says only what the skill sensed; the trace's ``privileged`` says it
+    was injected."""
+    clock = _Clock()
+    w._private["injected"] = f"interrupted {action.name}"
+    if action.name in ("move", "adjust") and action.args:
+        poses = w.approach_poses(action.args[0])
+        start = w._true_base()
+        path = w._grid.path(tuple(start[:2]), tuple(poses[0][:2])) if poses else None
+        if path is not None and len(path.points) > 1:
+            pts = np.asarray(path.points)
+            seg = np.linalg.norm(np.diff(pts, axis=0), axis=1)
+            cum = np.concatenate([[0.0], np.cumsum(seg)])
+            k = int(np.clip(np.searchsorted(cum, path.length / 2) - 1, 0, len(seg) - 1))
+            f = (path.length / 2 - cum[k]) / max(seg[k], 1e-9)
+            stop = pts[k] + f * (pts[k + 1] - pts[k])  # halfway along the path
+            heading = math.atan2(stop[1] - start[1], stop[0] - start[0])
+            _drive(w, np.array([stop[0], stop[1], heading]), clock, action, action.args[0])
+            w._detected.clear()
+    else:
+        clock.add("manipulation", 2.0)
+    code = INJECTED.get(action.name, "blocked")
+    raise _SkillFailure(code, action.args[:1], "injected", clock.d)
 
 
 SKILLS: dict[str, Callable[[SimWorld, GroundAction], SkillResult]] = {

@@ -59,7 +59,10 @@ class SimConfig:
     """Options of the simulated world (``--world-option KEY=VALUE``).
 
     ``noise`` switches on the seeded faults: a grasp slips with ``slip``, the base ends
-    ``localisation`` metres (standard deviation) away from where it believes it is.
+    ``localisation`` metres (standard deviation) away from where it believes it is, and each
+    skill named in ``failures`` (``"move=0.1,place=0.2"``) is interrupted with its probability
+    (a drive stops halfway, other skills stop before they change anything) and reports what it
+    sensed.
     """
 
     scene: str = ""  # "" = the task's scene, else the room; a name or a scene file
@@ -70,6 +73,7 @@ class SimConfig:
     slip: float = 0.1
     localisation: float = 0.03
     settle_seconds: float = 0.6
+    failures: str = ""  # "SKILL=P,...": with noise, SKILL is interrupted with probability P
 
     def __post_init__(self) -> None:
         if not (16 <= self.width <= 1920 and 16 <= self.height <= 1080):
@@ -78,8 +82,30 @@ class SimConfig:
             )
         if not 0.0 <= self.slip <= 1.0:
             raise ConfigError(f"slip must be a probability in [0, 1], got {self.slip}")
+        self.failure_table()  # malformed entries fail here
         if not 0.0 <= self.localisation <= 0.5:
             raise ConfigError(f"localisation must be 0..0.5 m, got {self.localisation}")
+
+    def failure_table(self) -> dict[str, float]:
+        from ialp.errors import did_you_mean
+        from ialp.sim.skills import INJECTED
+
+        out: dict[str, float] = {}
+        for item in (x.strip() for x in self.failures.split(",") if x.strip()):
+            name, _, p = item.partition("=")
+            name = name.strip()
+            if name not in INJECTED:
+                raise ConfigError(
+                    f"failures: {name!r} is not a skill{did_you_mean(name, INJECTED)}"
+                )
+            try:
+                value = float(p)
+            except ValueError:
+                raise ConfigError(f"failures: {item!r} must be SKILL=PROBABILITY") from None
+            if not 0.0 <= value <= 1.0:
+                raise ConfigError(f"failures: {name}={value} is not a probability in [0, 1]")
+            out[name] = value
+        return out
 
 
 @dataclass
@@ -197,7 +223,11 @@ class SimWorld:
             res = SkillResult(action, False, "not_understood")
         else:
             try:
-                res = fn(self, action)
+                p = self.config.failure_table().get(action.name, 0.0) if self.config.noise else 0
+                if p and self._rng.random() < p:
+                    res = skills.interrupted(self, action)
+                else:
+                    res = fn(self, action)
             except _SkillFailure as f:
                 res = SkillResult(action, False, f.code, f.about, f.durations)
                 self._private.setdefault("why", f.why)
