@@ -6,7 +6,7 @@
 # seed, observation space or code version are refused, and the message says which differs).
 # On 2 CPU cores the whole set takes several hours; the sampling variants of the paper (about
 # 9 s per decision with smollm2) dominate. Pass stage names to run only some:
-#   bash scripts/figures.sh llm ablation-instruction ablation-relevant ablation-all episodes goals
+#   bash scripts/figures.sh llm ablation-instruction ablation-relevant ablation-all episodes goals sim
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 I="${IALP:-.venv/bin/ialp}"
@@ -14,7 +14,7 @@ MODELS=(smollm2-135m gemma3-270m)
 PAPER=(ialp no-feasibility no-optimal-selection)
 LLM=(ialp+exhaustive llm)
 stages=("$@")
-[[ ${#stages[@]} -eq 0 ]] && stages=(llm ablation-instruction ablation-relevant ablation-all episodes goals)
+[[ ${#stages[@]} -eq 0 ]] && stages=(llm ablation-instruction ablation-relevant ablation-all episodes goals sim)
 
 for stage in "${stages[@]}"; do
   case "$stage" in
@@ -41,9 +41,17 @@ for stage in "${stages[@]}"; do
       done ;;
     goals)
       for m in "${MODELS[@]}"; do "$I" bench goals --model "$m"; done ;;
+    sim)  # the simulated room: its own figures, then episodes beside the symbolic world's
+      "$I" bench sim
+      "$I" bench episodes --world sim --world-option noise=true --episodes 5 \
+        --out runs/bench/sim-noise
+      "$I" bench episodes --world sim --episodes 1 --out runs/bench/sim-clean
+      "$I" bench episodes --episodes 5 --out runs/bench/symbolic
+      "$I" bench episodes --world sim --world-option noise=true --episodes 2 --planner llm \
+        --no-baselines --out runs/bench/sim-llm ;;
     *)
       echo "unknown stage '$stage'; accepted: llm ablation-instruction ablation-relevant" \
-        "ablation-all episodes goals" >&2
+        "ablation-all episodes goals sim" >&2
       exit 2 ;;
   esac
 done
