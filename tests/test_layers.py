@@ -24,6 +24,7 @@ LAYERS = {
     "ialp.facts": 3,
     "ialp.observation": 4,
     "ialp.augment": 5,
+    "ialp.grounding": 5,
     "ialp.planner": 6,
     "ialp.loop": 7,
     "ialp.world": 7,

@@ -121,8 +121,10 @@ def test_move_and_scan(world):
 
 
 def test_scan_does_not_see_into_a_closed_drawer(world):
-    _, res = run(world, "take_pillbox", "(move drawer)", "(scan drawer)", "(scan pill_box)")
+    obs, res = run(world, "take_pillbox", "(move drawer)", "(scan drawer)", "(scan pill_box)")
     assert codes(res) == ["ok", "ok", "not_seen"]
+    # graspable says what grasp sampling will report once it is in view (the domain's rule)
+    assert percept(obs, "(graspable pill_box)").value
     assert world.privileged()["pixels"] < 30
 
 

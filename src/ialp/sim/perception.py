@@ -205,9 +205,15 @@ def percepts(world: SimWorld, task: Task, *, truth: bool = False) -> list[Fact]:
         if len(params) != 1:
             continue  # the room's perceived predicates are unary
         for (name,) in product(*(pools.get(p.type, ()) for p in params)):
+            if not truth and world.mapper is not None and pred in _MAPPED:
+                value, evidence, confidence = _from_map(world, pred, name)
+                source = f"perception:{_MAPPED[pred]}+{world.mapper.recognizer.source}"
+                out.append(Fact(Atom(pred, (name,)), value, source, evidence, confidence))
+                continue
             key = (pred, name)
             if key not in cache:
-                cache[key] = _evaluate(world, pred, name)
+                with world.privileged_only():
+                    cache[key] = _evaluate(world, pred, name)
             value, evidence = cache[key]
             role = domain.role(pred)
             mech = role.mechanism or pred
@@ -218,6 +224,26 @@ def percepts(world: SimWorld, task: Task, *, truth: bool = False) -> list[Fact]:
                 evidence = {"privileged": True, "from": "simulator state", **evidence}
             out.append(Fact(Atom(pred, (name,)), value, source, evidence))
     return out
+
+
+#: The predicates map perception computes, and the mechanism each fact names.
+_MAPPED = {"at": "map-distance", "find": "voxel-map+a*", "detected": "segmentation"}
+
+
+def _from_map(world: SimWorld, pred: str, name: str) -> tuple[bool, dict[str, Any], float]:
+    """``at``/``find``/``detected`` from the robot's own map (no simulator state)."""
+    mapper = world.mapper
+    pose = world._robot.base  # where the robot believes it is
+    if pred == "at":
+        if world._held is not None and world._held.obj == name:
+            return True, {"held": True}, 1.0
+        v = mapper.at(name, pose)
+    elif pred == "find":
+        plan = world.map_plan(name, world.standoff_for(name))
+        v = mapper.find(name, pose, plan=plan)
+    else:
+        v = mapper.detected(name)
+    return v.value, dict(v.evidence), min(1.0, max(0.0, float(v.confidence)))
 
 
 def _evaluate(world: SimWorld, pred: str, name: str) -> tuple[bool, dict[str, Any]]:
@@ -236,7 +262,10 @@ def _evaluate(world: SimWorld, pred: str, name: str) -> tuple[bool, dict[str, An
     if pred == "graspable":
         if so.articulation is not None:
             return True, {"handle": True}
-        if not so.free or enclosed_in_closed(world, name):
+        # what grasp sampling will report once the object is in view (the domain's
+        # convention): a pill box in a shut drawer is graspable; scanning it first needs the
+        # drawer open, and the grasp skill refuses what it has not seen
+        if not so.free:
             return False, {}
         if so.type == "heavy":
             return len(world._spec.arms) > 1, {"arms": 2}

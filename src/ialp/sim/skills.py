@@ -21,11 +21,12 @@ import numpy as np
 from ialp.observation import SkillResult
 from ialp.pddl.model import GroundAction
 from ialp.sim import perception
-from ialp.sim.world import (
+from ialp.sim.motion import (
     _ARM_TUCK,
     BASE_SPEED,
     GRIPPER_SECONDS,
     HEAD_SPEED,
+    INJECTED,
     JOINT_SPEED,
     SCAN_SECONDS,
     TURN_SPEED,
@@ -38,20 +39,6 @@ if TYPE_CHECKING:
 
 __all__ = ["INJECTED", "SKILLS", "interrupted"]
 
-#: What an interrupted skill senses (``SimConfig.failures``): the same codes as a real fault.
-INJECTED: dict[str, str] = {
-    "move": "blocked",
-    "adjust": "blocked",
-    "scan": "not_seen",
-    "grasp": "grasp_slipped",
-    "place": "not_placed",
-    "insert": "not_placed",
-    "lift": "not_placed",
-    "pull": "grasp_slipped",
-    "push": "blocked",
-    "rotate": "grasp_slipped",
-    "reach": "not_in_reach",
-}
 
 _PENETRATION = 0.015  # deeper contacts than this between robot and scene are collisions
 
@@ -196,10 +183,13 @@ def _look_at(w: SimWorld, p: np.ndarray, clock: _Clock) -> None:
 
 def _drive(w: SimWorld, pose: np.ndarray, clock: _Clock, action: GroundAction, target: str) -> None:
     start = w._true_base()
-    path = w._grid.path(tuple(start[:2]), tuple(pose[:2]))
-    if path is None:
-        raise _fail("no_path", action, f"no path from {start[:2]} to {pose[:2]}", clock)
-    pts = np.asarray(path.points)
+    if w.mapper is not None:  # the robot's own plan, checked against the room as it is
+        pts = _map_path(w, pose, target, clock, action)
+    else:
+        path = w._grid.path(tuple(start[:2]), tuple(pose[:2]))
+        if path is None:
+            raise _fail("no_path", action, f"no path from {start[:2]} to {pose[:2]}", clock)
+        pts = np.asarray(path.points)
     turn = 0.0
     heading = start[2]
     for a, b in pairwise(pts):
@@ -209,7 +199,8 @@ def _drive(w: SimWorld, pose: np.ndarray, clock: _Clock, action: GroundAction, t
         turn += abs(_wrap(h - heading))
         heading = h
     turn += abs(_wrap(pose[2] - heading))
-    clock.add("navigation", path.length / BASE_SPEED + turn / TURN_SPEED)
+    length = float(np.linalg.norm(np.diff(pts, axis=0), axis=1).sum()) if len(pts) > 1 else 0.0
+    clock.add("navigation", length / BASE_SPEED + turn / TURN_SPEED)
     w.path_log.extend((float(x), float(y)) for x, y in pts[1:])
     w._robot.base = np.array(pose, float)
     if w.config.noise and w.config.localisation > 0:
@@ -223,6 +214,54 @@ def _drive(w: SimWorld, pose: np.ndarray, clock: _Clock, action: GroundAction, t
     w._grid.invalidate()
 
 
+def _map_path(
+    w: SimWorld, pose: np.ndarray, target: str, clock: _Clock, action: GroundAction
+) -> np.ndarray:
+    """The waypoints of the robot's A* plan to ``pose``; where a segment would run into
+    something the map missed, the base stops before it and the drive fails (blocked)."""
+    plan = None
+    for standoff in (w.standoff_for(target), (0.45, -0.12)):
+        p = w.map_plan(target, standoff)
+        if p is not None and math.hypot(p.goal.x - pose[0], p.goal.y - pose[1]) < 1e-6:
+            plan = p
+            break
+    if plan is None:
+        occ = w.mapper._grid()
+        found = occ.astar(tuple(w._robot.base[:2]), tuple(pose[:2]))
+        if found is None:
+            raise _fail("no_path", action, "no path on the robot's map", clock)
+        pts = np.array([w._robot.base[:2], *[occ.center(c) for c in found[0][1:-1]], pose[:2]])
+    else:
+        pts = np.asarray(plan.points, float)
+    truth = w.collision_grid()
+    for k, (a, b) in enumerate(pairwise(pts)):
+        if not truth.segment_free(tuple(a), tuple(b)):
+            stop = pts[: k + 1]
+            heading = math.atan2(b[1] - a[1], b[0] - a[0])
+            w._private["collision_ahead"] = [round(float(v), 2) for v in b]
+            _drive_kinematic(w, stop, np.array([a[0], a[1], heading]), clock)
+            # the base's obstacle sensing: look down along the way and map what is there
+            j = w._robot.joints
+            saved = (j["head_1_joint"], j["head_2_joint"])
+            j["head_1_joint"], j["head_2_joint"] = 0.0, -0.9
+            w._apply_robot()
+            frame = w.render()
+            w.frames_log.append((w._step, "obstacle", frame))
+            w.mapper.integrate(frame, w._robot.base)
+            j["head_1_joint"], j["head_2_joint"] = saved
+            w._apply_robot()
+            raise _fail("blocked", action, "the base stopped before an obstacle", clock)
+    return pts
+
+
+def _drive_kinematic(w: SimWorld, pts: np.ndarray, pose: np.ndarray, clock: _Clock) -> None:
+    length = float(np.linalg.norm(np.diff(pts, axis=0), axis=1).sum()) if len(pts) > 1 else 0.0
+    clock.add("navigation", length / BASE_SPEED)
+    w.path_log.extend((float(x), float(y)) for x, y in pts[1:])
+    w._robot.base = np.array(pose, float)
+    w._apply_robot()
+
+
 def _wrap(a: float) -> float:
     return (a + math.pi) % (2 * math.pi) - math.pi
 
@@ -230,7 +269,7 @@ def _wrap(a: float) -> float:
 def _require_seen(w: SimWorld, action: GroundAction, obj: str, about: int = 0) -> None:
     """What the skill checks with its own sensors first: the robot stands near ``obj`` (its
     localisation) and has segmented it in the current view (its last scan)."""
-    if not perception.near(w, obj):
+    if not w.robot_near(obj):
         raise _fail("too_far", action, f"not near {obj}", _Clock(), about)
     if obj not in w._detected and not (w._held is not None and w._held.obj == obj):
         raise _fail("not_seen", action, f"{obj} not segmented since the last move", _Clock(), about)
@@ -240,7 +279,7 @@ def _require_seen(w: SimWorld, action: GroundAction, obj: str, about: int = 0) -
 def move(w: SimWorld, action: GroundAction) -> SkillResult:
     (target,) = action.args
     clock = _Clock()
-    if perception.near(w, target):
+    if w.robot_near(target):
         raise _fail("already_there", action, f"already near {target}", clock)
     for arm in w._spec.arms:
         if w._held is None or arm not in w._held.arms:
@@ -250,6 +289,8 @@ def move(w: SimWorld, action: GroundAction) -> SkillResult:
         raise _fail("no_path", action, f"no free base pose faces {target}", clock)
     _drive(w, poses[0], clock, action, target)
     w._detected.clear()
+    if w.mapper is not None:
+        w.mapper.forget_view()
     j = w._robot.joints
     j["head_1_joint"], j["head_2_joint"] = 0.0, -0.3
     w._apply_robot()
@@ -262,8 +303,10 @@ def scan(w: SimWorld, action: GroundAction) -> SkillResult:
     clock = _Clock()
     if target in w._detected:
         raise _fail("already_seen", action, f"{target} is segmented already", clock)
-    if not perception.near(w, target):
+    if not w.robot_near(target):
         raise _fail("too_far", action, f"not near {target}", clock)
+    if w.mapper is not None:
+        return _scan_with_map(w, action, target, clock)
     lo, hi = w.object_aabb(target)
     _look_at(w, (lo + hi) / 2, clock)
     frame = w.render()
@@ -274,6 +317,25 @@ def scan(w: SimWorld, action: GroundAction) -> SkillResult:
     w._private["pixels"] = pixels
     if pixels < 30:
         raise _fail("not_seen", action, f"{pixels} pixels of {target}", clock)
+    w._detected.add(target)
+    return SkillResult(action, True, durations=clock.d)
+
+
+def _scan_with_map(w: SimWorld, action: GroundAction, target: str, clock: _Clock) -> SkillResult:
+    """Look where the robot's map has ``target`` (where the head already looks, if the map
+    has it nowhere) and segment the frame."""
+    m = w.mapper.match(target)
+    centre = None if m is None else m.instance.centroid(w.mapper.map.size)
+    if centre is not None:
+        _look_at(w, centre, clock)
+    frame = w.render()
+    w.frames_log.append((w._step, f"scan {target}", frame))
+    clock.add("perception", SCAN_SECONDS)
+    w.mapper.integrate(frame, w._robot.base, look=True)
+    v = w.mapper.detected(target)
+    w._private["scan"] = dict(v.evidence)
+    if not v.value:
+        raise _fail("not_seen", action, f"no mask of {target} in view", clock)
     w._detected.add(target)
     return SkillResult(action, True, durations=clock.d)
 
@@ -413,6 +475,8 @@ def _put(w: SimWorld, action: GroundAction, sideways: bool) -> SkillResult:
     lo, hi = w.object_aabb(obj)
     first = held.arms[0]
     others = {arm: np.linalg.inv(w._hand_T(first)) @ w._hand_T(arm) for arm in held.arms}
+    hand0 = w._hand_T(first)[:3, 3].copy()  # a failed try moves the arm: plan from here
+    q_start = {arm: _arm_q(w, arm) for arm in held.arms}
     B = w._base_T()[:3, :3]
     for (spot, _clear), turn in product(spots[:6], (0.0, 0.4, -0.4, 0.8, -0.8)):
         c, s_ = math.cos(turn), math.sin(turn)
@@ -420,7 +484,7 @@ def _put(w: SimWorld, action: GroundAction, sideways: bool) -> SkillResult:
         R1 = B @ Rz @ held.hand_rot.get(first, w.hand_rotation_base(first))
         # where the first hand must be for the object's bottom to sit just above the spot
         bottom = np.array([(lo[0] + hi[0]) / 2, (lo[1] + hi[1]) / 2, lo[2]])
-        off = B @ Rz @ B.T @ (bottom - w._hand_T(first)[:3, 3])
+        off = B @ Rz @ B.T @ (bottom - hand0)
         hand1 = spot + np.array([0.0, 0.0, 0.012]) - off
         plan = {}
         for arm in held.arms:
@@ -448,6 +512,9 @@ def _put(w: SimWorld, action: GroundAction, sideways: bool) -> SkillResult:
             for arm, (_pre, at) in plan.items():
                 _move_arm(w, arm, at, {surface}, clock, action, steps=5)
         except _SkillFailure:
+            for arm, q in q_start.items():  # back out the way it came, and try another spot
+                _set_arm(w, arm, q)
+            w._apply_robot()
             continue
         w._held = None
         for arm in plan:

@@ -25,7 +25,8 @@ from __future__ import annotations
 import logging
 import math
 import os
-from collections.abc import Mapping
+from collections.abc import Iterator, Mapping
+from contextlib import contextmanager
 from dataclasses import dataclass, field, fields, replace
 from typing import Any
 
@@ -36,22 +37,17 @@ from ialp.facts import Fact
 from ialp.observation import CameraFrame, Observation, SkillResult
 from ialp.pddl.logic import Atom
 from ialp.pddl.model import GroundAction, State
+from ialp.sim.motion import (
+    _ARM_TUCK,
+    _REACH,
+    _Held,
+    _SkillFailure,
+)
 from ialp.tasks import Task
 
 log = logging.getLogger(__name__)
 
 __all__ = ["SimConfig", "SimWorld", "make_sim_world"]
-
-#: Speeds the durations are computed from (TIAGo's nominal limits).
-BASE_SPEED = 0.5  # m/s
-TURN_SPEED = 0.8  # rad/s
-JOINT_SPEED = 0.9  # rad/s (arm), m/s for the torso lift
-HEAD_SPEED = 1.5  # rad/s
-GRIPPER_SECONDS = 1.5
-SCAN_SECONDS = 1.0  # capture and segment, after the head moved
-
-_ARM_TUCK = (0.2, -1.34, -0.2, 1.94, -1.57, 1.37, 0.0)
-_REACH = (0.62, -0.15)  # where the right hand works best, in the base frame (x ahead, y left)
 
 
 @dataclass(frozen=True)
@@ -74,6 +70,10 @@ class SimConfig:
     localisation: float = 0.03
     settle_seconds: float = 0.6
     failures: str = ""  # "SKILL=P,...": with noise, SKILL is interrupted with probability P
+    perception: str = "privileged"  # privileged | map: find/at/detected from the robot's map
+    miss_rate: float = 0.0  # map perception: probability that a mask is missed
+    confusion_rate: float = 0.0  # map perception: probability that a mask is mislabelled
+    lookup: str = "minilm"  # map perception: minilm (text embeddings) | words
 
     def __post_init__(self) -> None:
         if not (16 <= self.width <= 1920 and 16 <= self.height <= 1080):
@@ -83,12 +83,19 @@ class SimConfig:
         if not 0.0 <= self.slip <= 1.0:
             raise ConfigError(f"slip must be a probability in [0, 1], got {self.slip}")
         self.failure_table()  # malformed entries fail here
+        if self.perception not in ("privileged", "map"):
+            raise ConfigError(f"perception {self.perception!r}; accepted: privileged, map")
+        if self.lookup not in ("minilm", "words"):
+            raise ConfigError(f"lookup {self.lookup!r}; accepted: minilm, words")
+        for name in ("miss_rate", "confusion_rate"):
+            if not 0.0 <= getattr(self, name) <= 1.0:
+                raise ConfigError(f"{name} must be a probability in [0, 1]")
         if not 0.0 <= self.localisation <= 0.5:
             raise ConfigError(f"localisation must be 0..0.5 m, got {self.localisation}")
 
     def failure_table(self) -> dict[str, float]:
         from ialp.errors import did_you_mean
-        from ialp.sim.skills import INJECTED
+        from ialp.sim.motion import INJECTED
 
         out: dict[str, float] = {}
         for item in (x.strip() for x in self.failures.split(",") if x.strip()):
@@ -106,14 +113,6 @@ class SimConfig:
                 raise ConfigError(f"failures: {name}={value} is not a probability in [0, 1]")
             out[name] = value
         return out
-
-
-@dataclass
-class _Held:
-    obj: str
-    arms: tuple[str, ...]
-    rel: np.ndarray  # 4x4 object pose in the first arm's hand frame
-    hand_rot: dict[str, np.ndarray] = field(default_factory=dict)  # arm -> rotation, base frame
 
 
 @dataclass
@@ -162,6 +161,9 @@ class SimWorld:
         self._held: _Held | None = None
         self._detected: set[str] = set()
         self._reach_cache: dict[Any, Any] = {}
+        self.mapper: Any = None  # ialp.grounding.MapPerception with perception="map"
+        self._privileged = False
+        self._truth_grid: Any = None
 
     # --- World protocol -----------------------------------------------------------------------
     def reset(
@@ -190,12 +192,15 @@ class SimWorld:
         self.path_log = [(sx, sy)]
         self._restore_initial()
         self._settle(0.3)
+        self.mapper = self._make_mapper(seed) if cfg.perception == "map" else None
         return self.observe()
 
     def observe(self) -> Observation:
         task = self._require()
         frame = self.render()
         self.frames_log.append((self._step, "observe", frame))
+        if self.mapper is not None:
+            self.mapper.integrate(frame, self._robot.base)
         percepts = self._percepts(task)
         pose = tuple(float(v) for v in self._robot.base)
         return Observation(
@@ -420,6 +425,7 @@ class SimWorld:
             grid.add_box(pos, half, rot)
         grid.inflate(0.33)
         grid.invalidate()
+        self._truth_grid = None
 
     # --- robot state --------------------------------------------------------------------------
     def _true_base(self) -> np.ndarray:
@@ -618,19 +624,52 @@ class SimWorld:
         """The object's local +x in the world (where a drawer opens to, where a door faces)."""
         return self.object_T(name)[:3, 0].copy()
 
+    def standoff_for(
+        self, name: str, standoff: tuple[float, float] = _REACH
+    ) -> tuple[float, float]:
+        """Where ``name`` should be in the base frame after ``move`` (ahead, left)."""
+        so = self._built.scene.object(name)
+        if so.type == "person":
+            return (0.9, 0.0)
+        if so.shape == "door":  # close: the handle moves away as the door swings out
+            return (0.52, -0.15)
+        if so.shape == "drawer" and self.mapper is not None and not self._privileged:
+            return (0.7, -0.2)  # from the front: it opens towards the robot
+        if self._holding_heavy():  # both hands, the load close to the body
+            return (0.47, 0.0)
+        if so.type == "heavy":  # both hands: the object straight ahead
+            return (standoff[0] + 0.05, 0.0)
+        return standoff
+
+    @contextmanager
+    def privileged_only(self) -> Iterator[None]:
+        """Within this block the world's geometry helpers read the simulator's state even
+        with map perception (judging and the stand-in predicates)."""
+        saved, self._privileged = self._privileged, True
+        try:
+            yield
+        finally:
+            self._privileged = saved
+
+    def robot_near(self, name: str) -> bool:
+        """Whether the robot itself senses it is near ``name``: from its map with map
+        perception, else the stand-in's distance."""
+        from ialp.sim import perception
+
+        if self.mapper is not None and not self._privileged:
+            if self._held is not None and self._held.obj == name:
+                return True
+            return bool(self.mapper.at(name, self._robot.base).value)
+        return perception.near(self, name)
+
     def approach_poses(self, name: str, standoff: tuple[float, float] = _REACH) -> list[np.ndarray]:
         """Base poses from which the right hand works on ``name``, free on the grid, nearest
-        path first."""
-        so = self._built.scene.object(name)
+        path first (with map perception: the goal of the robot's own A* plan)."""
+        standoff = self.standoff_for(name, standoff)
+        if self.mapper is not None and not self._privileged:
+            plan = self.map_plan(name, standoff)
+            return [] if plan is None else [np.array([plan.goal.x, plan.goal.y, plan.goal.yaw])]
         p = self.target_point(name)
-        if so.type == "person":
-            standoff = (0.9, 0.0)
-        elif so.shape == "door":  # close: the handle moves away as the door swings out
-            standoff = (0.52, -0.15)
-        elif self._holding_heavy():  # both hands, the load close to the body
-            standoff = (0.47, 0.0)
-        elif so.type == "heavy":  # both hands: the object straight ahead
-            standoff = (standoff[0] + 0.05, 0.0)
         start = tuple(self._true_base()[:2])
         out = []
         for k in range(36):
@@ -644,6 +683,73 @@ class SimWorld:
                     out.append((d, np.array([bx, by, yaw])))
         out.sort(key=lambda t: t[0])
         return [pose for _, pose in out]
+
+    def collision_grid(self) -> Any:
+        """The room's true obstacles inflated by the base's own radius (0.27 m): where the
+        base would hit something (the simulator's physics, not the robot's knowledge)."""
+        if self._truth_grid is None:
+            from ialp.sim.nav import NavGrid
+
+            g = NavGrid(self._grid.extent, self._grid.res)
+            g.occupied = self._grid.occupied.copy()
+            g.inflate(0.27)
+            self._truth_grid = g
+        return self._truth_grid
+
+    def map_plan(self, name: str, standoff: tuple[float, float] = _REACH) -> Any:
+        """The robot's own A* plan to a pose facing ``name`` (map perception)."""
+        ahead = standoff[0]
+        if self._is_a(name, "surface", "shelf"):  # measured to its edge, not 12 cm inside
+            ahead -= 0.12
+        return self.mapper.plan(
+            name,
+            self._robot.base,
+            standoff=ahead,
+            lateral=standoff[1],
+            from_centre=self._is_item(name),
+        )
+
+    def _is_a(self, name: str, *kinds: str) -> bool:
+        task = self._require()
+        types = {o.name: o.type for o in task.objects}
+        return name in types and any(task.domain.is_subtype(types[name], k) for k in kinds)
+
+    def _is_item(self, name: str) -> bool:
+        """Whether the task's domain types ``name`` as an item (the robot knows its task's
+        types): the standoff is then measured from its centre, not its nearest face."""
+        task = self._require()
+        types = {o.name: o.type for o in task.objects}
+        return name in types and task.domain.is_subtype(types[name], "item")
+
+    def _make_mapper(self, seed: int | None) -> Any:
+        """Map perception, and the sweep that seeds its map: the robot turns on the spot at
+        its start, looking at three heights, as a robot is first shown its room."""
+        from ialp.grounding import MapPerception, SimLabelRecognizer
+
+        cfg = self.config
+        embed = None
+        if cfg.lookup == "minilm":
+            from ialp.augment.embed import MiniLMEmbedder
+
+            embed = MiniLMEmbedder().embed
+        rec = SimLabelRecognizer(
+            cfg.miss_rate, cfg.confusion_rate, seed=0 if seed is None else seed, embed=embed
+        )
+        mapper = MapPerception(rec, self._grid.extent, embed=embed)
+        base = self._robot.base.copy()
+        j = self._robot.joints
+        for k in range(8):
+            for tilt in (-0.25, -0.7, -1.0):
+                self._robot.base = np.array([base[0], base[1], base[2] + k * math.pi / 4])
+                self._base_error = np.zeros(3)
+                j["head_2_joint"] = tilt
+                self._apply_robot()
+                mapper.integrate(self.render(), self._robot.base)
+        self._robot.base = base
+        j["head_2_joint"] = -0.3
+        self._apply_robot()
+        self._private["mapping_sweep"] = {"frames": 24, "voxels": len(mapper.map)}
+        return mapper
 
     def two_hand_solutions(
         self, name: str, base: np.ndarray | None = None
@@ -729,15 +835,6 @@ class SimWorld:
                 self._built.model, self.config.height, self.config.width
             )
         return self._renderer
-
-
-class _SkillFailure(Exception):
-    def __init__(self, code: str, about: tuple[str, ...], why: str, durations: Mapping[str, float]):
-        super().__init__(why)
-        self.code = code
-        self.about = about
-        self.why = why
-        self.durations = dict(durations)
 
 
 def _config_with(config: SimConfig, options: Mapping[str, Any]) -> SimConfig:
