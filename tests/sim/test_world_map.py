@@ -65,7 +65,7 @@ def test_the_drive_stops_before_what_the_map_missed(world):
     world._built.data.qpos[adr : adr + 2] = (0.9, 0.75)
     world._settle(0.2)
     world._rasterise(world._grid)
-    r, obs = act(world, task, "(move paper_box)")
+    r, _ = act(world, task, "(move paper_box)")
     assert r.failure == "blocked", r.reason
     assert "collision_ahead" in world.privileged()
     # the frame it took now shows the bucket where it is: the next plan goes round it
