@@ -463,8 +463,35 @@ def _raise_both(w: SimWorld, dz: float, clock: _Clock, action: GroundAction) -> 
 
 
 def _put(w: SimWorld, action: GroundAction, sideways: bool) -> SkillResult:
-    obj, surface = action.args
+    """Put the held object down; when no spot is within reach, edge the base closer (up to
+    three 3 cm steps, where the base itself fits) and try again."""
     clock = _Clock()
+    for creep in range(4):
+        try:
+            return _put_once(w, action, sideways, clock)
+        except _SkillFailure as f:
+            if f.code != "not_in_reach" or creep == 3 or not _edge_closer(w, 0.03, clock):
+                raise
+    raise _fail("not_in_reach", action, "no spot within reach", clock, about=1)  # pragma: no cover
+
+
+def _edge_closer(w: SimWorld, step: float, clock: _Clock) -> bool:
+    x, y, yaw = w._robot.base
+    nxt = np.array([x + step * math.cos(yaw), y + step * math.sin(yaw), yaw])
+    true = w._true_base()
+    if not w.collision_grid().is_free(
+        (true[0] + step * math.cos(yaw), true[1] + step * math.sin(yaw))
+    ):
+        return False
+    w._robot.base = nxt
+    w._apply_robot()
+    clock.add("navigation", step / BASE_SPEED + 0.5)
+    w._private["edged_closer"] = w._private.get("edged_closer", 0) + 1
+    return True
+
+
+def _put_once(w: SimWorld, action: GroundAction, sideways: bool, clock: _Clock) -> SkillResult:
+    obj, surface = action.args
     if w._held is None or w._held.obj != obj:
         raise _fail("gripper_empty", action, f"not holding {obj}", clock)
     _require_seen(w, action, surface, about=1)

@@ -633,7 +633,7 @@ class SimWorld:
             return (0.9, 0.0)
         if so.shape == "door":  # close: the handle moves away as the door swings out
             return (0.52, -0.15)
-        if so.shape == "drawer" and self.mapper is not None and not self._privileged:
+        if so.shape == "drawer":
             return (0.7, -0.2)  # from the front: it opens towards the robot
         if self._holding_heavy():  # both hands, the load close to the body
             return (0.47, 0.0)
@@ -671,9 +671,16 @@ class SimWorld:
             return [] if plan is None else [np.array([plan.goal.x, plan.goal.y, plan.goal.yaw])]
         p = self.target_point(name)
         start = tuple(self._true_base()[:2])
+        so = self._built.scene.object(name)
+        facing = None  # a drawer or door is worked on from its front
+        if so.articulation is not None:
+            f = -self.front_axis(name)
+            facing = math.atan2(f[1], f[0])
         out = []
         for k in range(36):
             yaw = 2 * math.pi * k / 36
+            if facing is not None and math.cos(yaw - facing) < math.cos(math.radians(35)):
+                continue
             c, s = math.cos(yaw), math.sin(yaw)
             bx = p[0] - (c * standoff[0] - s * standoff[1])
             by = p[1] - (s * standoff[0] + c * standoff[1])
