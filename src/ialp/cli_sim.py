@@ -245,3 +245,55 @@ def register(sub: argparse._SubParsersAction, bsub: argparse._SubParsersAction) 
     b.add_argument("--out", default="runs/bench", help="output folder")
     add_llm_options(b)
     b.set_defaults(func=cmd_bench_sim)
+    register_grounding(bsub)
+
+
+def cmd_bench_grounding(args: argparse.Namespace, out: Console) -> int:
+    from rich.progress import Progress
+
+    from ialp.bench.grounding import markdown, run_grounding, write
+
+    preds = [p.strip() for p in args.predicates.split(",") if p.strip()]
+    scenes = [s.strip() for s in args.scenes.split(",") if s.strip()]
+    conditions = [(0.0, 0.0), (args.miss_rate, args.confusion_rate)]
+    reports = []
+    out_dir = Path(args.out)
+    with Progress(console=out) as progress:
+        for miss, conf in conditions:
+            bar = progress.add_task(
+                f"miss {miss:g} confusion {conf:g}", total=len(scenes) * args.seeds * args.poses
+            )
+            reports.append(
+                run_grounding(
+                    scenes=scenes,
+                    seeds=args.seeds,
+                    poses=args.poses,
+                    predicates=preds,
+                    miss_rate=miss,
+                    confusion_rate=conf,
+                    lookup=args.lookup,
+                    pictures=out_dir / "grounding-pictures",
+                    progress=lambda bar=bar: progress.advance(bar),
+                )
+            )
+    text = markdown(reports, scenes=scenes, seeds=args.seeds, poses=args.poses)
+    out.print(text)
+    for k, p in write(reports, out_dir, text).items():
+        out.print(f"{k}: {p}")
+    out.print(f"pictures: {out_dir / 'grounding-pictures'}")
+    return 0
+
+
+def register_grounding(bsub: argparse._SubParsersAction) -> None:
+    b = bsub.add_parser(
+        "grounding", help="map perception's find/at/detected against the simulator's truth"
+    )
+    b.add_argument("--predicates", default="find,at,detected")
+    b.add_argument("--scenes", default="room,studio")
+    b.add_argument("--seeds", type=int, default=3, help="seeds per scene (0: as written)")
+    b.add_argument("--poses", type=int, default=6, help="robot poses per seed")
+    b.add_argument("--miss-rate", type=float, default=0.1, help="faulty condition's misses")
+    b.add_argument("--confusion-rate", type=float, default=0.05, help="and its confusions")
+    b.add_argument("--lookup", default="minilm", help="minilm (default) or words")
+    b.add_argument("--out", default="runs/bench", help="output folder")
+    b.set_defaults(func=cmd_bench_grounding)

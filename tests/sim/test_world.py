@@ -17,7 +17,8 @@ from ialp.world.guard import observation_problems
 
 @pytest.fixture(scope="module")
 def world():
-    w = SimWorld()
+    # the stand-in perception throughout: map perception has its own tests (test_world_map)
+    w = SimWorld(SimConfig(perception="privileged"))
     yield w
     w.close()
 
@@ -257,7 +258,7 @@ def test_place_and_its_failures(world):
 def test_a_surface_without_room_is_refused():
     from ialp.pddl.model import GroundAction
 
-    w = SimWorld()
+    w = SimWorld(SimConfig(perception="privileged"))
     try:
         run(
             w,
@@ -311,7 +312,7 @@ def test_reach_and_adjust(world):
 
 
 def test_a_heavy_object_needs_both_arms():
-    w = SimWorld(SimConfig(robot="tiago"))
+    w = SimWorld(SimConfig(robot="tiago", perception="privileged"))
     try:
         obs, res = run(
             w,

@@ -73,6 +73,23 @@ def test_the_drive_stops_before_what_the_map_missed(world):
     assert r.ok, r.reason
 
 
+def test_shuffle_moves_the_portable_objects_before_the_robot_maps_them():
+    w = SimWorld(SimConfig(lookup="words", shuffle=True))
+    try:
+        task = get_task("place_box")
+        obs = w.reset(task, seed=2)
+        moved = w.privileged()["shuffled"]
+        assert set(moved) == {"paper_box", "book"}  # the portable objects resting on tables
+        truth = w.true_state().atoms
+        for obj, table in moved.items():
+            assert any(a.predicate == "on" and a.args == (obj, table) for a in truth)
+        assert obs.percept("find", ("paper_box",)).value
+        again = w.reset(task, seed=2)
+        assert w.privileged()["shuffled"] == moved and again.percepts == obs.percepts
+    finally:
+        w.close()
+
+
 @pytest.mark.integration
 @pytest.mark.parametrize("task", [t.name for t in iter_tasks(None)])
 def test_every_reference_plan_replays_with_map_perception(task, tmp_path, capsys):

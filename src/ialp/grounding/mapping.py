@@ -6,9 +6,10 @@ an :class:`~ialp.grounding.occupancy.Occupancy` grid over it. From them, and fro
 robot believes it stands:
 
 * ``find X``: the description of X matches a mapped instance and A* finds a path to a goal pose
-  facing it (evidence: the path's length, the goal pose, the match score);
-* ``at X``: the base's centre is within ``at_distance`` of X's nearest mapped point (the
-  horizontal distance is the evidence);
+  facing it, or the robot is already at it (evidence: the path's length, the goal pose, the
+  match score);
+* ``at X``: the base's centre is within ``at_distance`` (a number, or a function of the
+  object's name) of X's nearest mapped point (the horizontal distance is the evidence);
 * ``detected X``: X's mask is in the frame of the robot's last look (its pixels and the match
   score are the evidence).
 
@@ -52,7 +53,7 @@ class MapPerception:
         voxel: float = 0.05,
         embed: Callable[[Sequence[str]], np.ndarray] | None = None,
         describe: Callable[[str], str] | None = None,
-        at_distance: float = 1.0,
+        at_distance: float | Callable[[str], float] = 1.0,
         min_pixels: int = 30,
         body_radius: float = 0.4,
         occupancy: dict[str, Any] | None = None,
@@ -121,6 +122,18 @@ class MapPerception:
         m = self.match(name)
         if m is None:
             return Verdict(False, {"reason": f"nothing in the map matches {self.describe(name)!r}"})
+        here = self.at(name, pose)
+        if here.value:  # the robot stands there: the path is empty
+            return Verdict(
+                True,
+                {
+                    "match": round(m.score, 3),
+                    "instance": m.instance.key,
+                    "path_m": 0.0,
+                    "already_near": True,
+                },
+                min(1.0, m.score),
+            )
         p = plan if plan is not None else self.plan(name, pose, **goal_kw)
         ev: dict[str, Any] = {"match": round(m.score, 3), "instance": m.instance.key}
         if p is None:
@@ -138,7 +151,8 @@ class MapPerception:
             return Verdict(False, {"reason": "not in the map"})
         pts = m.instance.points(self.map.size)
         d = float(np.min(np.hypot(pts[:, 0] - pose[0], pts[:, 1] - pose[1])))
-        return Verdict(d <= self.at_distance, {"distance_m": round(d, 2)}, min(1.0, m.score))
+        limit = self.at_distance(name) if callable(self.at_distance) else self.at_distance
+        return Verdict(d <= limit, {"distance_m": round(d, 2)}, min(1.0, m.score))
 
     def detected(self, name: str) -> Verdict:
         if self.view_frame is None:

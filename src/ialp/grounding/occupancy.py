@@ -74,6 +74,7 @@ class Occupancy:
         self.seen = np.zeros((self.nx, self.ny), bool)
         self.blocked = np.ones((self.nx, self.ny), bool)
         self.clearance = np.zeros((self.nx, self.ny))
+        self._reach: tuple[tuple[int, int], np.ndarray] | None = None
 
     # --- building ----------------------------------------------------------------------------
     def update(self, vmap: VoxelMap, traversed: Sequence[tuple[float, float]] = ()) -> None:
@@ -107,6 +108,7 @@ class Occupancy:
             # a cell counts as seen if the floor or anything was seen within one cell of it
             seen = binary_dilation(self.seen, iterations=1)
             self.blocked |= ~seen
+        self._reach = None  # the flood fill from the last start, stale now
 
     def _cells(self, pts: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         i = np.floor((pts[:, 0] - self.extent[0]) / self.cell).astype(int)
@@ -195,12 +197,17 @@ class Occupancy:
         s, g = self.cell_of(start), self.cell_of(goal)
         if not self.inside(s) or not self.free(g):
             return None
-        pen = self.proximity_weight * np.clip(
-            (self.proximity_cells * self.cell - self.clearance + self.robot_radius)
-            / (self.proximity_cells * self.cell),
-            0.0,
-            1.0,
-        )
+        pen = (
+            self.proximity_weight
+            * np.clip(
+                (self.proximity_cells * self.cell - self.clearance + self.robot_radius)
+                / (self.proximity_cells * self.cell),
+                0.0,
+                1.0,
+            )
+        ).tolist()  # nested lists: indexing them is ~10x faster than numpy scalars
+        blocked = self.blocked.tolist()
+        nx, ny, cell = self.nx, self.ny, self.cell
         openq: list[tuple[float, float, tuple[int, int]]] = [(0.0, 0.0, s)]
         came: dict[tuple[int, int], tuple[int, int]] = {}
         cost = {s: 0.0}
@@ -227,10 +234,11 @@ class Occupancy:
                 continue
             expanded += 1
             for dx, dy, w in steps:
-                n = (c[0] + dx, c[1] + dy)
-                if not self.free(n):
+                n0, n1 = c[0] + dx, c[1] + dy
+                if not (0 <= n0 < nx and 0 <= n1 < ny) or blocked[n0][n1]:
                     continue
-                nc = gc + w * self.cell + pen[n] * self.cell
+                n = (n0, n1)
+                nc = gc + (w + pen[n0][n1]) * cell
                 if nc < cost.get(n, math.inf):
                     cost[n] = nc
                     came[n] = c
@@ -260,11 +268,29 @@ class Occupancy:
                 return False
         return True
 
+    def reachable_cells(self, start: tuple[float, float]) -> np.ndarray:
+        """Which free cells an 8-connected path from ``start`` reaches (one flood fill per
+        start and grid, so that A* only ever runs towards a goal it can reach)."""
+        from scipy.ndimage import label
+
+        s = self.cell_of(start)
+        if self._reach is not None and self._reach[0] == s:
+            return self._reach[1]
+        free = ~self.blocked
+        if self.inside(s):
+            free[s] = True
+        labels, _ = label(free, structure=np.ones((3, 3), bool))
+        reach = labels == labels[s] if self.inside(s) and labels[s] else np.zeros_like(free)
+        self._reach = (s, reach)
+        return reach
+
     def plan(
         self, start: tuple[float, float], target: np.ndarray, **goal_kw: float
     ) -> PlannedPath | None:
         """The path to the best reachable goal pose for an object's mapped points."""
-        for goal in self.goals(target, **goal_kw)[:12]:
+        reach = self.reachable_cells(start)
+        goals = [g for g in self.goals(target, **goal_kw) if reach[self.cell_of((g.x, g.y))]]
+        for goal in goals[:3]:
             found = self.astar(start, (goal.x, goal.y))
             if found is None:
                 continue

@@ -299,6 +299,17 @@ def build_scene(
     wb = spec.worldbody
     wb.add_light(pos=[0, 0, 2.8], dir=[0, 0, -1], diffuse=[0.6, 0.6, 0.6], castshadow=False)
     wb.add_light(pos=[2, -1.5, 2.8], dir=[-0.3, 0.2, -1], diffuse=[0.3, 0.3, 0.3], castshadow=False)
+    if not any(
+        o.shape == "static_box" and abs(o.pose[2] + o.size[2]) < 1e-6 for o in scene.objects
+    ):
+        # a scene without a floor of its own stands on a ground plane (scenery)
+        wb.add_geom(
+            name="ground",
+            type=mujoco.mjtGeom.mjGEOM_PLANE,
+            rgba=[0.7, 0.7, 0.68, 1],
+            size=[scene.size[0] / 2 + 1, scene.size[1] / 2 + 1, 0.1],
+            **_SCENE_GROUP,
+        )
     surfaces: dict[str, list[Surface]] = {}
     parts_of: dict[str, list[Part]] = {}
     for o in scene.objects:

@@ -70,10 +70,11 @@ class SimConfig:
     localisation: float = 0.03
     settle_seconds: float = 0.6
     failures: str = ""  # "SKILL=P,...": with noise, SKILL is interrupted with probability P
-    perception: str = "privileged"  # privileged | map: find/at/detected from the robot's map
+    perception: str = "map"  # map: find/at/detected from the robot's own map | privileged
     miss_rate: float = 0.0  # map perception: probability that a mask is missed
     confusion_rate: float = 0.0  # map perception: probability that a mask is mislabelled
     lookup: str = "minilm"  # map perception: minilm (text embeddings) | words
+    shuffle: bool = False  # move the loose portable objects to seeded free spots at reset
 
     def __post_init__(self) -> None:
         if not (16 <= self.width <= 1920 and 16 <= self.height <= 1080):
@@ -192,6 +193,8 @@ class SimWorld:
         self.path_log = [(sx, sy)]
         self._restore_initial()
         self._settle(0.3)
+        if cfg.shuffle:
+            self._shuffle(task)
         self.mapper = self._make_mapper(seed) if cfg.perception == "map" else None
         return self.observe()
 
@@ -385,6 +388,42 @@ class SimWorld:
         self._joint_targets = {n: float(b.data.qpos[a]) for n, a in b.joint_qpos.items()}
         self._apply_robot()
         mujoco.mj_forward(b.model, b.data)
+
+    def _shuffle(self, task: Task) -> None:
+        """Move every loose portable object of the task that rests on a surface to a seeded
+        free spot on a surface (another table, the same table elsewhere): a scene variant for
+        benchmarks. What moved where goes to ``privileged``."""
+        from ialp.sim import perception
+
+        typed = {o.name: o.type for o in task.objects}
+        surfaces = [
+            n
+            for n, t in typed.items()
+            if task.domain.is_subtype(t, "surface") and self._built.surfaces.get(n) and n != "floor"
+        ]
+        moved = {}
+        for name, t in typed.items():
+            if t != "portable" or name not in self._built.free_qpos:
+                continue
+            support = next((s for s in surfaces if self._rests(name, s, "on")), None)
+            if support is None:
+                continue
+            order = list(self._rng.permutation(surfaces))
+            for target in order:
+                spots = perception.find_spots(self, target, name)
+                if not spots:
+                    continue
+                spot, _ = spots[int(self._rng.integers(len(spots)))]
+                lo, _hi = self.object_aabb(name)
+                adr = self._built.free_qpos[name]
+                q = self._built.data.qpos
+                q[adr : adr + 2] += spot[:2] - (lo[:2] + _hi[:2]) / 2
+                q[adr + 2] += spot[2] + 0.005 - lo[2]
+                moved[name] = target
+                break
+        self._settle(0.5)
+        self._rasterise(self._grid)
+        self._private["shuffled"] = moved
 
     def _make_grid(self) -> Any:
         from ialp.sim.nav import NavGrid
@@ -742,7 +781,12 @@ class SimWorld:
         rec = SimLabelRecognizer(
             cfg.miss_rate, cfg.confusion_rate, seed=0 if seed is None else seed, embed=embed
         )
-        mapper = MapPerception(rec, self._grid.extent, embed=embed)
+        mapper = MapPerception(
+            rec,
+            self._grid.extent,
+            embed=embed,
+            at_distance=lambda n: 1.3 if self._is_a(n, "person") else 1.0,
+        )
         base = self._robot.base.copy()
         j = self._robot.joints
         for k in range(8):

@@ -1,0 +1,58 @@
+"""``ialp bench grounding``: map perception scored against the simulator's truth."""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+
+from ialp.bench.grounding import Counts, run_grounding
+from ialp.cli import main
+from ialp.errors import ConfigError
+
+
+def test_counts():
+    c = Counts()
+    for pred, truth in ((True, True), (True, False), (False, True), (False, False)):
+        c.add(pred, truth)
+    assert (c.tp, c.fp, c.fn, c.tn, c.n) == (1, 1, 1, 1, 4)
+    assert c.precision == 0.5 and c.recall == 0.5
+    assert Counts().precision == 1.0  # nothing predicted, nothing wrong
+
+
+def test_clean_recognition_is_exact_on_a_small_run(tmp_path):
+    rep = run_grounding(scenes=("room",), seeds=1, poses=2, lookup="words", pictures=tmp_path)
+    for p in ("find", "at", "detected"):
+        c = rep.counts[p]
+        assert c.n == 2 * 14
+        assert c.precision == 1.0 and c.recall == 1.0, (p, rep.errors)
+    assert len(rep.step_seconds) == 2
+    names = {p.name for p in (tmp_path / "room-miss 0_confusion 0").iterdir()}
+    assert names == {"occupancy-astar.png", "frame-mask.png", "voxels-by-instance.png"}
+
+
+def test_unknown_predicates_are_refused():
+    with pytest.raises(ConfigError, match=r"unknown predicate.*graspabel.*accepted: find, at"):
+        run_grounding(predicates=("graspabel",))
+
+
+@pytest.mark.integration
+def test_the_command_writes_its_tables(tmp_path, capsys):
+    rc = main(
+        [
+            "bench",
+            "grounding",
+            "--scenes",
+            "studio",
+            "--seeds",
+            "2",
+            "--poses",
+            "2",
+            "--out",
+            str(tmp_path),
+        ]
+    )
+    assert rc == 0
+    rows = json.loads((tmp_path / "grounding.json").read_text())
+    assert {r["condition"] for r in rows} == {"miss 0, confusion 0", "miss 0.1, confusion 0.05"}
+    assert "ms per step" in capsys.readouterr().out
