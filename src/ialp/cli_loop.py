@@ -468,18 +468,23 @@ def cmd_bench_llm(args: argparse.Namespace, out: Console) -> int:
     return bench_llm_command(args.backends or None, args.k, out)
 
 
-def register(sub: argparse._SubParsersAction, bsub: argparse._SubParsersAction) -> None:
-    """Add ``ialp run`` and the LLM/loop benchmarks to the parser."""
-    s = sub.add_parser("run", help="run a whole task in a world with the LLM planner")
-    s.add_argument("task", help="task name (see `ialp tasks`) or a task .toml file")
-    s.add_argument("--world", help="world to run in (default: symbolic)")
-    s.add_argument(
+def add_world_options(p: argparse.ArgumentParser, *, default: str, example: str) -> None:
+    """``--world``/``--world-option`` and the symbolic world's two shorthands."""
+    p.add_argument("--world", help=f"world to run in (default: {default})")
+    p.add_argument(
         "--world-option",
         metavar="KEY=VALUE",
         action="append",
         default=[],
-        help="an option of the chosen world (repeatable), e.g. skill_failure=0.1",
+        help=f"an option of the chosen world (repeatable), e.g. {example}",
     )
+
+
+def register(sub: argparse._SubParsersAction, bsub: argparse._SubParsersAction) -> None:
+    """Add ``ialp run`` and the LLM/loop benchmarks to the parser."""
+    s = sub.add_parser("run", help="run a whole task in a world with the LLM planner")
+    s.add_argument("task", help="task name (see `ialp tasks`) or a task .toml file")
+    add_world_options(s, default="symbolic", example="skill_failure=0.1 or noise=true")
     s.add_argument(
         "--skill-failure", type=float, help="symbolic world: skill failure probability (0)"
     )
@@ -530,14 +535,7 @@ def register(sub: argparse._SubParsersAction, bsub: argparse._SubParsersAction) 
     b = bsub.add_parser("episodes", help="seeded whole episodes in a world (default: symbolic)")
     b.add_argument("--tasks", nargs="*", help="tasks (default: all five)")
     b.add_argument("--episodes", type=int, default=5, help="episodes per task")
-    b.add_argument("--world", help="world: symbolic (default) or sim")
-    b.add_argument(
-        "--world-option",
-        metavar="KEY=VALUE",
-        action="append",
-        default=[],
-        help="an option of the world (repeatable), e.g. noise=true for sim",
-    )
+    add_world_options(b, default="symbolic", example="noise=true for sim")
     b.add_argument(
         "--skill-failure", type=float, help="symbolic world: skill failure probability (0.1)"
     )

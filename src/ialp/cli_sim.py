@@ -214,21 +214,14 @@ def _episode_rows(args: argparse.Namespace, out: Console) -> list[dict[str, Any]
 
 
 def register(sub: argparse._SubParsersAction, bsub: argparse._SubParsersAction) -> None:
-    from ialp.cli_loop import add_llm_options
+    from ialp.cli_loop import add_llm_options, add_world_options
 
     s = sub.add_parser(
         "replay", help="execute a plan (the task's reference plan or a file) as skills in a world"
     )
     s.add_argument("task", help="task name (see `ialp tasks`) or a task .toml file")
-    s.add_argument("--world", default="sim", help="world to run in (default: sim)")
+    add_world_options(s, default="sim", example="noise=true")
     s.add_argument("--plan", help="plan file: one action per line, e.g. (move book)")
-    s.add_argument(
-        "--world-option",
-        metavar="KEY=VALUE",
-        action="append",
-        default=[],
-        help="an option of the world (repeatable), e.g. noise=true",
-    )
     s.add_argument("--seed", type=int, default=0)
     s.add_argument("--keep-going", action="store_true", help="go on after a failed step")
     s.add_argument("--save-frames", action="store_true", help="write the camera images too")

@@ -72,6 +72,16 @@ class BuiltScene:
         return [g for g in range(self.model.ngeom) if self.model.geom_bodyid[g] == b]
 
 
+def _sides_and_back(sx: float, sy: float, sz: float, t: float, c: tuple[float, ...]) -> list[Part]:
+    """The two side panels and the back panel of a box open at its front (+x)."""
+    out = [
+        Part("box", (0, side * (sy / 2 - t), sz / 2), (sx / 2, t, sz / 2), f"side{side:+d}", c)
+        for side in (-1, 1)
+    ]
+    out.append(Part("box", (-sx / 2 + t, 0, sz / 2), (t, sy / 2, sz / 2), "back", c))
+    return out
+
+
 def _parts(o: SceneObject) -> tuple[list[Part], list[Surface]]:
     sx, sy, sz = o.size
     c = o.color
@@ -130,51 +140,21 @@ def _parts(o: SceneObject) -> tuple[list[Part], list[Surface]]:
         surf.append(Surface(o.name, (0, 0), (sx / 2, sy / 2), sz))
     elif s == "shelf":
         t = 0.01
-        for side in (-1, 1):
-            parts.append(
-                Part(
-                    "box",
-                    (0, side * (sy / 2 - t), sz / 2),
-                    (sx / 2, t, sz / 2),
-                    f"side{side:+d}",
-                    c,
-                )
-            )
-        parts.append(Part("box", (-sx / 2 + t, 0, sz / 2), (t, sy / 2, sz / 2), "back", c))
+        parts += _sides_and_back(sx, sy, sz, t, c)
         for i, z in enumerate((*o.levels, sz - t)):
             parts.append(Part("box", (0, 0, z), (sx / 2, sy / 2 - 2 * t, t), f"board{i}", c))
             if z < sz - t:
                 surf.append(Surface(o.name, (t, 0), (sx / 2 - t, sy / 2 - 2 * t), z + t))
     elif s == "cabinet":
         t = 0.01
-        for side in (-1, 1):
-            parts.append(
-                Part(
-                    "box",
-                    (0, side * (sy / 2 - t), sz / 2),
-                    (sx / 2, t, sz / 2),
-                    f"side{side:+d}",
-                    c,
-                )
-            )
-        parts.append(Part("box", (-sx / 2 + t, 0, sz / 2), (t, sy / 2, sz / 2), "back", c))
+        parts += _sides_and_back(sx, sy, sz, t, c)
         parts.append(Part("box", (0, 0, sz - t), (sx / 2, sy / 2, t), "top", c))
         parts.append(Part("box", (sx / 2 - t, 0, 0.25), (t, sy / 2, 0.25), "front", c))
         parts.append(Part("box", (0, 0, 0.5), (sx / 2, sy / 2 - 2 * t, t), "shelf", c))
     elif s == "drawer":
         t = 0.008
         parts.append(Part("box", (0, 0, t), (sx / 2, sy / 2, t), "bottom", c))
-        for side in (-1, 1):
-            parts.append(
-                Part(
-                    "box",
-                    (0, side * (sy / 2 - t), sz / 2),
-                    (sx / 2, t, sz / 2),
-                    f"side{side:+d}",
-                    c,
-                )
-            )
-        parts.append(Part("box", (-sx / 2 + t, 0, sz / 2), (t, sy / 2, sz / 2), "back", c))
+        parts += _sides_and_back(sx, sy, sz, t, c)
         parts.append(
             Part(
                 "box",

@@ -640,22 +640,23 @@ def _articulate(w: SimWorld, action: GroundAction, goal: float, *, grip: bool) -
     return SkillResult(action, True, durations=clock.d)
 
 
-def pull(w: SimWorld, action: GroundAction) -> SkillResult:
+def _open(w: SimWorld, action: GroundAction, joint: str, fraction: float) -> SkillResult:
+    """Open a drawer (``slide``) or a door (``hinge``) to ``fraction`` of its range."""
     so = w._built.scene.object(action.args[0])
-    if so.articulation is None or so.articulation.joint != "slide":
-        raise _fail("not_graspable", action, "pull opens drawers", _Clock())
+    if so.articulation is None or so.articulation.joint != joint:
+        kind = "drawers" if joint == "slide" else "hinged objects"
+        raise _fail("not_graspable", action, f"{action.name} opens {kind}", _Clock())
     if perception.is_open(w, so.name):
         raise _fail("already_open", action, "open", _Clock())
-    return _articulate(w, action, so.articulation.range[1], grip=True)
+    return _articulate(w, action, so.articulation.range[1] * fraction, grip=True)
+
+
+def pull(w: SimWorld, action: GroundAction) -> SkillResult:
+    return _open(w, action, "slide", 1.0)
 
 
 def rotate(w: SimWorld, action: GroundAction) -> SkillResult:
-    so = w._built.scene.object(action.args[0])
-    if so.articulation is None or so.articulation.joint != "hinge":
-        raise _fail("not_graspable", action, "rotate opens hinged objects", _Clock())
-    if perception.is_open(w, so.name):
-        raise _fail("already_open", action, "open", _Clock())
-    return _articulate(w, action, so.articulation.range[1] * 0.8, grip=True)
+    return _open(w, action, "hinge", 0.8)
 
 
 def push(w: SimWorld, action: GroundAction) -> SkillResult:
