@@ -35,8 +35,18 @@ def test_replay_plan_files(tmp_path, capsys):
     assert f"{bad}:2" in capsys.readouterr().err
     short = tmp_path / "short.txt"
     short.write_text("(move paper_box) ; drive there\n(scan paper_box)\n(scan paper_box)\n")
-    rc = main(["replay", "place_box", "--plan", str(short), "--keep-going", "--save-frames",
-               "--out", str(tmp_path)])  # fmt: skip
+    rc = main(
+        [
+            "replay",
+            "place_box",
+            "--plan",
+            str(short),
+            "--keep-going",
+            "--save-frames",
+            "--out",
+            str(tmp_path),
+        ]
+    )
     out = capsys.readouterr().out
     assert rc == 1  # a step failed and the goal is not reached
     assert "already_seen" in out and "goal not reached" in out
@@ -68,8 +78,30 @@ def test_run_in_the_sim_saves_frames_and_the_map(tmp_path, capsys):
 
 @pytest.mark.integration
 def test_bench_sim_prints_its_figures(tmp_path, capsys):
-    assert main(["bench", "sim", "--no-episodes", "--out", str(tmp_path)]) == 0
+    assert main(["bench", "sim", "--no-episodes", "--seeds", "1", "--out", str(tmp_path)]) == 0
     rows = json.loads((tmp_path / "sim.json").read_text())
     names = " ".join(r["figure"] for r in rows)
     assert "scene build" in names and "head frame 320x240" in names and "skill step" in names
-    assert all(r["value"] > 0 for r in rows)
+    assert "noise on, oracle replanning: all tasks" in names
+    assert all(r["value"] >= 0 for r in rows)
+
+
+@pytest.mark.integration
+def test_replay_with_noise_and_oracle_replanning(tmp_path, capsys):
+    rc = main(
+        [
+            "replay",
+            "take_jacket",
+            "--replan",
+            "--world-option",
+            "noise=true",
+            "--world-option",
+            "slip=1.0",
+            "--out",
+            str(tmp_path),
+        ]
+    )
+    out = capsys.readouterr().out
+    assert "the oracle plans from the world's true state" in out
+    assert "grasp_slipped" in out  # every grasp slips: it never gets there
+    assert rc == 1 and "goal not reached" in out

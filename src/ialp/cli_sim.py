@@ -51,7 +51,7 @@ def cmd_replay(args: argparse.Namespace, out: Console) -> int:
     plan = _plan_of(args, task)
     world = WORLDS.make(args.world or "sim", **_options(args.world_option, "--world-option"))
     table = Table(title=f"{task.title}: {task.instruction}")
-    for col in ("step", "action", "outcome", "modelled s", "wall s"):
+    for col in ("step", "action", "outcome", "modelled s"):
         table.add_column(col)
     t0 = time.perf_counter()
     failed = 0
@@ -59,21 +59,23 @@ def cmd_replay(args: argparse.Namespace, out: Console) -> int:
         with out.status("building the scene..."):
             world.reset(task, seed=args.seed)
         out.print(f"world {world.name}: ready in {time.perf_counter() - t0:.1f} s")
-        for i, action in enumerate(plan, 1):
-            t1 = time.perf_counter()
-            res = world.execute(action)
-            wall = time.perf_counter() - t1
-            outcome = "[green]ok[/green]" if res.ok else f"[red]{res.reason}[/red]"
-            table.add_row(
-                str(i), str(action), outcome, f"{sum(res.durations.values()):.1f}", f"{wall:.2f}"
+        if args.replan:
+            from ialp.sim.replay import oracle_loop
+
+            out.print(
+                "[yellow]--replan: the oracle plans from the world's true state and the gold "
+                "goal (a check of the world's skills, not a planner)[/yellow]"
             )
-            if not res.ok:
-                failed += 1
-                if not args.keep_going:
-                    break
-            if action.name in ("stop", "alert"):
-                break
-            world.observe()
+            done = oracle_loop(world, task)
+            results = done.results
+        else:
+            from ialp.sim.replay import replay_plan
+
+            results = replay_plan(world, task, plan, keep_going=args.keep_going).results
+        for i, res in enumerate(results, 1):
+            outcome = "[green]ok[/green]" if res.ok else f"[red]{res.reason}[/red]"
+            table.add_row(str(i), str(res.action), outcome, f"{sum(res.durations.values()):.1f}")
+        failed = sum(not r.ok for r in results)
         reached = holds(task.goal, world.true_state().atoms)
         out.print(table)
         verdict = "[green]goal reached[/green]" if reached else "[red]goal not reached[/red]"
@@ -84,7 +86,7 @@ def cmd_replay(args: argparse.Namespace, out: Console) -> int:
         episode_files(world, trace.with_suffix(".jsonl"), frames=args.save_frames, out=out)
     finally:
         world.close()
-    return 0 if reached and not failed else 1
+    return 0 if reached and (args.replan or not failed) else 1
 
 
 def cmd_bench_sim(args: argparse.Namespace, out: Console) -> int:
@@ -157,6 +159,7 @@ def cmd_bench_sim(args: argparse.Namespace, out: Console) -> int:
     for k, v in steps:
         rows.append({"figure": f"  {k}", "value": v, "unit": "s", "target": "<= 0.5"})
     world.close()
+    rows += _noisy_replays(args.seeds)
     if args.episodes:
         rows += _episode_rows(args, out)
     table = Table(title="ialp bench sim")
@@ -170,6 +173,46 @@ def cmd_bench_sim(args: argparse.Namespace, out: Console) -> int:
     (out_dir / "sim.json").write_text(json.dumps(rows, indent=1))
     out.print(f"figures: {out_dir / 'sim.json'}")
     return 0
+
+
+def _noisy_replays(seeds: int) -> list[dict[str, Any]]:
+    """Each task with noise on (slips, localisation errors), the oracle replanning from the
+    true state: how often the skills still carry it out."""
+    from ialp.sim.replay import oracle_loop
+    from ialp.sim.world import SimConfig, SimWorld
+    from ialp.tasks import iter_tasks
+
+    world = SimWorld(SimConfig(noise=True))
+    rows = []
+    total = 0
+    try:
+        for task in iter_tasks(None):
+            ok = 0
+            for seed in range(seeds):
+                world.reset(task, seed=seed)
+                ok += oracle_loop(world, task).reached
+            total += ok
+            rows.append(
+                {
+                    "figure": f"noise on, oracle replanning: {task.name} complete in "
+                    f"{ok}/{seeds} seeds",
+                    "value": ok / seeds,
+                    "unit": "rate",
+                    "target": "",
+                }
+            )
+    finally:
+        world.close()
+    n = seeds * len(rows)
+    rows.append(
+        {
+            "figure": f"noise on, oracle replanning: all tasks {total}/{n}",
+            "value": total / max(1, n),
+            "unit": "rate",
+            "target": "most",
+        }
+    )
+    return rows
 
 
 def _episode_rows(args: argparse.Namespace, out: Console) -> list[dict[str, Any]]:
@@ -224,6 +267,12 @@ def register(sub: argparse._SubParsersAction, bsub: argparse._SubParsersAction) 
     s.add_argument("--plan", help="plan file: one action per line, e.g. (move book)")
     s.add_argument("--seed", type=int, default=0)
     s.add_argument("--keep-going", action="store_true", help="go on after a failed step")
+    s.add_argument(
+        "--replan",
+        action="store_true",
+        help="instead of a plan, replan with the oracle from the world's true state after "
+        "every step (checks that noisy skills can still carry the task out)",
+    )
     s.add_argument("--save-frames", action="store_true", help="write the camera images too")
     s.add_argument("--out", help="folder for the map and frames (default: runs)")
     s.set_defaults(func=cmd_replay)
@@ -235,6 +284,7 @@ def register(sub: argparse._SubParsersAction, bsub: argparse._SubParsersAction) 
         default=True,
         help="also run the five tasks with the heuristic planner (default: on)",
     )
+    b.add_argument("--seeds", type=int, default=5, help="noisy replays per task (default 5)")
     b.add_argument("--out", default="runs/bench", help="output folder")
     add_llm_options(b)
     b.set_defaults(func=cmd_bench_sim)
@@ -269,7 +319,9 @@ def cmd_bench_grounding(args: argparse.Namespace, out: Console) -> int:
                     progress=lambda bar=bar: progress.advance(bar),
                 )
             )
-    text = markdown(reports, scenes=scenes, seeds=args.seeds, poses=args.poses)
+    text = markdown(
+        reports, scenes=scenes, seeds=args.seeds, poses=args.poses, first_seed=args.first_seed
+    )
     out.print(text)
     for k, p in write(reports, out_dir, text).items():
         out.print(f"{k}: {p}")
@@ -284,6 +336,12 @@ def register_grounding(bsub: argparse._SubParsersAction) -> None:
     b.add_argument("--predicates", default="find,at,detected")
     b.add_argument("--scenes", default="room,studio")
     b.add_argument("--seeds", type=int, default=3, help="seeds per scene (0: as written)")
+    b.add_argument(
+        "--first-seed",
+        type=int,
+        default=0,
+        help="first seed (dev: 0, the seeds the method was tuned on; held-out: 100)",
+    )
     b.add_argument("--poses", type=int, default=6, help="robot poses per seed")
     b.add_argument("--miss-rate", type=float, default=0.1, help="faulty condition's misses")
     b.add_argument("--confusion-rate", type=float, default=0.05, help="and its confusions")

@@ -113,6 +113,7 @@ def run_grounding(
     confusion_rate: float = 0.0,
     lookup: str = "minilm",
     task: str = "take_pillbox",
+    first_seed: int = 0,
     pictures: Path | None = None,
     progress: Any = None,
 ) -> GroundingReport:
@@ -132,7 +133,7 @@ def run_grounding(
     tk = get_task(task)
     names = [o.name for o in tk.objects]
     for scene in scenes:
-        for seed in range(seeds):
+        for seed in range(first_seed, first_seed + seeds):
             world = SimWorld(
                 SimConfig(
                     scene=scene,
@@ -188,7 +189,7 @@ def run_grounding(
                                     "evidence": evidence,
                                 }
                             )
-                    if pictures is not None and seed == 0 and k == 0:
+                    if pictures is not None and seed == first_seed and k == 0:
                         from ialp.grounding.pictures import write_pictures
 
                         write_pictures(world, pictures / f"{scene}-{cond.replace(', ', '_')}")
@@ -200,13 +201,18 @@ def run_grounding(
 
 
 def markdown(
-    reports: Sequence[GroundingReport], *, scenes: Sequence[str], seeds: int, poses: int
+    reports: Sequence[GroundingReport],
+    *,
+    scenes: Sequence[str],
+    seeds: int,
+    poses: int,
+    first_seed: int = 0,
 ) -> str:
     lines = [
         f"Grounding predicates from the robot's map against the simulator's truth: scenes "
-        f"{', '.join(scenes)}, {seeds} seeds each (seed 0 as written, later seeds with the "
-        f"portable objects moved), {poses} robot poses per seed, every atom over the task's "
-        "14 objects.",
+        f"{', '.join(scenes)}, seeds {first_seed}–{first_seed + seeds - 1} each (seed 0 as "
+        f"written, other seeds with the portable objects moved), {poses} robot poses per seed, "
+        "every atom over the task's 14 objects.",
         "",
         "| recognition | predicate | atoms | true | precision | recall |",
         "|---|---|---|---|---|---|",

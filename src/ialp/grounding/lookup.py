@@ -42,11 +42,37 @@ class Lookup:
         vmap: VoxelMap,
         embed: Callable[[Sequence[str]], np.ndarray] | None = None,
         threshold: float = 0.6,
+        vocabulary: Sequence[str] = (),
     ) -> None:
         self.vmap = vmap
         self.embed = embed
         self.threshold = threshold
+        self.vocabulary = [v.lower() for v in vocabulary]
         self._cache: dict[str, np.ndarray] = {}
+        self._owner: dict[str, str] = {}
+
+    def similarity(self, query: str, description: str, feature: np.ndarray | None = None) -> float:
+        """How well ``description`` (with its ``feature``, when it has one) answers
+        ``query``. With a ``vocabulary`` (the names the robot looks for), a description only
+        answers the vocabulary entry it is most similar to: "pill box" does not answer "paper
+        box", however close their embeddings."""
+        if self.vocabulary:
+            owner = self._owner.get(description)
+            if owner is None:
+                owner = max(self.vocabulary, key=lambda v: self._raw(v, description, feature))
+                self._owner[description] = owner
+            if owner != query.lower() and query.lower() in self.vocabulary:
+                return 0.0
+        return self._raw(query, description, feature)
+
+    def _raw(self, query: str, description: str, feature: np.ndarray | None) -> float:
+        q = self._vec(query)
+        if q is not None:
+            f = feature if feature is not None else self._vec(description)
+            if f is not None:
+                return float(q @ (f / (np.linalg.norm(f) or 1.0)))
+        a, b = _words(query), _words(description)
+        return len(a & b) / max(1, len(a | b))
 
     def _vec(self, text: str) -> np.ndarray | None:
         if self.embed is None:
@@ -58,19 +84,11 @@ class Lookup:
 
     def scores(self, description: str) -> list[Match]:
         """Every instance with voxels, best first."""
-        q = self._vec(description)
-        qw = _words(description)
         out = []
         for inst in self.vmap.instances.values():
             if not inst.voxels:
                 continue
-            if q is not None and inst.feature is not None:
-                f = inst.feature / (np.linalg.norm(inst.feature) or 1.0)
-                s = float(q @ f)
-            else:
-                w = _words(inst.description)
-                s = len(qw & w) / max(1, len(qw | w))
-            out.append(Match(inst, s))
+            out.append(Match(inst, self.similarity(description, inst.description, inst.feature)))
         out.sort(key=lambda m: -m.score)
         return out
 

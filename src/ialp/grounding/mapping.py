@@ -57,14 +57,17 @@ class MapPerception:
         min_pixels: int = 30,
         body_radius: float = 0.4,
         occupancy: dict[str, Any] | None = None,
+        vocabulary: Sequence[str] = (),
     ) -> None:
         self.body_radius = body_radius
         self.traversed: list[tuple[float, float]] = []
         self.recognizer = recognizer
         self.map = VoxelMap(size=voxel)
         self.grid = Occupancy(extent, **(occupancy or {}))
-        self.lookup = Lookup(self.map, embed)
+        self.lookup = Lookup(self.map, embed, vocabulary=vocabulary)
         self.describe = describe or (lambda name: name.replace("_", " "))
+        # the names the robot looks for: a mask answers only the name it is closest to
+        self.lookup.vocabulary = [self.describe(v).lower() for v in vocabulary]
         self.at_distance = at_distance
         self.min_pixels = min_pixels
         self.view: list[Detection] = []  # the masks of the last look
@@ -150,7 +153,11 @@ class MapPerception:
         if m is None:
             return Verdict(False, {"reason": "not in the map"})
         pts = m.instance.points(self.map.size)
-        d = float(np.min(np.hypot(pts[:, 0] - pose[0], pts[:, 1] - pose[1])))
+        # voxel centres lie up to half a voxel inside the surface they saw
+        d = max(
+            0.0,
+            float(np.min(np.hypot(pts[:, 0] - pose[0], pts[:, 1] - pose[1]))) - self.map.size / 2,
+        )
         limit = self.at_distance(name) if callable(self.at_distance) else self.at_distance
         return Verdict(d <= limit, {"distance_m": round(d, 2)}, min(1.0, m.score))
 
@@ -172,11 +179,4 @@ class MapPerception:
         return Verdict(True, {"pixels": best[1].pixels, "match": round(best[0], 3)}, best[0])
 
     def _score(self, text: str, det: Detection) -> float:
-        q = self.lookup._vec(text)
-        if q is not None and det.feature is not None:
-            f = det.feature / (np.linalg.norm(det.feature) or 1.0)
-            return float(q @ f)
-        from ialp.grounding.lookup import _words
-
-        a, b = _words(text), _words(det.description)
-        return len(a & b) / max(1, len(a | b))
+        return self.lookup.similarity(text, det.description, det.feature)

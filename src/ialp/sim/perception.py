@@ -87,9 +87,8 @@ def grasp_candidates(
 
 
 def fits_hand(world: SimWorld, name: str) -> bool:
-    lo, hi = world.object_aabb(name)
-    size = hi - lo
-    return float(min(size[0], size[1])) <= HAND_APERTURE or float(size[2]) <= HAND_APERTURE
+    """The object's thinnest side fits between the fingers, however it lies."""
+    return float(min(world._built.scene.object(name).size)) <= HAND_APERTURE
 
 
 def reachable(
@@ -104,7 +103,11 @@ def reachable(
     if so.free:
         for arm in world._spec.arms:
             for p, a in grasp_candidates(world, name, arm, base):
-                if world.ik(arm, p, a, base=base).ok:
+                # the grasp skill needs the pre-grasp pose as well as the grasp
+                if (
+                    world.ik(arm, p, a, base=base).ok
+                    and world.ik(arm, p - 0.12 * a, a, base=base).ok
+                ):
                     return True, {"arm": arm}
         return False, {}
     p = world.target_point(name, base=base)
@@ -252,6 +255,8 @@ def _evaluate(world: SimWorld, pred: str, name: str) -> tuple[bool, dict[str, An
         d = 0.0 if (world._held and world._held.obj == name) else _footprint_distance(world, name)
         return near(world, name), {"distance_m": round(d, 2)}
     if pred == "find":
+        if enclosed_in_closed(world, name):  # hidden: nothing to find until it is opened
+            return False, {"enclosed": True}
         poses = world.approach_poses(name)
         if not poses:
             return False, {"approach_poses": 0}

@@ -463,30 +463,39 @@ def _raise_both(w: SimWorld, dz: float, clock: _Clock, action: GroundAction) -> 
 
 
 def _put(w: SimWorld, action: GroundAction, sideways: bool) -> SkillResult:
-    """Put the held object down; when no spot is within reach, edge the base closer (up to
-    three 3 cm steps, where the base itself fits) and try again."""
+    """Put the held object down; when no spot is within reach, shift the base along its
+    heading (closer in 3 cm steps, then back in 5 cm steps, where the base itself fits) and
+    try again from there."""
     clock = _Clock()
-    for creep in range(4):
+    start = w._robot.base.copy()
+    err = w._base_error.copy()
+    last: _SkillFailure | None = None
+    for offset in (0.0, 0.03, 0.06, 0.09, -0.05, -0.10, -0.15):
+        if offset and not _shift_base(w, start, err, offset, clock):
+            continue
         try:
             return _put_once(w, action, sideways, clock)
         except _SkillFailure as f:
-            if f.code != "not_in_reach" or creep == 3 or not _edge_closer(w, 0.03, clock):
+            if f.code != "not_in_reach":
                 raise
-    raise _fail("not_in_reach", action, "no spot within reach", clock, about=1)  # pragma: no cover
+            last = f
+    raise last if last is not None else _fail("not_in_reach", action, "no base pose", clock, 1)
 
 
-def _edge_closer(w: SimWorld, step: float, clock: _Clock) -> bool:
-    x, y, yaw = w._robot.base
-    nxt = np.array([x + step * math.cos(yaw), y + step * math.sin(yaw), yaw])
-    true = w._true_base()
-    if not w.collision_grid().is_free(
-        (true[0] + step * math.cos(yaw), true[1] + step * math.sin(yaw))
-    ):
+def _shift_base(
+    w: SimWorld, start: np.ndarray, err: np.ndarray, offset: float, clock: _Clock
+) -> bool:
+    """Put the base ``offset`` metres along its heading from ``start`` if it fits there."""
+    x, y, yaw = start
+    true = start + err
+    tx, ty = true[0] + offset * math.cos(yaw), true[1] + offset * math.sin(yaw)
+    if not w.collision_grid().is_free((tx, ty)):
         return False
-    w._robot.base = nxt
+    before = w._robot.base.copy()
+    w._robot.base = np.array([x + offset * math.cos(yaw), y + offset * math.sin(yaw), yaw])
     w._apply_robot()
-    clock.add("navigation", step / BASE_SPEED + 0.5)
-    w._private["edged_closer"] = w._private.get("edged_closer", 0) + 1
+    clock.add("navigation", abs(offset - (before[0] - x) * math.cos(yaw)) / BASE_SPEED + 0.5)
+    w._private["base_shifted"] = offset
     return True
 
 

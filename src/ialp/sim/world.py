@@ -786,6 +786,7 @@ class SimWorld:
             self._grid.extent,
             embed=embed,
             at_distance=lambda n: 1.3 if self._is_a(n, "person") else 1.0,
+            vocabulary=[o.name for o in self._require().objects],
         )
         base = self._robot.base.copy()
         j = self._robot.joints
