@@ -315,6 +315,7 @@ def cmd_bench_grounding(args: argparse.Namespace, out: Console) -> int:
                     miss_rate=miss,
                     confusion_rate=conf,
                     lookup=args.lookup,
+                    first_seed=args.first_seed,
                     pictures=out_dir / "grounding-pictures",
                     progress=lambda bar=bar: progress.advance(bar),
                 )

@@ -45,9 +45,11 @@ def test_the_command_writes_its_tables(tmp_path, capsys):
             "--scenes",
             "studio",
             "--seeds",
-            "2",
+            "1",
             "--poses",
             "2",
+            "--first-seed",
+            "100",
             "--out",
             str(tmp_path),
         ]
@@ -55,4 +57,7 @@ def test_the_command_writes_its_tables(tmp_path, capsys):
     assert rc == 0
     rows = json.loads((tmp_path / "grounding.json").read_text())
     assert {r["condition"] for r in rows} == {"miss 0, confusion 0", "miss 0.1, confusion 0.05"}
-    assert "ms per step" in capsys.readouterr().out
+    out = capsys.readouterr().out
+    assert "ms per step" in out and "seeds 100–100" in out
+    errors = [json.loads(x) for x in (tmp_path / "grounding-errors.jsonl").read_text().splitlines()]
+    assert all(e["seed"] == 100 for e in errors)  # the held-out seeds really are used
