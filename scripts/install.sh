@@ -15,7 +15,8 @@ quiet=""
 say() { [[ -n "$quiet" ]] || echo "[install] $*"; }
 
 # --- Debian packages ----------------------------------------------------------------------
-debs=(g++ make cmake libgomp1 libegl1 libgl1 libopengl0)
+# chromium: the headless browser the trace viewer's tests drive (through Playwright; no browser download)
+debs=(g++ make cmake libgomp1 libegl1 libgl1 libopengl0 chromium)
 missing=()
 if command -v dpkg >/dev/null 2>&1; then
   for p in "${debs[@]}"; do dpkg -s "$p" >/dev/null 2>&1 || missing+=("$p"); done
