@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import time
+from contextlib import nullcontext
 from pathlib import Path
 from typing import Any
 
@@ -231,6 +232,14 @@ def cmd_run(args: argparse.Namespace, out: Console) -> int:
     t_start = time.perf_counter()
 
     def on_step(step: int, d: Any, r: Any) -> None:
+        if not args.detail:  # two lines a step at the terminal's width
+            from ialp.view.console import step_lines
+
+            style = "red" if not r.ok and d.action.name not in ("stop", "alert") else None
+            line1, line2 = step_lines(step, d, r, width=max(40, out.width))
+            out.print(line1, markup=False, style=style)
+            out.print(line2, markup=False, style="dim")
+            return
         top = sorted(d.candidates, key=lambda c: c.score if c.passed else -1e9, reverse=True)[:3]
 
         def show(c: Any) -> str:
@@ -249,7 +258,8 @@ def cmd_run(args: argparse.Namespace, out: Console) -> int:
         )
 
     try:
-        with Live(table, console=out, refresh_per_second=4, transient=False):
+        live = Live(table, console=out, refresh_per_second=4) if args.detail else nullcontext()
+        with live:
             res = run_episode(
                 world,
                 planner,
@@ -381,7 +391,14 @@ def cmd_bench_goals(args: argparse.Namespace, out: Console) -> int:
         if m not in GOAL_METHODS:
             raise UnknownNameError("goal method", m, GOAL_METHODS)
     items_path = Path(args.items) if args.items else None
+    from ialp.bench.goals import SPLITS
+
+    splits = args.splits or list(SPLITS)
+    for sp in splits:
+        if sp not in SPLITS:
+            raise UnknownNameError("split", sp, SPLITS)
     _, items = load_goal_items(items_path)  # bad items fail before the model loads
+    items = [it for it in items if it.split in splits]
     backend = make_llm(args)
     model = f"{backend.name}:{backend.model}"
     try:
@@ -392,6 +409,7 @@ def cmd_bench_goals(args: argparse.Namespace, out: Console) -> int:
                 methods=methods,
                 items_path=items_path,
                 progress=lambda m: progress.update(bar, advance=1, description=m),
+                splits=splits,
             )
     finally:
         backend.close()
@@ -442,10 +460,18 @@ def cmd_bench_episodes(args: argparse.Namespace, out: Console) -> int:
         "console": out,
         "goal": settings.augment.goal,
     }
+    traces = Path(args.out) / model.replace(":", "_").replace("/", "_") / "traces"
+
+    def trace_dir(variant: str) -> Path | None:  # one folder per planner: names would collide
+        return traces / variant if args.traces else None
+
     try:
-        report = run_episodes(backend, cfg, compare_faithful=args.compare_faithful, **common)
+        report = run_episodes(
+            backend, cfg, compare_faithful=args.compare_faithful,
+            trace_dir=trace_dir(cfg.variant), **common,
+        )  # fmt: skip
         baselines = [
-            run_episodes(backend, replace(cfg, variant=name), **common)
+            run_episodes(backend, replace(cfg, variant=name), trace_dir=trace_dir(name), **common)
             for name in (EPISODE_BASELINES if args.baselines else ())
             if name != cfg.variant
         ]
@@ -499,6 +525,11 @@ def register(sub: argparse._SubParsersAction, bsub: argparse._SubParsersAction) 
         action="store_true",
         help="write the camera images of each step next to the trace (worlds with a camera)",
     )
+    s.add_argument(
+        "--detail",
+        action="store_true",
+        help="the full step table (every column, wrapped) instead of two lines per step",
+    )
     add_llm_options(s)
     add_planner_options(s)
     s.set_defaults(func=cmd_run)
@@ -551,6 +582,11 @@ def register(sub: argparse._SubParsersAction, bsub: argparse._SubParsersAction) 
         help="also run --faithful on one episode per task and print the time/token ratio",
     )
     b.add_argument(
+        "--traces",
+        action="store_true",
+        help="write each episode's trace to OUT/MODEL/traces/PLANNER/ (for ialp view/report)",
+    )
+    b.add_argument(
         "--baselines",
         action=argparse.BooleanOptionalAction,
         default=True,
@@ -562,8 +598,15 @@ def register(sub: argparse._SubParsersAction, bsub: argparse._SubParsersAction) 
     b.set_defaults(func=cmd_bench_episodes)
 
     b = bsub.add_parser("goals", help="how often the goal found from an instruction is right")
-    b.add_argument("--methods", nargs="*", help="generate, score, score-pmi (default: all)")
+    b.add_argument(
+        "--methods", nargs="*", help="read, generate, score, score-pmi (default: all)"
+    )
     b.add_argument("--items", help="TOML file of instructions and goals (default: built in)")
+    b.add_argument(
+        "--splits",
+        nargs="*",
+        help="dev, held-out, blind (default: all; tune on dev only)",
+    )
     b.add_argument("--out", default="runs/bench", help="output folder")
     add_llm_options(b)
     b.set_defaults(func=cmd_bench_goals)

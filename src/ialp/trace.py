@@ -118,7 +118,9 @@ def read_trace(path: str | Path) -> Iterator[dict[str, Any]]:
     """The records of a trace, in order (a torn last line from a crash is skipped)."""
     p = Path(path)
     try:
-        lines = p.read_text(encoding="utf-8").splitlines()
+        # split on newlines only: str.splitlines would also cut at U+2028/U+2029, which
+        # JSON strings written with ensure_ascii=False may hold (an instruction, a model output)
+        lines = p.read_text(encoding="utf-8").split("\n")
     except OSError as e:
         raise IalpError(f"cannot read the trace {p}: {e.strerror or e}") from None
     for i, line in enumerate(lines):

@@ -66,7 +66,7 @@ def page_html(title: str, data: dict[str, Any]) -> str:
         f'<meta http-equiv="Content-Security-Policy" content="{html.escape(_csp(script))}">\n'
         '<meta name="viewport" content="width=device-width, initial-scale=1">\n'
         '<meta name="generator" content="ialp view">\n'
-        f"<title>{html.escape(title)}</title>\n"
+        f"<title>{html.escape(' '.join(title.split()))}</title>\n"
         f"<style>\n{_static('viewer.css')}</style>\n</head>\n<body>\n"
         f'<script type="application/json" id="ialp-data">{script_json(data)}</script>\n'
         "<noscript>This page needs JavaScript to show the trace.</noscript>\n"

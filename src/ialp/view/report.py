@@ -303,8 +303,8 @@ def _ablation_figure(rep: Report, model: str, space: str, outcomes: Sequence[Any
                 ci = getattr(r, f"{metric}_ci")
                 xs.append(t_i + (j - (len(configs) - 1) / 2) * width)
                 ys.append(100 * value)
-                lo.append(100 * (value - ci[0]))
-                hi.append(100 * (ci[1] - value))
+                lo.append(max(0.0, 100 * (value - ci[0])))
+                hi.append(max(0.0, 100 * (ci[1] - value)))
             ax.bar(xs, ys, width, color=cmap(j % 10), label=config)
             ax.errorbar(xs, ys, yerr=[lo, hi], fmt="none", ecolor="k", elinewidth=0.6, capsize=1.5)
         ax.set_ylim(0, 105)
@@ -438,7 +438,7 @@ def _episodes_figure(rep: Report, model: str, recs: Sequence[EpisodeRecord]) -> 
         ax.errorbar(
             100 * rate,
             i,
-            xerr=[[100 * (rate - lo)], [100 * (hi - rate)]],
+            xerr=[[max(0.0, 100 * (rate - lo))], [max(0.0, 100 * (hi - rate))]],
             fmt="none",
             ecolor="k",
             capsize=2,
