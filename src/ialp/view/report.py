@@ -377,9 +377,13 @@ def _token_figure(rep: Report, model: str, recs: Sequence[EpisodeRecord]) -> Non
 
 
 def _time_table(rep: Report, model: str, recs: Sequence[EpisodeRecord]) -> None:
-    default = [r for r in recs if r.mode in ("default", "trace")]
-    if not default:
+    # the run's own planner: the default mode of `ialp bench episodes` (its baselines are
+    # not timed here), else the planner most traces in the folder have
+    main = [r for r in recs if r.mode == "default"] or [r for r in recs if r.mode == "trace"]
+    if not main:
         return
+    planner = max(dict.fromkeys(r.planner for r in main), key=[r.planner for r in main].count)
+    default = [r for r in main if r.planner == planner]
     tasks = sorted({r.task for r in default})
     cols: dict[str, list[float]] = {"navigation": [], "manipulation": [], "planning": []}
     for t in tasks:
@@ -390,9 +394,8 @@ def _time_table(rep: Report, model: str, recs: Sequence[EpisodeRecord]) -> None:
             / len(rs)
         )
         cols["planning"].append(sum(r.planning_s for r in rs) / len(rs))
-    planners = sorted({r.planner for r in default})
     lines = [
-        f"Time per episode, seconds ({model}; planner {', '.join(planners)}; "
+        f"Time per episode, seconds ({model}; planner {planner}; "
         f"{len(default)} episodes; navigation and manipulation are the world's skill durations, "
         "modelled in the symbolic world; manipulation includes perception; planning is measured):",
         "",
@@ -505,11 +508,12 @@ def _failure_figure(rep: Report, recs: Sequence[EpisodeRecord]) -> None:
     rep.sections.append("\n".join(lines) + "\n")
 
 
-def _by_run(recs: Iterable[EpisodeRecord]) -> dict[str, list[EpisodeRecord]]:
+def _by_run(recs: Iterable[EpisodeRecord], root: Path) -> dict[str, list[EpisodeRecord]]:
     """Episodes per benchmark run: the folder of their ``episodes.jsonl`` (or trace)."""
     out: dict[str, list[EpisodeRecord]] = defaultdict(list)
     for r in recs:
-        out[Path(r.source).parent.as_posix()].append(r)
+        folder = Path(r.source).parent.as_posix()
+        out[root.resolve().name if folder == "." else folder].append(r)
     return dict(sorted(out.items()))
 
 
@@ -534,7 +538,7 @@ def make_report(run_dir: str | Path, out: str | Path | None = None) -> Report:
         rep.sections.append("## Ablation\n")
         for (model, space), outcomes in sorted(groups.items()):
             _ablation_figure(rep, model, space, outcomes)
-    runs = _by_run(episodes)
+    runs = _by_run(episodes, root)
     if episodes:
         rep.sections.append("## Whole episodes\n")
         for name, recs in runs.items():
