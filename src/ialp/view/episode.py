@@ -18,7 +18,14 @@ from typing import Any
 from ialp.errors import IalpError
 from ialp.trace import read_trace
 
-__all__ = ["FRAME_FILE", "frames_folder", "init_atoms", "load_episode", "problem_goal"]
+__all__ = [
+    "FRAME_FILE",
+    "frames_folder",
+    "init_atoms",
+    "load_episode",
+    "problem_goal",
+    "resolve_trace",
+]
 
 #: The file names :func:`ialp.sim.report.save_frames` writes: ``NNN-stepSS-WHAT-KIND.png``.
 FRAME_FILE = re.compile(r"^(\d+)-step(\d+)-(.+)-(rgb|depth|seg)\.png$")
@@ -74,6 +81,17 @@ def problem_goal(problem: str) -> str:
         return ""
     inner = block[len("(:goal") : -1].strip()
     return " ".join(inner.split())
+
+
+def resolve_trace(trace: str, near: Path) -> Path | None:
+    """The file a row's ``trace`` names: as written (relative to the current folder), or
+    relative to ``near`` (the folder of the ``episodes.jsonl`` naming it), or any tail of its
+    path under ``near`` (a run folder moved or read from elsewhere); ``None`` when none is."""
+    if not trace:
+        return None
+    p = Path(trace)
+    candidates = [p, near / p, *(near / Path(*p.parts[i:]) for i in range(1, len(p.parts)))]
+    return next((c for c in candidates if c.is_file()), None)
 
 
 def frames_folder(trace: Path) -> Path:

@@ -35,6 +35,7 @@ from typing import Any
 
 from ialp.errors import IalpError
 from ialp.trace import read_trace
+from ialp.view.episode import resolve_trace
 
 __all__ = [
     "FAILURE_CATEGORIES",
@@ -141,13 +142,9 @@ def collect_episodes(run_dir: Path) -> list[EpisodeRecord]:
                 row = json.loads(line)
             except json.JSONDecodeError:
                 raise IalpError(f"{ep}:{i}: not a JSON line") from None
-            trace = None
-            if row.get("trace"):
-                for cand in (Path(row["trace"]), ep.parent / row["trace"]):
-                    if cand.is_file():
-                        trace = cand
-                        named.add(cand.resolve())
-                        break
+            trace = resolve_trace(str(row.get("trace") or ""), ep.parent)
+            if trace is not None:
+                named.add(trace.resolve())
             out.append(_from_row(row, str(ep.relative_to(run_dir)), trace))
     for p in sorted(run_dir.rglob("*.jsonl")):
         if p.name in ("episodes.jsonl", "outcomes.jsonl", "goals.jsonl") or p.resolve() in named:
@@ -165,7 +162,10 @@ def collect_episodes(run_dir: Path) -> list[EpisodeRecord]:
                 result = rec
         if not result:
             continue  # an interrupted episode has no outcome to count
-        row = {**result, "planner": head.get("planner", ""), "model": head.get("llm", "")}
+        # a trace of `ialp bench episodes --traces` has no planner in its header: its
+        # folder (traces/PLANNER/) names it
+        planner = head.get("planner") or p.parent.name
+        row = {**result, "planner": planner, "model": head.get("llm") or "-"}
         row["mode"] = "trace"
         out.append(_from_row(row, str(p.relative_to(run_dir)), p))
     for rec in out:
@@ -242,6 +242,23 @@ def _ablation_groups(run_dir: Path) -> dict[tuple[str, str], list[Any]]:
             group = groups[(str(rec.get("model", "-")), o.space)]
             group.setdefault((o.config, o.task, o.index), o)
     return {k: list(v.values()) for k, v in groups.items()}
+
+
+def _goal_rows(run_dir: Path) -> dict[str, list[dict[str, Any]]]:
+    """The items of every ``goals.jsonl`` (``ialp bench goals``), per model."""
+    out: dict[str, list[dict[str, Any]]] = defaultdict(list)
+    for path in sorted(run_dir.rglob("goals.jsonl")):
+        for i, line in enumerate(path.read_text(encoding="utf-8").splitlines(), 1):
+            if not line.strip():
+                continue
+            try:
+                rec = json.loads(line)
+            except json.JSONDecodeError:
+                raise IalpError(f"{path}:{i}: not a JSON line") from None
+            if not isinstance(rec, dict) or "method" not in rec or "correct" not in rec:
+                raise IalpError(f"{path}:{i}: not a goal benchmark item (method, correct)")
+            out[str(rec.get("model", "-"))].append(rec)
+    return dict(sorted(out.items()))
 
 
 # --- figures ---------------------------------------------------------------------------------
@@ -419,6 +436,57 @@ def _time_table(rep: Report, model: str, recs: Sequence[EpisodeRecord]) -> None:
     rep.sections.append("\n".join(lines) + "\n")
 
 
+def _goals_figure(rep: Report, model: str, items: Sequence[Mapping[str, Any]]) -> None:
+    methods = list(dict.fromkeys(str(r["method"]) for r in items))
+    splits = [*dict.fromkeys(str(r.get("split", "all")) for r in items), "all"]
+    if splits == ["all", "all"]:
+        splits = ["all"]
+    plt = _plt()
+    fig, ax = plt.subplots(figsize=(7.5, 3.4))
+    width = 0.8 / len(splits)
+    lines = [
+        f"Goal from the instruction ({_short_model(model)}; correct / items):",
+        "",
+        "| method | " + " | ".join(splits) + " |",
+        "|---|" + "---|" * len(splits),
+    ]
+    for j, split in enumerate(splits):
+        xs, ys, lo, hi = [], [], [], []
+        for m_i, method in enumerate(methods):
+            sel = [r for r in items if r["method"] == method and split in ("all", r.get("split"))]
+            if not sel:
+                continue
+            k = sum(bool(r["correct"]) for r in sel)
+            a, b = _wilson(k, len(sel))
+            rate = k / len(sel)
+            xs.append(m_i + (j - (len(splits) - 1) / 2) * width)
+            ys.append(100 * rate)
+            lo.append(max(0.0, 100 * (rate - a)))
+            hi.append(max(0.0, 100 * (b - rate)))
+        ax.bar(xs, ys, width, label=split)
+        ax.errorbar(xs, ys, yerr=[lo, hi], fmt="none", ecolor="k", elinewidth=0.6, capsize=2)
+    for method in methods:
+        cells = []
+        for split in splits:
+            sel = [r for r in items if r["method"] == method and split in ("all", r.get("split"))]
+            k = sum(bool(r["correct"]) for r in sel)
+            cells.append(f"{k}/{len(sel)} ({100 * k / len(sel):.0f}%)" if sel else "-")
+        lines.append(f"| {method} | " + " | ".join(cells) + " |")
+    ax.set_xticks(range(len(methods)), methods)
+    ax.set_ylim(0, 105)
+    ax.set_ylabel("goals right (%), 95% Wilson interval")
+    ax.legend(fontsize=8)
+    ax.grid(axis="y", lw=0.3)
+    ax.set_title(f"Goal from the instruction, {_short_model(model)}", fontsize=9, loc="left")
+    fig.tight_layout()
+    rep.figure(
+        fig,
+        f"goals-{_slug(_short_model(model))}",
+        f"Goals read right from the instruction by method ({_short_model(model)})",
+    )
+    rep.sections.append("\n".join(lines) + "\n")
+
+
 def _wilson(k: int, n: int) -> tuple[float, float]:
     from ialp.bench.stats import wilson
 
@@ -462,44 +530,55 @@ def _episodes_figure(rep: Report, model: str, recs: Sequence[EpisodeRecord]) -> 
     rep.sections.append("\n".join(lines) + "\n")
 
 
-def _failure_figure(rep: Report, recs: Sequence[EpisodeRecord]) -> None:
-    failed = [r for r in recs if not r.success]
-    if not failed:
+def _failure_figure(rep: Report, runs: Mapping[str, Sequence[EpisodeRecord]]) -> None:
+    """One bar per run and planner, split by :func:`failure_category`."""
+    if not any(not r.success for recs in runs.values() for r in recs):
         return
-    groups = list(dict.fromkeys(f"{_short_model(r.model)} · {r.planner}" for r in recs))
-    counts = {g: dict.fromkeys(FAILURE_CATEGORIES, 0) for g in groups}
-    totals = dict.fromkeys(groups, 0)
-    for r in recs:
-        g = f"{_short_model(r.model)} · {r.planner}"
-        totals[g] += 1
-        cat = failure_category(r)
-        if cat is not None:
-            counts[g][cat] += 1
+    groups: dict[tuple[str, str], list[EpisodeRecord]] = defaultdict(list)
+    for run, recs in runs.items():
+        for r in recs:
+            groups[(run, r.planner)].append(r)
+    keys = list(groups)
+    counts = {k: dict.fromkeys(FAILURE_CATEGORIES, 0) for k in keys}
+    for k, recs in groups.items():
+        for r in recs:
+            cat = failure_category(r)
+            if cat is not None:
+                counts[k][cat] += 1
     plt = _plt()
-    fig, ax = plt.subplots(figsize=(9, 0.45 * len(groups) + 1.4))
-    left = [0] * len(groups)
+    fig, ax = plt.subplots(figsize=(10, 0.55 * len(keys) + 1.6))
+    left = [0] * len(keys)
     colours = ("tab:purple", "tab:orange", "tab:blue", "tab:red")
     for cat, colour in zip(FAILURE_CATEGORIES, colours, strict=True):
-        vs = [counts[g][cat] for g in groups]
-        ax.barh(range(len(groups)), vs, left=left, color=colour, label=cat)
+        vs = [counts[k][cat] for k in keys]
+        ax.barh(range(len(keys)), vs, left=left, color=colour, label=cat)
         left = [a + b for a, b in zip(left, vs, strict=True)]
-    ax.set_yticks(range(len(groups)), [g if len(g) < 60 else g[:58] + "…" for g in groups])
+    for i, k in enumerate(keys):
+        ax.text(left[i] + 0.1, i, f"{left[i]}/{len(groups[k])}", va="center", fontsize=7)
+
+    def label(k: tuple[str, str]) -> str:
+        planner = k[1] if len(k[1]) < 56 else k[1][:54] + "…"
+        return f"{k[0]}\n{planner}"
+
+    ax.set_xlim(0, max(left) * 1.12 + 0.5)
+    ax.set_yticks(range(len(keys)), [label(k) for k in keys], fontsize=7)
     ax.invert_yaxis()
-    ax.set_xlabel("failed episodes")
-    ax.legend(fontsize=8, loc="lower right")
-    ax.set_title("Failure breakdown (rule: docs/view.md)", fontsize=9, loc="left")
-    fig.tight_layout()
-    rep.figure(fig, "failures", "Failed episodes by category")
+    ax.set_xlabel("failed episodes (of all the run's episodes of that planner)")
+    ax.set_title("Failure breakdown (the rule: docs/view.md)", fontsize=9, loc="left")
+    fig.legend(*ax.get_legend_handles_labels(), loc="lower center", ncol=4, fontsize=8)
+    fig.tight_layout(rect=(0, 0.5 / (0.55 * len(keys) + 1.6), 1, 1))
+    rep.figure(fig, "failures", "Failed episodes by category, per run and planner")
     lines = [
-        "| model · planner | episodes | failed | " + " | ".join(FAILURE_CATEGORIES) + " |",
-        "|---|---|---|" + "---|" * len(FAILURE_CATEGORIES),
+        "| run | planner | episodes | failed | " + " | ".join(FAILURE_CATEGORIES) + " |",
+        "|---|---|---|---|" + "---|" * len(FAILURE_CATEGORIES),
     ]
-    for g in groups:
+    for k in keys:
         lines.append(
-            f"| {g} | {totals[g]} | {sum(counts[g].values())} | "
-            + " | ".join(str(counts[g][c]) for c in FAILURE_CATEGORIES)
+            f"| {k[0]} | {k[1]} | {len(groups[k])} | {sum(counts[k].values())} | "
+            + " | ".join(str(counts[k][c]) for c in FAILURE_CATEGORIES)
             + " |"
         )
+    failed = [r for recs in groups.values() for r in recs if not r.success]
     with_trace = sum(r.trace is not None for r in failed)
     lines.append(
         f"\n{len(failed)} failed episodes, {with_trace} with a trace. Without a trace the "
@@ -528,16 +607,22 @@ def make_report(run_dir: str | Path, out: str | Path | None = None) -> Report:
     rep = Report(dest)
     groups = _ablation_groups(root)
     episodes = collect_episodes(root)
-    if not groups and not episodes:
+    goals = _goal_rows(root)
+    if not groups and not episodes and not goals:
         raise IalpError(
             f"{root} holds no benchmark output: no outcomes.jsonl (ialp bench ablation), "
-            "no episodes.jsonl (ialp bench episodes) and no trace (ialp run)"
+            "no episodes.jsonl (ialp bench episodes), no goals.jsonl (ialp bench goals) and "
+            "no trace (ialp run)"
         )
     rep.sections.append(f"# Report of `{root}`\n\nRegenerated by `ialp report {root}`.\n")
     if groups:
         rep.sections.append("## Ablation\n")
         for (model, space), outcomes in sorted(groups.items()):
             _ablation_figure(rep, model, space, outcomes)
+    if goals:
+        rep.sections.append("## Goal from the instruction\n")
+        for model, items in goals.items():
+            _goals_figure(rep, model, items)
     runs = _by_run(episodes, root)
     if episodes:
         rep.sections.append("## Whole episodes\n")
@@ -558,7 +643,7 @@ def make_report(run_dir: str | Path, out: str | Path | None = None) -> Report:
                 "or `ialp run TASK --planner llm` into this folder.\n"
             )
         rep.sections.append("## Failure breakdown\n")
-        _failure_figure(rep, episodes)
+        _failure_figure(rep, runs)
         rep.sections.append(
             "Each failed episode is put in the first category whose rule applies:\n\n"
             + "\n".join(

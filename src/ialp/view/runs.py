@@ -15,6 +15,7 @@ from pathlib import Path
 from typing import Any
 
 from ialp.errors import IalpError
+from ialp.view.episode import resolve_trace
 from ialp.view.page import page_html, write_trace_page
 
 __all__ = ["collect_run", "render_run_page", "write_run_page"]
@@ -57,21 +58,11 @@ def _trace_summary(p: Path) -> dict[str, Any] | None:
         "failed_skills": res.get("failed_skills"),
         "llm_calls": res.get("llm_calls"),
         "planning_s": res.get("planning_s"),
-        "planner": head.get("planner"),
-        "model": head.get("llm"),
+        "planner": head.get("planner") or p.parent.name,
+        "model": head.get("llm") or "-",
         "mode": "trace",
         "trace": str(p),
     }
-
-
-def _resolve(trace: str, near: Path) -> Path | None:
-    if not trace:
-        return None
-    p = Path(trace)
-    for cand in (p, near / p, near / p.name):
-        if cand.is_file():
-            return cand
-    return None
 
 
 def collect_run(run_dir: str | Path) -> tuple[list[dict[str, Any]], list[str]]:
@@ -92,7 +83,7 @@ def collect_run(run_dir: str | Path) -> tuple[list[dict[str, Any]], list[str]]:
                 rec = json.loads(line)
             except json.JSONDecodeError:
                 raise IalpError(f"{ep}:{i}: not a JSON line") from None
-            trace = _resolve(str(rec.get("trace") or ""), ep.parent)
+            trace = resolve_trace(str(rec.get("trace") or ""), ep.parent)
             if trace is not None:
                 named.add(trace.resolve())
             m = _SEED_IN_NAME.search(str(rec.get("trace") or ""))
