@@ -6,7 +6,7 @@ from pathlib import Path
 import pytest
 
 from ialp.errors import IalpError
-from ialp.view.episode import init_atoms, load_episode, problem_goal
+from ialp.view.episode import init_atoms, load_episode, problem_goal, resolve_trace
 
 PROBLEM = """(define (problem current)
     (:domain room)
@@ -103,3 +103,14 @@ def test_an_interrupted_trace_has_no_result(tmp_path: Path, llm_trace: Path) -> 
     ep = load_episode(p)
     assert ep["result"] is None
     assert len(ep["steps"]) == 2
+
+
+def test_a_row_finds_its_trace_when_the_run_is_read_from_elsewhere(tmp_path: Path) -> None:
+    run = tmp_path / "somewhere" / "bench" / "m"
+    (run / "traces" / "heuristic").mkdir(parents=True)
+    t = run / "traces" / "heuristic" / "default-place_box-0.jsonl"
+    t.write_text("{}\n")
+    written = "runs/bench/m/traces/heuristic/default-place_box-0.jsonl"  # relative to another cwd
+    assert resolve_trace(written, run) == t
+    assert resolve_trace("", run) is None
+    assert resolve_trace("runs/bench/m/traces/uniform/x.jsonl", run) is None

@@ -55,6 +55,14 @@ def run(tmp_path: Path) -> Path:
              else "baseline", "planner": planner, "model": "llama-cpp:smollm2-135m"}
         )  # fmt: skip
     _write(ep / "episodes.jsonl", rows)
+    goals = [
+        {"method": m, "split": split, "correct": ok, "model": "llama-cpp:smollm2-135m"}
+        for m, split, ok in (
+            ("score", "dev", True), ("score", "dev", False), ("score", "held-out", False),
+            ("generate", "dev", False), ("generate", "held-out", True),
+        )
+    ]  # fmt: skip
+    _write(root / "goals" / "m" / "goals.jsonl", goals)
     return root
 
 
@@ -67,6 +75,7 @@ def test_the_report_draws_every_figure_and_writes_the_page(run: Path, tmp_path: 
         "time-episodes_m",
         "token-probs-episodes_m",
         "failures",
+        "goals-smollm2-135m",
     ):
         assert f"{stem}.png" in names and f"{stem}.svg" in names, stem
         assert (tmp_path / "out" / f"{stem}.png").stat().st_size > 5000
@@ -78,6 +87,8 @@ def test_the_report_draws_every_figure_and_writes_the_page(run: Path, tmp_path: 
     assert "| Navigation | 24 |" in md and "| Manipulation | 51 |" in md
     assert "| Planning | 4 |" in md
     assert "first category whose rule applies" in md
+    assert "| score | 1/2 (50%) | 0/1 (0%) | 1/3 (33%) |" in md
+    assert "| generate | 0/1 (0%) | 1/1 (100%) | 1/2 (50%) |" in md
 
 
 def test_ablation_keeps_the_first_file_of_a_decision(run: Path) -> None:
