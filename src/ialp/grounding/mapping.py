@@ -75,6 +75,8 @@ class MapPerception:
         self._dirty = True
         self._plans: dict[tuple[Any, ...], PlannedPath | None] = {}
         self.seconds = 0.0
+        self.clouds: Any = None  # a CloudStore kept beside the map (manipulation perception)
+        self.skip: tuple[str, ...] = ()  # instances not to store (what the hand holds)
 
     def integrate(
         self, frame: CameraFrame, pose: Sequence[float] | None = None, *, look: bool = False
@@ -87,6 +89,8 @@ class MapPerception:
         if pose is not None:
             self.traversed.append((float(pose[0]), float(pose[1])))
         self.map.integrate(frame, dets, body=body)
+        if self.clouds is not None:
+            self.clouds.integrate(frame, dets, body=body, skip=self.skip)
         self._dirty = True
         self._plans.clear()
         if look:
