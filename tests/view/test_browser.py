@@ -125,9 +125,11 @@ def test_keyboard_and_the_failed_steps_filter(
     failed = [str(s["step"]) for s in steps if not s["outcome"]["ok"]]
     assert failed, "the fixture has failed steps"
     shown = tab.page.eval_on_selector_all(
-        "#steps li", "els => els.filter(e => !e.hidden).map(e => e.dataset.step)"
+        "#steps li",
+        "els => els.filter(e => e.getClientRects().length > 0).map(e => e.dataset.step)",
     )
-    assert shown == failed
+    assert shown == failed  # the others are not drawn at all
+    assert tab.page.locator("#step-count").inner_text().startswith(f"{len(failed)} of {len(steps)}")
     assert tab.page.locator(sel).get_attribute("data-step") == failed[0]
     badge = tab.page.locator("#step-title .badge").inner_text()
     assert badge == steps[int(failed[0]) - 1]["outcome"]["failure"]
