@@ -258,6 +258,10 @@ def cmd_run(args: argparse.Namespace, out: Console) -> int:
         )
 
     try:
+        if not args.detail:
+            from ialp.view.console import LEGEND
+
+            out.print(LEGEND, markup=False, style="dim")
         live = Live(table, console=out, refresh_per_second=4) if args.detail else nullcontext()
         with live:
             res = run_episode(
@@ -598,9 +602,7 @@ def register(sub: argparse._SubParsersAction, bsub: argparse._SubParsersAction) 
     b.set_defaults(func=cmd_bench_episodes)
 
     b = bsub.add_parser("goals", help="how often the goal found from an instruction is right")
-    b.add_argument(
-        "--methods", nargs="*", help="read, generate, score, score-pmi (default: all)"
-    )
+    b.add_argument("--methods", nargs="*", help="read, generate, score, score-pmi (default: all)")
     b.add_argument("--items", help="TOML file of instructions and goals (default: built in)")
     b.add_argument(
         "--splits",

@@ -8,7 +8,7 @@ from ialp.pddl import parse_action
 from ialp.pddl.model import GroundAction
 from ialp.planner.decision import Candidate, Decision
 from ialp.tasks import get_task
-from ialp.view.console import candidate_label, step_lines
+from ialp.view.console import LEGEND, candidate_label, step_lines
 
 TASK = get_task("take_pillbox")
 
@@ -45,9 +45,9 @@ def test_a_step_fits_two_lines_of_the_width(width: int) -> None:
     assert lines[0].startswith(" 12 (place pill_box white_table)  ok")
     assert lines[0].endswith("3 calls 0.0s")
     # the chosen candidate first, then the best that passed; refusals are counted
-    assert lines[1].lstrip().startswith("(place pill_box white_table) .67")
+    assert lines[1].lstrip().startswith("(place pill_box white_table) -0.4")
     if width >= 80:
-        assert "(move white_table) .41" in lines[1]
+        assert "(move white_table) -0.9" in lines[1]
         assert "(+2; 3 refused)" in lines[1]
 
 
@@ -59,9 +59,13 @@ def test_a_failed_step_names_its_failure() -> None:
 
 
 def test_labels_show_scores_and_verdicts() -> None:
-    assert candidate_label(LONG[1]) == "(move pill_box) .30 infeasible"
+    assert candidate_label(LONG[1]) == "(move pill_box) -1.2 infeasible"
     assert candidate_label(LONG[3]).startswith("I think the robot should")
     null = Candidate(
         "(move door)", _act("(move door)"), 0.0, 0, "null", 0, "ok", components={"h": 4.0}
     )
     assert candidate_label(null) == "(move door) h=4"
+
+
+def test_the_legend_fits_80_columns() -> None:
+    assert len(LEGEND) <= 80

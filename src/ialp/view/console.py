@@ -1,17 +1,21 @@
 """``ialp run``'s compact step lines: a step in two lines that fit the terminal's width.
 
 Line 1: the step, the chosen action, the outcome, LLM calls and seconds. Line 2: the top
-candidates, best first, each with its score (probability, or h_add for the planners without
-an LLM) and the gate's verdict when it refused. Anything longer than the width is cut with
-an ellipsis; ``ialp run --detail`` shows the full table instead.
+candidates, best first, each with its score (summed token log-probability, or h_add for the
+planners without an LLM) and the gate's verdict when it refused. Anything longer than the
+width is cut with an ellipsis; ``ialp run --detail`` shows the full table instead.
 """
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 from typing import Any
 
-__all__ = ["candidate_label", "step_lines"]
+__all__ = ["LEGEND", "candidate_label", "step_lines"]
+
+#: Printed once above the steps.
+LEGEND = "step action outcome calls s / candidates: token log-prob or h=h_add, refusals"
 
 _VERDICT = {
     "ok": "",
@@ -29,14 +33,14 @@ def _cut(text: str, width: int) -> str:
 
 
 def candidate_label(c: Any) -> str:
-    """``(move book) .42`` / ``(move book) h=3`` / ``(grasp cup) .10 infeasible``."""
+    """``(move book) -4.2`` (summed token log-probability) / ``(move book) h=3`` (h_add, no
+    LLM) / ``(grasp cup) -9.1 infeasible`` (refused by the gate)."""
     name = str(c.action) if c.action is not None else " ".join(c.text.split())[:24]
     if c.origin == "null":
         h = c.components.get("h")
         score = f"h={h:g}" if h is not None else ""
     else:
-        p = c.prob
-        score = f"{p:.2f}".lstrip("0") if p < 1 else "1.0"
+        score = f"{c.logprob:.1f}" if math.isfinite(c.logprob) else "-inf"
     verdict = "" if c.passed else _VERDICT.get(c.verdict, c.verdict)
     return " ".join(x for x in (name, score, verdict) if x)
 
