@@ -34,12 +34,14 @@ LAYERS = {
     "ialp.cli": 9,
     "ialp.cli_loop": 9,
     "ialp.cli_sim": 9,
+    "ialp.cli_augment": 9,
 }
 #: Same-layer imports across packages that the design allows.
 BESIDE = {
     ("ialp.loop", "ialp.world"),
     ("ialp.cli_loop", "ialp.settings"),
     ("ialp.cli_sim", "ialp.cli_loop"),
+    ("ialp.cli_augment", "ialp.cli_loop"),
 }
 
 

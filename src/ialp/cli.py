@@ -205,9 +205,10 @@ def build_parser() -> argparse.ArgumentParser:
 
 def _add_extensions(sub: argparse._SubParsersAction, bsub: argparse._SubParsersAction) -> None:
     """Commands of the LLM layer and the closed loop (kept apart: they import more)."""
-    from ialp import cli_loop, cli_sim, cli_view
+    from ialp import cli_augment, cli_loop, cli_sim, cli_view
 
     cli_loop.register(sub, bsub)
+    cli_augment.register(sub)
     cli_sim.register(sub, bsub)
     cli_view.register(sub, bsub)
 

@@ -388,7 +388,14 @@ def cmd_bench_goals(args: argparse.Namespace, out: Console) -> int:
     from rich.progress import Progress
 
     from ialp.augment.goal import GOAL_METHODS
-    from ialp.bench.goals import load_goal_items, markdown_table, run_goal_bench, write_goal_bench
+    from ialp.bench.goals import (
+        load_goal_items,
+        markdown_table,
+        relation_table,
+        run_goal_bench,
+        run_relation_bench,
+        write_goal_bench,
+    )
 
     methods = args.methods or list(GOAL_METHODS)
     for m in methods:
@@ -415,12 +422,17 @@ def cmd_bench_goals(args: argparse.Namespace, out: Console) -> int:
                 progress=lambda m: progress.update(bar, advance=1, description=m),
                 splits=splits,
             )
+            relations = run_relation_bench(backend, methods=methods)
     finally:
         backend.close()
     paths = write_goal_bench(
-        outcomes, Path(args.out) / model.replace(":", "_").replace("/", "_"), model=model
+        outcomes,
+        Path(args.out) / model.replace(":", "_").replace("/", "_"),
+        model=model,
+        relations=relations,
     )
     out.print(markdown_table(outcomes, model=model))
+    out.print(relation_table(relations, model=model))
     for k, p in paths.items():
         out.print(f"{k}: {p}")
     return 0

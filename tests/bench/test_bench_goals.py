@@ -25,7 +25,10 @@ goal = "(holding book)"
 def test_the_built_in_items_load_and_are_split():
     scene, items = load_goal_items()
     assert scene.name == "take_pillbox" and len(items) >= 30
-    assert {i.split for i in items} == {"dev", "held-out"}
+    assert {i.split for i in items} == {"dev", "held-out", "blind"}
+    # alerts are items without a goal; the held-out sets have goals outside the templates
+    assert any(i.goal is None and i.kind == "missing" for i in items if i.split == "blind")
+    assert sum(i.outside_templates for i in items if i.split != "dev") >= 20
     # the five tasks' own instructions are among the dev items
     from ialp.tasks import iter_tasks
 
@@ -59,17 +62,27 @@ def test_bench_runs_every_method_and_writes_the_table(tmp_path):
     ]  # fmt: skip
     assert all(o.goal for o in outcomes) and all(o.llm_calls >= 2 for o in outcomes)
     table = markdown_table(outcomes, model="scripted:script")
-    assert "| score-pmi |" in table and "/1 (" in table
+    assert "| score-pmi |" in table and "/1 " in table
     paths = write_goal_bench(outcomes, tmp_path / "out", model="m")
     assert len(paths["outcomes"].read_text().splitlines()) == 4
     with pytest.raises(UnknownNameError):
         run_goal_bench(be, methods=["pmi"], items_path=p)
 
 
-def test_a_held_out_goal_that_a_dev_item_has_is_refused(tmp_path):
+def test_missing_items_need_no_goal_and_relations_must_hold(tmp_path):
     p = tmp_path / "items.toml"
-    p.write_text(ITEMS.replace("(holding book)", "(on book bookshelf)"))
-    with pytest.raises(ConfigError, match=r"held-out .* has the gold goal of the dev item"):
+    p.write_text(
+        ITEMS + '[[item]]\nsplit = "dev"\nkind = "missing"\ninstruction = "Bring the banana."\n'
+        'missing = "banana"\n'
+    )
+    _, items = load_goal_items(p)
+    assert items[-1].goal is None and items[-1].missing == "banana"
+    p.write_text(ITEMS.replace('goal = "(on book bookshelf)"', 'goal = "(on book bookshelf)"\n'
+                               'relations = ["(on book wooden_table)"]'))
+    with pytest.raises(ConfigError, match="not so in the scene"):
+        load_goal_items(p)
+    p.write_text(ITEMS.replace('split = "dev"', 'split = "dev"\nkind = "odd"'))
+    with pytest.raises(UnknownNameError, match="kind"):
         load_goal_items(p)
 
 

@@ -96,7 +96,7 @@ def test_planning_reads_only_observations(world, planner):
         assert report.ok, report.problems
         if report.steps >= 2:
             break
-    assert report.steps >= 2 and report.prompts >= 2
+    assert report.steps >= 2 and report.prompts >= 1  # the default reads the goal without one
 
 
 class _LeakyWorld(SymbolicWorld):

@@ -31,7 +31,13 @@ from ialp.pddl.logic import Atom, Formula, Literal, atoms_of, holds
 from ialp.pddl.model import Domain, GroundAction, TypedObject
 from ialp.pddl.semantics import semantics_for
 
-__all__ = ["AugmentConfig", "Augmented", "Augmenter"]
+__all__ = [
+    "MAX_INSTRUCTION_CHARS",
+    "AugmentConfig",
+    "Augmented",
+    "Augmenter",
+    "instruction_problem",
+]
 
 log = logging.getLogger(__name__)
 
@@ -45,10 +51,13 @@ class AugmentConfig:
       for one of them together with ``faithful`` is an error);
     * ``checks``: ``default`` (every grounding predicate over the task objects, relations of
       the task objects) or ``llm`` (the paper's predicate-selection prompt);
-    * ``goal``: ``generate`` (the paper: the LLM writes the goal, grammar-constrained when
+    * ``goal``: ``read`` (the default: the instruction read with the domain's phrases, the
+      relations it states taken as facts, the goal the first reachable reading of each request;
+      ``score-pmi`` when the phrases find no request; see :mod:`ialp.augment.reading`),
+      ``generate`` (the paper: the LLM writes the goal, grammar-constrained when
       ``constrained``; re-asked with the parser's error), ``score`` (every achievable goal
       atom and "carry X to Y" conjunction over the task objects is scored by the LLM after
-      the same prompt, the best mean log-probability wins) or ``score-pmi`` (the default: the
+      the same prompt, the best mean log-probability wins) or ``score-pmi`` (the
       same candidates read as English sentences, ranked by how much the instruction raises
       their likelihood; see :func:`ialp.augment.goal.select_goal`). Both scoring methods are
       for small models; ``ialp bench goals`` measures all three;
@@ -79,7 +88,7 @@ class AugmentConfig:
         # ``None``: the mode's own setting. ``faithful`` is the paper's every-step pipeline,
         # so a setting that contradicts it is refused rather than silently replaced.
         paper = {"checks": "llm", "goal": "generate", "goal_not_done": False}
-        ours = {"checks": "default", "goal": "score-pmi", "goal_not_done": True}
+        ours = {"checks": "default", "goal": "read", "goal_not_done": True}
         for key in paper:
             given = getattr(self, key)
             if given is None:
@@ -120,6 +129,23 @@ class Augmented:
     goal_error: str = ""
 
 
+#: The longest instruction read (longer ones end in an alert that says so): a robot command
+#: is a sentence or two, and the prompts of the embedded models hold 2,048 tokens.
+MAX_INSTRUCTION_CHARS = 2000
+
+
+def instruction_problem(instruction: Any) -> str:
+    """Why ``instruction`` cannot be read at all ("" when it can)."""
+    if not isinstance(instruction, str) or not instruction.strip():
+        return "the instruction is empty: say what the robot should do"
+    if len(instruction) > MAX_INSTRUCTION_CHARS:
+        return (
+            f"the instruction is {len(instruction):,} characters long; at most "
+            f"{MAX_INSTRUCTION_CHARS:,} are read: say what the robot should do in a sentence or two"
+        )
+    return ""
+
+
 class _Tally:
     """Adds up the :class:`~ialp.llm.Usage` of the calls of one step."""
 
@@ -148,6 +174,8 @@ class _Episode:
     asked_relations: bool = False
     goal_pending: bool = False
     plugins: dict[str, Any] = field(default_factory=dict)
+    reading: Any = None  # ialp.augment.reading.Reading, once read with the believed state
+    world_objects: tuple[TypedObject, ...] = ()
 
 
 class Augmenter:
@@ -189,6 +217,10 @@ class Augmenter:
         cfg = self.config
         ep = self.ep
         record: dict[str, Any] = {}
+        problem = instruction_problem(ep.instruction)
+        if problem:
+            ep.goal, ep.goal_error, ep.setup_record = None, problem, record
+            return record
         extraction = extract_objects(
             self.backend, ep.instruction, constrained=cfg.constrained, seed=cfg.seed
         )
@@ -209,6 +241,25 @@ class Augmenter:
             record["instruction_matches"] = [m.to_dict() for m in found]
             extra = [o for o in named if o not in ep.objects]
             ep.objects = (*ep.objects, *extra)
+        ep.world_objects = tuple(observation.objects)
+        if cfg.goal == "read":
+            from ialp.augment.reading import read_instruction
+
+            first = read_instruction(
+                ep.instruction, self.domain, observation.objects, self._get_matcher()
+            )
+            record["reading_objects"] = list(first.objects)
+            if not first.objects and not first.requests:
+                ep.goal = None
+                ep.goal_error = (
+                    "the instruction names nothing the robot can see or do (objects in view: "
+                    + ", ".join(o.name for o in observation.objects)
+                    + ")"
+                )
+                ep.setup_record = record
+                return record
+            named = [o for o in observation.objects if o.name in first.objects]
+            ep.objects = tuple(dict.fromkeys((*ep.objects, *named)))
         if not ep.objects:
             ep.goal = None
             ep.goal_error = "none of the extracted objects matches an object the world reports"
@@ -225,9 +276,9 @@ class Augmenter:
         else:
             ep.checks = tuple(default_checks(self.domain, ep.objects, roles))
         ep.checks = self._complete_checks(ep.checks, ep.objects)
-        if cfg.goal in ("score", "score-pmi"):
+        if cfg.goal in ("score", "score-pmi", "read"):
             ep.goal = None
-            ep.goal_pending = True  # scored once the current state is known (see build)
+            ep.goal_pending = True  # chosen once the current state is known (see build)
         else:
             gen = generate_goal(
                 self.backend,
@@ -325,6 +376,16 @@ class Augmenter:
             )  # fmt: skip
         facts = self._facts(observation, usage, record)
         state = state_of(facts)
+        if (
+            ep.goal_pending
+            and self.config.goal == "read"
+            and self._read_goal(state, record, observation, facts)
+        ):
+            return Augmented(
+                None, tuple(facts), record, usage.usage, time.perf_counter() - t0,
+                goal_error=ep.goal_error,
+            )  # fmt: skip
+        state = state_of(facts)
         if ep.goal_pending:
             from ialp.augment.goal import PREDICATE_GLOSSES, select_goal
 
@@ -338,7 +399,7 @@ class Augmenter:
                 self.domain,
                 ep.objects,
                 exclude=observed,
-                method=self.config.goal,
+                method="score-pmi" if self.config.goal == "read" else self.config.goal,
                 glosses={
                     **PREDICATE_GLOSSES,
                     **{p: r.gloss for p, r in self.domain.roles.items() if r.gloss},
@@ -372,6 +433,130 @@ class Augmenter:
         return Augmented(
             ctx, tuple(facts), record, usage.usage, record["seconds"],
         )  # fmt: skip
+
+    def _perceive_extra(
+        self, extra: TypedObject, observation: Observation
+    ) -> tuple[list[Atom], list[Fact]]:
+        """The grounding and sensed checks of one more object, perceived now."""
+        d = self.domain
+        checks = []
+        for pred in (*d.with_role("grounding"), *d.with_role("sensed")):
+            params = d.predicates[pred]
+            if len(params) == 1 and d.is_subtype(extra.type, params[0].type):
+                checks.append(Atom(pred, (extra.name,)))
+        pctx = PredicateContext(
+            instruction=self.ep.instruction,
+            history=list(self.ep.history),
+            backend=self.backend,
+            vlm=self.vlm,
+            belief=dict(self.ep.belief),
+        )
+        facts = [self.plugin(a.predicate).evaluate(observation, a.args, pctx) for a in checks]
+        return checks, facts
+
+    def _read_goal(
+        self,
+        state: Any,
+        record: dict[str, Any],
+        observation: Observation,
+        state_facts: list[Fact],
+    ) -> bool:
+        """The goal of the reading (``read``); True when the episode must alert (something
+        named is missing, no reading is reachable). An instruction the phrases cannot read
+        leaves the goal pending for ``score-pmi``."""
+        from ialp.augment.reading import choose_goal
+
+        ep = self.ep
+        reading = self._reading(state)
+        chosen = choose_goal(reading, self.domain, ep.objects, state)
+        if chosen.goal is None and not chosen.unread and not reading.missing:
+            # a goal may need an object the instruction does not name (somewhere to put
+            # the book down): the first world object that makes a reading reachable joins
+            for extra in ep.world_objects:
+                if extra in ep.objects:
+                    continue
+                checks, facts = self._perceive_extra(extra, observation)
+                more = state_of([*state_facts, *facts])
+                trial = choose_goal(reading, self.domain, (*ep.objects, extra), more)
+                if trial.goal is not None:
+                    ep.objects = (*ep.objects, extra)
+                    ep.checks = tuple(dict.fromkeys((*ep.checks, *checks)))
+                    state_facts.extend(facts)
+                    record["objects_added_for_goal"] = [extra.name]
+                    chosen = trial
+                    break
+        record["goal_reading"] = chosen.to_dict()
+        if chosen.goal is not None:
+            ep.goal, ep.goal_pending = chosen.goal, False
+            return False
+        if chosen.unread:
+            record["goal_fallback"] = "score-pmi: " + chosen.error
+            return False
+        ep.goal, ep.goal_pending, ep.goal_error = None, False, chosen.error
+        return True
+
+    def _reading(self, state: Any) -> Any:
+        """The instruction read against the believed ``state`` (once per episode)."""
+        from ialp.augment.reading import read_instruction
+
+        ep = self.ep
+        if ep.reading is None:
+            ep.reading = read_instruction(
+                ep.instruction,
+                self.domain,
+                ep.world_objects or ep.objects,
+                self._get_matcher(),
+                state=state,
+                task_objects=ep.world_objects or ep.objects,
+                unseen=[o for o in ep.world_objects if o not in ep.objects],
+            )
+        return ep.reading
+
+    def _stated(
+        self, asked: Sequence[Atom], facts: list[Fact], record: dict[str, Any]
+    ) -> tuple[list[Fact], list[Atom], dict[str, tuple[Atom, ...]]]:
+        """Relations the instruction states, and those it requests (so not true yet), as
+        facts of source ``instruction``; returns them, the atoms still to ask the LLM, and
+        the statements with several readings ("from the drawer": on or in?) for the LLM's
+        answers to decide."""
+        from ialp.pddl.text import parse_goal
+
+        ep = self.ep
+        reading = self._reading(state_of(facts))
+        names = {o.name for o in ep.objects}
+        stated: dict[str, tuple[Atom, ...]] = {}
+        for st in reading.statements:
+            atoms = []
+            for text in st.readings:
+                try:
+                    f = parse_goal(text, self.domain, ep.objects)
+                except IalpError:
+                    continue
+                if isinstance(f, Atom) and set(f.args) <= names:
+                    atoms.append(f)
+            if atoms:
+                stated.setdefault(st.subject, tuple(atoms))
+        requested = reading.requested_atoms()
+        out: list[Fact] = []
+        rest: list[Atom] = []
+        ambiguous = {s: a for s, a in stated.items() if len(a) > 1}
+        for atom in asked:
+            subject = atom.args[0] if atom.args else ""
+            options = stated.get(subject)
+            if options is not None and len(options) == 1:
+                value = atom == options[0]
+                why = "stated" if value else _ANOTHER
+                out.append(Fact(atom, value, "instruction", {"relation": why}))
+            elif options is not None:
+                rest.append(atom)  # the LLM's answers choose among the stated readings
+            elif str(atom) in requested:
+                out.append(
+                    Fact(atom, False, "instruction", {"relation": "requested, so not true yet"})
+                )
+            else:
+                rest.append(atom)
+        record["stated_relations"] = {s: [str(a) for a in v] for s, v in stated.items()}
+        return out, rest, ambiguous
 
     def _not_done_yet(self, goal: Formula, facts: list[Fact], record: dict[str, Any]) -> list[Fact]:
         """Before the first action the goal cannot hold yet (an instruction asks for a
@@ -448,9 +633,14 @@ class Augmenter:
             fact = self.plugin(atom.predicate).evaluate(obs, atom.args, pctx)
             usage.calls(int(fact.evidence.get("llm_calls", 0)))
             facts.append(fact)
+        told: list[Fact] = []
+        ambiguous: dict[str, tuple[Atom, ...]] = {}
+        to_ask = asked
+        if self.config.goal == "read" and asked and not ep.asked_relations:
+            told, to_ask, ambiguous = self._stated(asked, facts, record)
         if asked and (self.config.faithful or not ep.asked_relations):
             groups: dict[Any, tuple[Any, list[Atom]]] = {}
-            for atom in asked:
+            for atom in to_ask:
                 plugin = self.plugin(atom.predicate)
                 key = getattr(plugin, "batch", None) or (id(plugin),)
                 groups.setdefault(key, (plugin, []))[1].append(atom)
@@ -464,7 +654,9 @@ class Augmenter:
                     answered.extend(batch.facts)
                 else:
                     answered.extend(plugin.evaluate(obs, a.args, pctx) for a in atoms)
-            ep.belief = {f.atom: f for f in _exclusive_support(answered)}
+            answered = _exclusive_support(answered)
+            answered = _choose_stated(answered, ambiguous)
+            ep.belief = {f.atom: f for f in (*answered, *told)}
             ep.asked_relations = True
             record["relations"] = "asked"
         else:
@@ -521,4 +713,32 @@ def _exclusive_support(facts: Sequence[Fact]) -> list[Fact]:
             value = f is best
             ev = {**f.evidence, "exclusive_support": "kept" if value else "dropped"}
             out.append(Fact(f.atom, value, f.source, ev))
+    return out
+
+
+_ANOTHER = "one support per object: the instruction states another"
+
+
+def _choose_stated(facts: Sequence[Fact], stated: dict[str, tuple[Atom, ...]]) -> list[Fact]:
+    """For an object the instruction says is "from" something (on it or in it), the reading
+    the LLM scored higher is true and every other relation of the object false."""
+    if not stated:
+        return list(facts)
+
+    def score(f: Fact | None) -> float:
+        if f is None:
+            return -math.inf
+        lp = f.evidence.get("logprobs", {}).get(f.atom.predicate)
+        return lp if isinstance(lp, int | float) else -math.inf
+
+    by_atom = {f.atom: f for f in facts}
+    out = []
+    chosen = {s: max(opts, key=lambda a: score(by_atom.get(a))) for s, opts in stated.items()}
+    for f in facts:
+        subject = f.atom.args[0] if f.atom.args else ""
+        if subject in chosen:
+            value = f.atom == chosen[subject]
+            why = "stated; the LLM's answer chose the relation" if value else _ANOTHER
+            f = Fact(f.atom, value, "instruction", {**f.evidence, "relation": why})
+        out.append(f)
     return out

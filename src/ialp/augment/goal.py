@@ -3,7 +3,9 @@
 * :mod:`ialp.augment.goal_generate` — the paper's: the LLM writes the goal (optionally under a
   grammar of the domain's atoms), checked by the parser and re-asked with its error;
 * :mod:`ialp.augment.goal_score` — for small models: candidate goals scored (``score``) or read
-  as English and ranked by what the instruction adds (``score-pmi``, the default).
+  as English and ranked by what the instruction adds (``score-pmi``);
+* :mod:`ialp.augment.reading` — the default (``read``): the instruction read with the domain's
+  phrases, the goal chosen in the goal space of the domain's literals.
 
 This module names the methods and re-exports both APIs.
 """
@@ -53,4 +55,6 @@ __all__ = [
 #: goals in PDDL scored after the goal prompt, best mean token log-probability) and
 #: ``score-pmi`` (candidate goals read as English sentences, best pointwise mutual information
 #: with the instruction).
-GOAL_METHODS = ("generate", "score", "score-pmi")
+#: ``read`` (the default: the instruction read with the domain's phrases,
+#: :mod:`ialp.augment.reading`; ``score-pmi`` when the phrases find no request).
+GOAL_METHODS = ("read", "generate", "score", "score-pmi")

@@ -24,9 +24,10 @@ from pathlib import Path
 
 from ialp.augment.augmenter import AugmentConfig, Augmenter
 from ialp.augment.goal import GOAL_METHODS
+from ialp.bench.stats import wilson
 from ialp.errors import ConfigError, IalpError, UnknownNameError
 from ialp.llm import Backend
-from ialp.pddl.logic import Atom, Formula, equivalent, holds
+from ialp.pddl.logic import And, Atom, Formula, equivalent, holds
 from ialp.pddl.model import State
 from ialp.pddl.text import parse_goal
 from ialp.tasks import Task, get_task
@@ -35,21 +36,55 @@ from ialp.world.symbolic import SymbolicWorld
 __all__ = [
     "GoalItem",
     "GoalOutcome",
+    "RelationOutcome",
     "load_goal_items",
     "markdown_table",
+    "relation_table",
     "run_goal_bench",
+    "run_relation_bench",
     "write_goal_bench",
 ]
 
-SPLITS = ("dev", "held-out")
+SPLITS = ("dev", "held-out", "blind")
+KINDS = ("paraphrase", "new-shape", "two-part", "missing", "steering")
+#: The item files and the split of their items (``goals.toml`` names each item's split).
+FILES = (("goals.toml", None), ("goals_heldout.toml", "held-out"), ("goals_blind.toml", "blind"))
+_FIELDS = {
+    "split",
+    "kind",
+    "instruction",
+    "goal",
+    "init_add",
+    "init_remove",
+    "relations",
+    "missing",
+}
 
 
 @dataclass(frozen=True)
 class GoalItem:
     split: str
     instruction: str
-    goal: Formula
+    goal: Formula | None  # None: the right answer is an alert
     init: State | None = None  # the scene's initial state changed by init_add / init_remove
+    kind: str = "paraphrase"
+    relations: tuple[Atom, ...] = ()  # what the instruction states holds now
+    missing: str = ""  # a word the alert must name (goal None)
+
+    @property
+    def outside_templates(self) -> bool:
+        """The goal is neither one atom nor "carry X to Y": the shapes the candidate goals of
+        ``score``/``score-pmi`` cannot produce."""
+        g = self.goal
+        if g is None or isinstance(g, Atom):
+            return False
+        parts = getattr(g, "args", ())
+        carry = (
+            isinstance(g, And)
+            and len(parts) == 2
+            and {getattr(p, "predicate", "") for p in parts} == {"holding", "at"}
+        )
+        return not carry
 
 
 @dataclass(frozen=True)
@@ -63,27 +98,49 @@ class GoalOutcome:
     llm_calls: int
     seconds: float
     error: str = ""
+    kind: str = "paraphrase"
+    outside_templates: bool = False
+    relations: int = 0  # gold relations of the item
+    relations_right: int = 0  # of them, believed true after the first step
+    alert_expected: bool = False
+    alerted: bool = False
+
+
+def _read_file(path: Path | None, name: str) -> tuple[str, str]:
+    if path is None:
+        text = resources.files("ialp.bench").joinpath(f"data/{name}").read_text("utf-8")
+        return text, name
+    try:
+        return Path(path).read_text(encoding="utf-8"), str(path)
+    except OSError as e:
+        raise ConfigError(f"cannot read the goal items {path}: {e.strerror}") from e
 
 
 def load_goal_items(path: Path | None = None) -> tuple[Task, list[GoalItem]]:
-    """The scene task and the items; every gold goal must parse over the scene's objects and
-    must not hold in its initial state (an instruction asks for a change)."""
-    if path is None:
-        text = resources.files("ialp.bench").joinpath("data/goals.toml").read_text("utf-8")
-        where = "goals.toml"
-    else:
+    """The scene task and the items of the shipped files (or of the one file ``path``);
+    every gold goal must parse over the scene's objects and must not hold in its initial
+    state (an instruction asks for a change)."""
+    sources = [(path, None)] if path is not None else [(None, n) for n, _ in FILES]
+    split_of = dict(FILES)
+    scene: Task | None = None
+    items: list[GoalItem] = []
+    for p, name in sources:
+        text, where = _read_file(p, name or "")
         try:
-            text = Path(path).read_text(encoding="utf-8")
-        except OSError as e:
-            raise ConfigError(f"cannot read the goal items {path}: {e.strerror}") from e
-        where = str(path)
-    try:
-        data = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as e:
-        raise ConfigError(f"{where}: not valid TOML ({e})") from e
-    scene = get_task(str(data.get("scene", "")))
-    items = []
+            data = tomllib.loads(text)
+        except tomllib.TOMLDecodeError as e:
+            raise ConfigError(f"{where}: not valid TOML ({e})") from e
+        this = get_task(str(data.get("scene", "")))
+        if scene is not None and this.name != scene.name:
+            raise ConfigError(f"{where}: scene {this.name!r}; the other files use {scene.name!r}")
+        scene = this
+        items += _items(data, this, where, split_of.get(name or ""))
+    if scene is None or not items:
+        raise ConfigError("no [[item]] entries")
+    return scene, items
 
+
+def _items(data: dict, scene: Task, where: str, split: str | None) -> list[GoalItem]:
     def atoms(i: int, key: str, raw: dict) -> list[Atom]:
         values = raw.get(key, [])
         if not isinstance(values, list) or not all(isinstance(v, str) for v in values):
@@ -99,42 +156,51 @@ def load_goal_items(path: Path | None = None) -> tuple[Task, list[GoalItem]]:
             out.append(f)
         return out
 
+    items = []
     for i, raw in enumerate(data.get("item", []), 1):
-        split = raw.get("split")
-        if split not in SPLITS:
-            raise ConfigError(f"{where}: item {i}: split {split!r}; accepted: {', '.join(SPLITS)}")
-        instruction = raw.get("instruction")
-        if not isinstance(instruction, str) or not instruction.strip():
-            raise ConfigError(f"{where}: item {i}: 'instruction' must be a non-empty string")
-        try:
-            goal = parse_goal(str(raw.get("goal", "")), scene.domain, scene.objects)
-        except IalpError as e:
-            raise ConfigError(f"{where}: item {i}: goal: {e}") from e
-        unknown = set(raw) - {"split", "instruction", "goal", "init_add", "init_remove"}
+        unknown = set(raw) - _FIELDS
         if unknown:
             raise ConfigError(
                 f"{where}: item {i}: unknown field(s) {', '.join(sorted(unknown))}; accepted: "
-                "split, instruction, goal, init_add, init_remove"
+                + ", ".join(sorted(_FIELDS))
+            )
+        item_split = raw.get("split", split)
+        if item_split not in SPLITS:
+            raise ConfigError(
+                f"{where}: item {i}: split {item_split!r}; accepted: {', '.join(SPLITS)}"
+            )
+        kind = raw.get("kind", "paraphrase")
+        if kind not in KINDS:
+            raise UnknownNameError(f"{where}: item {i}: kind", str(kind), KINDS)
+        instruction = raw.get("instruction")
+        if not isinstance(instruction, str) or not instruction.strip():
+            raise ConfigError(f"{where}: item {i}: 'instruction' must be a non-empty string")
+        missing = raw.get("missing")
+        goal: Formula | None = None
+        if missing is None:
+            try:
+                goal = parse_goal(str(raw.get("goal", "")), scene.domain, scene.objects)
+            except IalpError as e:
+                raise ConfigError(f"{where}: item {i}: goal: {e}") from e
+        elif "goal" in raw or not isinstance(missing, str):
+            raise ConfigError(
+                f"{where}: item {i}: 'missing' (a string) marks an item whose answer is an "
+                "alert: give it without a goal"
             )
         add, remove = atoms(i, "init_add", raw), atoms(i, "init_remove", raw)
         init = None
         if add or remove:
             init = State.of((scene.init.atoms - set(remove)) | set(add))
-        if holds(goal, (init or scene.init).atoms):
+        if goal is not None and holds(goal, (init or scene.init).atoms):
             raise ConfigError(f"{where}: item {i}: the goal {goal} already holds in the scene")
-        items.append(GoalItem(split, instruction.strip(), goal, init))
-    if not items:
-        raise ConfigError(f"{where}: no [[item]] entries")
-    dev = [it for it in items if it.split == "dev"]
-    for it in items:
-        if it.split == "held-out":
-            same = next((d for d in dev if equivalent(d.goal, it.goal)), None)
-            if same is not None:
-                raise ConfigError(
-                    f"{where}: held-out item {it.instruction!r} has the gold goal of the dev "
-                    f"item {same.instruction!r}: a held-out goal must be new"
-                )
-    return scene, items
+        relations = tuple(atoms(i, "relations", raw))
+        for r in relations:
+            if r not in (init or scene.init).atoms:
+                raise ConfigError(f"{where}: item {i}: relation {r} is not so in the scene")
+        items.append(
+            GoalItem(item_split, instruction.strip(), goal, init, kind, relations, missing or "")
+        )
+    return items
 
 
 def run_goal_bench(
@@ -143,6 +209,7 @@ def run_goal_bench(
     methods: Sequence[str] = GOAL_METHODS,
     items_path: Path | None = None,
     progress: Callable[[str], None] | None = None,
+    splits: Sequence[str] = SPLITS,
 ) -> list[GoalOutcome]:
     """Find the goal of every item with every method (``progress`` after each)."""
     for m in methods:
@@ -152,11 +219,12 @@ def run_goal_bench(
     from ialp.augment.matching import ObjectMatcher
 
     scene, items = load_goal_items(items_path)
+    items = [it for it in items if it.split in splits]
     matcher = ObjectMatcher(default_embedder(AugmentConfig().matcher))  # loaded once
     out = []
     for method in methods:
         for item in items:
-            task = replace(scene, instruction=item.instruction, goal=item.goal)
+            task = replace(scene, instruction=item.instruction, goal=item.goal or scene.goal)
             if item.init is not None:
                 task = replace(task, init=item.init)
             world = SymbolicWorld()
@@ -166,19 +234,31 @@ def run_goal_bench(
             t0 = time.perf_counter()
             built = aug.build(obs)
             seconds = time.perf_counter() - t0
-            goal = aug.ep.goal
-            correct = goal is not None and equivalent(goal, item.goal)
+            goal = aug.ep.goal if built.context is not None else None
+            alerted = built.context is None
+            error = built.goal_error or aug.ep.goal_error
+            if item.goal is None:
+                correct = alerted and item.missing.lower() in error.lower()
+            else:
+                correct = goal is not None and equivalent(goal, item.goal)
+            believed = {f.atom for f in built.facts if f.value}
             out.append(
                 GoalOutcome(
                     method=method,
                     split=item.split,
                     instruction=item.instruction,
-                    gold=str(item.goal),
+                    gold=str(item.goal) if item.goal is not None else "alert",
                     goal=None if goal is None else str(goal),
                     correct=correct,
                     llm_calls=built.usage.calls,
                     seconds=seconds,
-                    error=aug.ep.goal_error,
+                    error=error,
+                    kind=item.kind,
+                    outside_templates=item.outside_templates,
+                    relations=len(item.relations),
+                    relations_right=sum(r in believed for r in item.relations),
+                    alert_expected=item.goal is None,
+                    alerted=alerted,
                 )
             )
             if progress:
@@ -186,34 +266,154 @@ def run_goal_bench(
     return out
 
 
+def _cell(part: Sequence[GoalOutcome]) -> str:
+    ok = sum(o.correct for o in part)
+    if not part:
+        return "—"
+    lo, hi = wilson(ok, len(part))
+    return f"{ok}/{len(part)} {100 * ok / len(part):.0f}% ({100 * lo:.0f}–{100 * hi:.0f})"
+
+
 def markdown_table(outcomes: Sequence[GoalOutcome], *, model: str = "") -> str:
+    """Goal accuracy per method and split, the held-out goals outside the templates, the
+    stated relations read and the alerts (n and a 95% Wilson interval)."""
+    splits = [s for s in SPLITS if any(o.split == s for o in outcomes)]
     lines = [
         f"Goal from the instruction{f' ({model})' if model else ''}",
         "",
-        "| method | dev | held-out | all | LLM calls/item | median s/item |",
-        "|---|---|---|---|---|---|",
+        "| method | " + " | ".join(splits) + " | held-out + blind outside templates "
+        "| stated relations read | alerts right | LLM calls/item | median s/item |",
+        "|---|" + "---|" * len(splits) + "---|---|---|---|---|",
     ]
     for method in dict.fromkeys(o.method for o in outcomes):
         sel = [o for o in outcomes if o.method == method]
-        cells = []
-        for split in (*SPLITS, None):
-            part = [o for o in sel if split is None or o.split == split]
-            ok = sum(o.correct for o in part)
-            cells.append(f"{ok}/{len(part)} ({100 * ok / max(1, len(part)):.0f}%)")
+        cells = [_cell([o for o in sel if o.split == s]) for s in splits]
+        outside = _cell([o for o in sel if o.split != "dev" and o.outside_templates])
+        rel_n = sum(o.relations for o in sel)
+        rel_ok = sum(o.relations_right for o in sel)
+        rel = f"{rel_ok}/{rel_n}" if rel_n else "—"
+        alerts = _cell([o for o in sel if o.alert_expected])
         calls = statistics.fmean(o.llm_calls for o in sel)
         secs = statistics.median(o.seconds for o in sel)
-        lines.append(f"| {method} | {' | '.join(cells)} | {calls:.1f} | {secs:.2f} |")
+        lines.append(
+            f"| {method} | {' | '.join(cells)} | {outside} | {rel} | {alerts} | {calls:.1f} "
+            f"| {secs:.2f} |"
+        )
+    lines += ["", "By kind (all splits):", "", "| method | " + " | ".join(KINDS) + " |"]
+    lines.append("|---|" + "---|" * len(KINDS))
+    for method in dict.fromkeys(o.method for o in outcomes):
+        sel = [o for o in outcomes if o.method == method]
+        lines.append(
+            f"| {method} | "
+            + " | ".join(_cell([o for o in sel if o.kind == k]) for k in KINDS)
+            + " |"
+        )
+    return "\n".join(lines) + "\n"
+
+
+@dataclass(frozen=True)
+class RelationOutcome:
+    """The on/in beliefs of a paper task's first step against its true initial state."""
+
+    method: str
+    task: str
+    atoms: int  # relation atoms the augmentation holds a belief about
+    right: int  # of them, believed as they truly are
+    true_atoms: int  # of them, true in the initial state
+    true_right: int
+    sources: dict[str, int]  # how many beliefs came from each source
+    wrong: tuple[str, ...] = ()
+
+
+def run_relation_bench(backend: Backend, *, methods: Sequence[str]) -> list[RelationOutcome]:
+    """Each of the five paper tasks in the symbolic world: the relations the first step
+    believes (from the instruction and the LLM) compared with the task's true initial state
+    (the world's truth is read here, by the judge, never by the planner)."""
+    from ialp.augment.embed import default_embedder
+    from ialp.augment.matching import ObjectMatcher
+    from ialp.tasks import iter_tasks
+
+    matcher = ObjectMatcher(default_embedder(AugmentConfig().matcher))
+    out = []
+    for method in methods:
+        for task in iter_tasks():
+            obs = SymbolicWorld().reset(task)
+            aug = Augmenter(backend, task.domain, AugmentConfig(goal=method), matcher=matcher)
+            aug.reset(task.instruction, obs)
+            built = aug.build(obs)
+            relations = [
+                f
+                for f in built.facts
+                if task.domain.role(f.atom.predicate).role == "promptable" and len(f.atom.args) == 2
+            ]
+            truth = task.init.atoms
+            sources: dict[str, int] = {}
+            for f in relations:
+                sources[f.source] = sources.get(f.source, 0) + 1
+            right = [f for f in relations if f.value == (f.atom in truth)]
+            out.append(
+                RelationOutcome(
+                    method=method,
+                    task=task.name,
+                    atoms=len(relations),
+                    right=len(right),
+                    true_atoms=sum(f.atom in truth for f in relations),
+                    true_right=sum(f.atom in truth and f.value for f in relations),
+                    sources=sources,
+                    wrong=tuple(
+                        f"{f.atom}={f.value} ({f.source})" for f in relations if f not in right
+                    ),
+                )
+            )
+    return out
+
+
+def relation_table(outcomes: Sequence[RelationOutcome], *, model: str = "") -> str:
+    lines = [
+        f"Relations believed at the first step of the paper tasks{f' ({model})' if model else ''}",
+        "",
+        "| method | task | beliefs right | true relations believed | sources |",
+        "|---|---|---|---|---|",
+    ]
+    for o in outcomes:
+        src = ", ".join(f"{k} {v}" for k, v in sorted(o.sources.items()))
+        lines.append(
+            f"| {o.method} | {o.task} | {o.right}/{o.atoms} | {o.true_right}/{o.true_atoms} "
+            f"| {src} |"
+        )
+    for method in dict.fromkeys(o.method for o in outcomes):
+        sel = [o for o in outcomes if o.method == method]
+        n, ok = sum(o.atoms for o in sel), sum(o.right for o in sel)
+        lo, hi = wilson(ok, n)
+        lines.append(
+            f"| {method} | all | {ok}/{n} {100 * ok / max(1, n):.0f}% "
+            f"({100 * lo:.0f}–{100 * hi:.0f}) | {sum(o.true_right for o in sel)}/"
+            f"{sum(o.true_atoms for o in sel)} | |"
+        )
     return "\n".join(lines) + "\n"
 
 
 def write_goal_bench(
-    outcomes: Sequence[GoalOutcome], out_dir: Path, *, model: str
+    outcomes: Sequence[GoalOutcome],
+    out_dir: Path,
+    *,
+    model: str,
+    relations: Sequence[RelationOutcome] = (),
 ) -> dict[str, Path]:
-    """``goals.md`` (the table) and ``goals.jsonl`` (every item's outcome)."""
+    """``goals.md`` (the tables), ``goals.jsonl`` (every item's outcome) and
+    ``relations.jsonl`` (the paper tasks' beliefs)."""
     out_dir.mkdir(parents=True, exist_ok=True)
     paths = {"markdown": out_dir / "goals.md", "outcomes": out_dir / "goals.jsonl"}
-    paths["markdown"].write_text(markdown_table(outcomes, model=model), encoding="utf-8")
+    text = markdown_table(outcomes, model=model)
+    if relations:
+        text += "\n" + relation_table(relations, model=model)
+    paths["markdown"].write_text(text, encoding="utf-8")
     with paths["outcomes"].open("w", encoding="utf-8") as fh:
         for o in outcomes:
             fh.write(json.dumps({**asdict(o), "model": model}) + "\n")
+    if relations:
+        paths["relations"] = out_dir / "relations.jsonl"
+        with paths["relations"].open("w", encoding="utf-8") as fh:
+            for r in relations:
+                fh.write(json.dumps({**asdict(r), "model": model}) + "\n")
     return paths

@@ -78,13 +78,11 @@ def domain_text(name: str = "room") -> str:
 @lru_cache(maxsize=8)
 def room_domain(name: str = "room") -> Domain:
     """The room domain shipped with ialp (with its predicate roles), parsed once."""
-    from dataclasses import replace
-
-    from ialp.pddl.roles import parse_roles
+    from ialp.pddl.roles import with_metadata
 
     domain = parse_domain(domain_text(name), source=f"ialp:{name}.pddl")
     roles = resources.files("ialp.pddl") / "domains" / f"{name}.roles.toml"
     if roles.is_file():
         text = roles.read_text(encoding="utf-8")
-        domain = replace(domain, roles=parse_roles(text, domain, source=f"ialp:{name}.roles.toml"))
+        domain = with_metadata(domain, text, source=f"ialp:{name}.roles.toml")
     return domain

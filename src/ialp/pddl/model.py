@@ -6,6 +6,7 @@ from __future__ import annotations
 from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
 from functools import cached_property
+from typing import Any
 
 from ialp.errors import DomainError, UnknownNameError
 from ialp.pddl.logic import (
@@ -162,6 +163,9 @@ class Domain:
     source: str = field(default="", compare=False, repr=False)
     text: str = field(default="", compare=False, repr=False)
     roles: Mapping[str, PredicateRole] = field(default_factory=dict, compare=False, repr=False)
+    #: How English asks for and states the domain's facts (``ialp.pddl.phrases.Phrase``
+    #: values from the ``[[phrase]]`` entries of the metadata file), for reading instructions.
+    phrases: tuple[Any, ...] = field(default=(), compare=False, repr=False)
 
     # --- predicate roles ---
     def role(self, predicate: str) -> PredicateRole:

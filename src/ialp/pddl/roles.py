@@ -31,8 +31,9 @@ from pathlib import Path
 
 from ialp.errors import DomainError, did_you_mean
 from ialp.pddl.model import ROLES, Domain, PredicateRole
+from ialp.pddl.phrases import parse_phrases
 
-__all__ = ["attach_roles", "parse_roles", "roles_path"]
+__all__ = ["attach_roles", "parse_roles", "roles_path", "with_metadata"]
 
 log = logging.getLogger(__name__)
 _FIELDS = {"role", "mechanism", "gloss"}
@@ -51,10 +52,10 @@ def parse_roles(text: str, domain: Domain, *, source: str = "<roles>") -> dict[s
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as e:
         raise DomainError(f"{source}: not valid TOML ({e})") from None
-    extra = set(data) - {"predicates"}
+    extra = set(data) - {"predicates", "phrase"}
     if extra:
         raise DomainError(
-            f"{source}: unknown section(s) {', '.join(sorted(extra))}; accepted: predicates"
+            f"{source}: unknown section(s) {', '.join(sorted(extra))}; accepted: predicates, phrase"
         )
     table = data.get("predicates", {})
     if not isinstance(table, dict):
@@ -109,4 +110,15 @@ def attach_roles(domain: Domain, path: str | Path | None) -> Domain:
         text = p.read_text(encoding="utf-8")
     except OSError as e:
         raise DomainError(f"cannot read roles file {p}: {e.strerror or e}") from None
-    return replace(domain, roles=parse_roles(text, domain, source=str(p)))
+    return with_metadata(domain, text, source=str(p))
+
+
+def with_metadata(domain: Domain, text: str, *, source: str = "<roles>") -> Domain:
+    """``domain`` with the roles and phrases of a metadata file's ``text``."""
+    roles = parse_roles(text, domain, source=source)
+    phrases = parse_phrases(
+        tomllib.loads(text).get("phrase", []),
+        {name: len(params) for name, params in domain.predicates.items()},
+        source=source,
+    )
+    return replace(domain, roles=roles, phrases=phrases)

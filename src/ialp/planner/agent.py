@@ -72,7 +72,7 @@ class IALPPlanner:
         if aug.context is None:
             return Decision(
                 action=GroundAction("alert"),
-                reason=f"alert: no valid goal could be generated ({aug.goal_error})",
+                reason=f"alert: no goal: {aug.goal_error}",
                 candidates=(),
                 rounds=0,
                 problem="",

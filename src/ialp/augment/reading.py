@@ -1,0 +1,900 @@
+"""Reading an instruction with the domain's phrases: what it asks for, what it says is so now,
+and what it names that the world does not have.
+
+No LLM is needed to read a sentence of the kinds a domain's phrases describe
+(:mod:`ialp.pddl.phrases`), so a 135M model's guesses never decide the goal's shape:
+
+1. **Mentions.** The instruction is split into words. Each noun phrase after a determiner
+   ("the pill box", "a red umbrella") is matched to the world's objects with the object
+   matcher (MiniLM; threshold 0.5); other word groups only count when they name an object
+   nearly exactly (similarity >= 0.8) or are a pronoun for the speaker ("me"). A noun phrase
+   that matches nothing is kept as an unknown mention. "it"/"them" mean the object acted on
+   in the clause before.
+2. **Clauses.** The words are split into clauses at punctuation, "and" and "then". A clause
+   without a verb of its own ("... and the door") borrows the verb of the clause before it.
+3. **Requests.** Each clause is matched against the domain's ``asks`` patterns: the words of
+   a pattern must appear in order (other words may come between them) and each slot must fall
+   on a mention. The best match has the most pattern elements, then the fewest words skipped.
+   Its meanings, in the phrase's order, are the clause's readings. A match whose slot falls on
+   an unknown mention means the instruction asks about something the world lacks.
+4. **Statements.** The ``states`` patterns over pairs of mentions that the clause's request
+   did not bind ("the book *from the black table*") are relations the instruction says hold
+   now.
+5. **The goal.** Each request contributes its first reading that is type-correct over the
+   task objects and reachable from the believed state; a later request that cannot hold
+   together with an earlier one replaces it (the instruction's last word on an object counts:
+   "pick the box ... and place it on the table" ends with the box on the table). The score of
+   a goal is the sum, over the requests it satisfies, of the matched pattern's length minus
+   the words skipped; every other candidate of the goal space is listed with its score.
+"""
+
+from __future__ import annotations
+
+import logging
+import re
+from collections.abc import Sequence
+from dataclasses import dataclass
+from itertools import pairwise
+from typing import Any
+
+from ialp.errors import IalpError
+from ialp.pddl.logic import And, Atom, Formula, Not
+from ialp.pddl.model import Domain, State, TypedObject
+from ialp.pddl.phrases import PATIENT, Phrase, PhraseElement
+from ialp.pddl.text import parse_goal
+
+__all__ = [
+    "Clause",
+    "GoalReading",
+    "Mention",
+    "Reading",
+    "Request",
+    "Statement",
+    "choose_goal",
+    "read_instruction",
+]
+
+log = logging.getLogger(__name__)
+
+#: Longest instruction read word by word (longer text is cut, and the cut is recorded).
+MAX_WORDS = 200
+MAX_CHARS = 2000
+NP_THRESHOLD = 0.5
+NAME_THRESHOLD = 0.8
+_DETERMINERS = frozenset(
+    [
+        "the",
+        "a",
+        "an",
+        "my",
+        "your",
+        "his",
+        "her",
+        "our",
+        "their",
+        "this",
+        "that",
+        "these",
+        "those",
+        "some",
+    ]
+)
+#: Words that end a noun phrase: prepositions, particles, conjunctions, relative pronouns.
+_NP_END = frozenset(
+    [
+        "on",
+        "onto",
+        "upon",
+        "in",
+        "into",
+        "inside",
+        "within",
+        "from",
+        "off",
+        "out",
+        "of",
+        "to",
+        "over",
+        "towards",
+        "toward",
+        "for",
+        "with",
+        "at",
+        "by",
+        "near",
+        "next",
+        "under",
+        "below",
+        "above",
+        "beside",
+        "behind",
+        "and",
+        "or",
+        "then",
+        "that",
+        "which",
+        "who",
+        "where",
+        "while",
+        "so",
+        "but",
+        "is",
+        "are",
+        "was",
+        "were",
+        "be",
+        "being",
+        "down",
+        "up",
+        "away",
+        "back",
+        "there",
+        "here",
+        "now",
+        "please",
+        "too",
+        "also",
+    ]
+)
+_SPEAKER = frozenset({"me", "myself", "us"})
+_ANAPHORA = frozenset({"it", "them", "one"})
+_CLAUSE_WORDS = frozenset({"and", "then"})
+
+
+@dataclass(frozen=True)
+class Mention:
+    """Words ``start``..``end`` (exclusive) of the instruction name ``object`` (``None``: the
+    world has nothing like it; ``text`` is what was said)."""
+
+    start: int
+    end: int
+    text: str
+    object: str | None
+    score: float
+    how: str  # "noun phrase", "name", "speaker", "it"
+
+    def to_dict(self) -> dict[str, Any]:
+        return {
+            "text": self.text,
+            "object": self.object,
+            "score": round(self.score, 3),
+            "how": self.how,
+            "words": [self.start, self.end],
+        }
+
+
+@dataclass(frozen=True)
+class Request:
+    """An ``asks`` pattern matched in a clause: its readings (PDDL, phrase order), the slot
+    bindings and the match's quality."""
+
+    clause: int
+    phrase: str
+    binding: tuple[tuple[str, str], ...]
+    readings: tuple[str, ...]
+    quality: float
+    unknown: tuple[str, ...] = ()  # slots that fell on something the world lacks
+
+    def to_dict(self) -> dict[str, Any]:
+        return {
+            "clause": self.clause,
+            "phrase": self.phrase,
+            "binding": dict(self.binding),
+            "readings": list(self.readings),
+            "quality": self.quality,
+            "unknown": list(self.unknown),
+        }
+
+
+@dataclass(frozen=True)
+class Statement:
+    """A ``states`` pattern matched in a clause: a relation the instruction says holds now
+    (``readings``: the possible atoms, most likely first)."""
+
+    clause: int
+    phrase: str
+    readings: tuple[str, ...]
+    subject: str
+
+    def to_dict(self) -> dict[str, Any]:
+        return {
+            "clause": self.clause,
+            "phrase": self.phrase,
+            "readings": list(self.readings),
+            "subject": self.subject,
+        }
+
+
+@dataclass(frozen=True)
+class Clause:
+    words: tuple[str, ...]
+    borrowed: tuple[str, ...] = ()  # the verb words taken from the clause before
+
+
+@dataclass(frozen=True)
+class Reading:
+    """What :func:`read_instruction` found."""
+
+    words: tuple[str, ...]
+    mentions: tuple[Mention, ...]
+    clauses: tuple[Clause, ...]
+    requests: tuple[Request, ...]
+    statements: tuple[Statement, ...]
+    truncated: bool = False
+
+    @property
+    def objects(self) -> tuple[str, ...]:
+        """The world objects mentioned, in order of first mention."""
+        return tuple(dict.fromkeys(m.object for m in self.mentions if m.object))
+
+    @property
+    def missing(self) -> tuple[str, ...]:
+        """What a request asks about that the world does not have ("red umbrella")."""
+        return tuple(dict.fromkeys(u for r in self.requests for u in r.unknown))
+
+    def requested_atoms(self) -> frozenset[str]:
+        """The positive atoms (as text) of every reading of every request: what the
+        instruction asks to become true (so not to be believed true already)."""
+        out: set[str] = set()
+        for r in self.requests:
+            for text in r.readings:
+                for m in re.finditer(r"\((?!and\b|or\b|not\b)[^()]*\)", text):
+                    if not re.search(r"\(not\s+" + re.escape(m.group(0)), text):
+                        out.add(" ".join(m.group(0).split()))
+        return frozenset(out)
+
+    def to_dict(self) -> dict[str, Any]:
+        return {
+            "mentions": [m.to_dict() for m in self.mentions],
+            "clauses": [" ".join((*c.borrowed, *c.words)) for c in self.clauses],
+            "requests": [r.to_dict() for r in self.requests],
+            "statements": [s.to_dict() for s in self.statements],
+            "missing": list(self.missing),
+            "truncated": self.truncated,
+        }
+
+
+# --- words and mentions -------------------------------------------------------------------
+
+
+def _words(text: str) -> list[str]:
+    """Lower-case words and clause punctuation (``,`` ``;`` ``.`` ``?`` ``!`` ``:``)."""
+    return re.findall(r"[a-z0-9]+(?:'[a-z]+)?|[,;.?!:]", text.lower())
+
+
+def _spot_mentions(
+    words: Sequence[str], objects: Sequence[TypedObject], matcher: Any
+) -> list[Mention]:
+    """Noun phrases after determiners, near-exact names and the speaker's pronouns."""
+    names = {o.name: o for o in objects}
+    out: list[Mention] = []
+    taken: set[int] = set()
+    # noun phrases: determiner + up to four words before a phrase-ending word or punctuation
+    spans: list[tuple[int, int]] = []
+    i = 0
+    while i < len(words):
+        if words[i] in _DETERMINERS:
+            j = i + 1
+            while (
+                j < len(words)
+                and j - i <= 4
+                and words[j] not in _NP_END
+                and words[j] not in _DETERMINERS
+                and re.fullmatch(r"[a-z0-9']+", words[j])
+            ):
+                j += 1
+            if j > i + 1:
+                spans.append((i + 1, j))
+                i = j
+                continue
+        i += 1
+    # each phrase and its prefixes ("the drawer open" names the drawer): the best-matching
+    # prefix is the mention, the longest among those within 0.02 of the best
+    prefixes = [(a, e) for a, b in spans for e in range(a + 1, b + 1)]
+    texts = [" ".join(words[a:e]) for a, e in prefixes]
+    if texts and objects:
+        found = dict(zip(prefixes, matcher.match(texts, objects), strict=True))
+        for a, b in spans:
+            options = [(e, found[(a, e)]) for e in range(a + 1, b + 1)]
+            top = max(float(m.score) for _, m in options)
+            e, m = max(
+                ((e, m) for e, m in options if float(m.score) >= top - 0.02), key=lambda p: p[0]
+            )
+            score = float(m.score)
+            obj = m.object.name if m.object is not None and score >= NP_THRESHOLD else None
+            if obj is None:
+                e = b  # an unknown thing: the whole phrase names it
+            out.append(Mention(a, e, " ".join(words[a:e]), obj, score, "noun phrase"))
+            taken.update(range(a, e))
+    # the speaker and near-exact names outside noun phrases ("bring me", "to user")
+    free = [k for k in range(len(words)) if k not in taken]
+    grams: list[tuple[int, int]] = []
+    for k in free:
+        if words[k] in _SPEAKER:
+            speaker = _speaker(objects)
+            if speaker is not None:
+                out.append(Mention(k, k + 1, words[k], speaker, 1.0, "speaker"))
+                taken.add(k)
+    for n in (3, 2, 1):
+        for k in range(len(words) - n + 1):
+            span = range(k, k + n)
+            if any(s in taken for s in span):
+                continue
+            gram = words[k : k + n]
+            if gram[0] in _NP_END or gram[-1] in _NP_END or not re.fullmatch(r"[a-z0-9]+", gram[0]):
+                continue
+            text = "_".join(gram)
+            if text in names:
+                out.append(Mention(k, k + n, " ".join(gram), text, 1.0, "name"))
+                taken.update(span)
+            else:
+                grams.append((k, k + n))
+    loose = [(a, b) for a, b in grams if not any(s in taken for s in range(a, b))]
+    loose = [(a, b) for a, b in loose if all(re.fullmatch(r"[a-z]+", w) for w in words[a:b])]
+    if loose and objects:
+        found = matcher.match([" ".join(words[a:b]) for a, b in loose], objects)
+        ranked = sorted(zip(loose, found, strict=True), key=lambda p: -float(p[1].score))
+        for (a, b), m in ranked:
+            if m.object is None or float(m.score) < NAME_THRESHOLD:
+                continue
+            if any(s in taken for s in range(a, b)):
+                continue
+            out.append(Mention(a, b, " ".join(words[a:b]), m.object.name, float(m.score), "name"))
+            taken.update(range(a, b))
+    return sorted(out, key=lambda m: m.start)
+
+
+def _speaker(objects: Sequence[TypedObject]) -> str | None:
+    """The object "me" refers to: one named ``user``, else the only person."""
+    for o in objects:
+        if o.name == "user":
+            return o.name
+    people = [o.name for o in objects if o.type == "person"]
+    return people[0] if len(people) == 1 else None
+
+
+# --- clauses and matching -----------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class _Token:
+    word: str = ""
+    object: str | None = None  # a mention: the object, or None with ``unknown`` set
+    unknown: str = ""
+
+    @property
+    def is_mention(self) -> bool:
+        return self.object is not None or bool(self.unknown)
+
+
+@dataclass
+class _Match:
+    phrase: Phrase
+    binding: dict[str, _Token]
+    positions: list[int]
+    elements: int
+    skipped: int
+
+    @property
+    def quality(self) -> float:
+        return float(self.elements) - 0.25 * self.skipped
+
+    def key(self) -> tuple[float, int]:
+        return (self.elements, -self.skipped)
+
+
+def _matches(phrase: Phrase, tokens: Sequence[_Token], *, limit: int = 64) -> list[_Match]:
+    """Every way ``phrase`` fits ``tokens`` in order (at most ``limit``)."""
+    out: list[_Match] = []
+
+    def element_fits(e: PhraseElement, t: _Token) -> bool:
+        if e.slot:
+            return t.is_mention
+        return not t.is_mention and t.word in e.words
+
+    def go(ei: int, ti: int, binding: dict[str, _Token], pos: list[int], n: int) -> None:
+        if len(out) >= limit:
+            return
+        if ei == len(phrase.elements):
+            skipped = sum(b - a - 1 for a, b in pairwise(pos))
+            out.append(_Match(phrase, dict(binding), list(pos), n, skipped))
+            return
+        e = phrase.elements[ei]
+        if e.optional:
+            go(ei + 1, ti, binding, pos, n)
+        for k in range(ti, len(tokens)):
+            t = tokens[k]
+            if element_fits(e, t):
+                if e.slot:
+                    if t.object is not None and any(b.object == t.object for b in binding.values()):
+                        continue
+                    binding[e.slot] = t
+                go(ei + 1, k + 1, binding, [*pos, k], n + 1)
+                if e.slot:
+                    binding.pop(e.slot, None)
+
+    go(0, 0, {}, [], 0)
+    return out
+
+
+def _split(tokens: list[_Token]) -> list[list[_Token]]:
+    clauses: list[list[_Token]] = [[]]
+    for t in tokens:
+        if not t.is_mention and (t.word in _CLAUSE_WORDS or re.fullmatch(r"[,;.?!:]", t.word)):
+            if clauses[-1]:
+                clauses.append([])
+            continue
+        clauses[-1].append(t)
+    return [c for c in clauses if c]
+
+
+def read_instruction(
+    instruction: str,
+    domain: Domain,
+    objects: Sequence[TypedObject],
+    matcher: Any,
+    *,
+    state: State | None = None,
+    task_objects: Sequence[TypedObject] | None = None,
+    unseen: Sequence[TypedObject] = (),
+) -> Reading:
+    """Read ``instruction`` with ``domain``'s phrases over the world's ``objects`` (the module
+    docstring says how). With the believed ``state``, a request whose readings are all
+    outside the goal space over ``task_objects`` (default: ``objects``) gives way to the next
+    best match ("get the pill box out of the drawer" is not "get the drawer the pill box").
+    Never raises for odd text: an instruction with nothing to read gives an empty
+    :class:`Reading`."""
+    text = instruction if isinstance(instruction, str) else ""
+    words = _words(text[:MAX_CHARS])
+    truncated = len(words) > MAX_WORDS or len(text) > MAX_CHARS
+    words = words[:MAX_WORDS]
+    mentions = _spot_mentions(words, objects, matcher) if words else []
+    at: dict[int, Mention] = {m.start: m for m in mentions}
+    inside = {k for m in mentions for k in range(m.start + 1, m.end)}
+    tokens: list[_Token] = []
+    spans: list[int] = []
+    for k, w in enumerate(words):
+        if k in inside:
+            continue
+        m = at.get(k)
+        if m is not None:
+            tokens.append(_Token(m.text, m.object, "" if m.object else m.text))
+        else:
+            tokens.append(_Token(w))
+        spans.append(k)
+    asks = [p for p in domain.phrases if p.kind == "asks"]
+    states = [p for p in domain.phrases if p.kind == "states"]
+    space = (
+        _Space(domain, tuple(task_objects if task_objects is not None else objects), state, unseen)
+        if state is not None
+        else None
+    )
+
+    def admissible(m: _Match) -> bool:
+        if space is None or any(t.unknown for t in m.binding.values()):
+            return True
+        binding = {k: t.object or "" for k, t in m.binding.items()}
+        for text in m.phrase.instantiate(binding):
+            f, _ = space.parse(text)
+            if f is not None and space.reachable(f):
+                return True
+        return False
+
+    requests: list[Request] = []
+    statements: list[Statement] = []
+    clauses: list[Clause] = []
+    patient: str | None = None
+    verb: list[_Token] = []
+    extra: list[Mention] = []
+    for ci, clause in enumerate(_split(tokens)):
+        # "it" is the object acted on before
+        resolved = []
+        for t in clause:
+            if not t.is_mention and t.word in _ANAPHORA and patient is not None:
+                resolved.append(_Token(t.word, patient))
+                extra.append(Mention(-1, -1, t.word, patient, 1.0, "it"))
+            else:
+                resolved.append(t)
+        best = _best(asks, resolved, states, admissible)
+        borrowed: list[_Token] = []
+        if best is None and verb and any(t.is_mention for t in resolved):
+            best = _best(asks, [*verb, *resolved], states, admissible)
+            if best is not None:
+                borrowed = list(verb)
+                resolved = [*verb, *resolved]
+        clauses.append(Clause(tuple(t.word for t in clause), tuple(t.word for t in borrowed)))
+        bound: set[str | None] = set()
+        if best is not None:
+            binding = {s: t.object or "" for s, t in best.binding.items()}
+            unknown = tuple(t.unknown for t in best.binding.values() if t.unknown)
+            requests.append(
+                Request(
+                    ci,
+                    best.phrase.text,
+                    tuple(sorted(binding.items())),
+                    () if unknown else best.phrase.instantiate(binding),
+                    best.quality,
+                    unknown,
+                )
+            )
+            bound = {t.object for t in best.binding.values()}
+            first = best.positions[0]
+            head = [t for t in resolved[:first] if not t.is_mention]
+            verb = [*head, resolved[first]] if not resolved[first].is_mention else head
+            verb = [t for t in verb if not t.is_mention][-2:]
+            pat = best.binding.get(PATIENT)
+            if pat is not None and pat.object is not None:
+                patient = pat.object
+        else:
+            firsts = [t.object for t in resolved if t.object]
+            if firsts and patient is None:
+                patient = firsts[0]
+        for st in _statements(states, resolved, bound, best):
+            statements.append(Statement(ci, st[0], st[1], st[2]))
+    return Reading(
+        tuple(words),
+        tuple([*mentions, *extra]),
+        tuple(clauses),
+        tuple(requests),
+        tuple(statements),
+        truncated,
+    )
+
+
+def _best(
+    phrases: Sequence[Phrase],
+    tokens: Sequence[_Token],
+    states: Sequence[Phrase] = (),
+    admissible: Any = None,
+) -> _Match | None:
+    """The request that, with the statements over what it leaves, explains the most
+    mentions of the clause; then the one with most pattern elements and fewest words
+    skipped ("take X on Y to Z" is a request to take X to Z about an X that is on Y)."""
+    best: _Match | None = None
+    best_key: tuple[int, int, int] | None = None
+    top: _Match | None = None  # the best match, admissible or not
+    top_key: tuple[int, int, int] | None = None
+    n_mentions = sum(t.is_mention for t in tokens)
+    for p in phrases:
+        for m in _matches(p, tokens):
+            covered = {id(t) for t in m.binding.values()}
+            if len(covered) < n_mentions and states:
+                bound = {t.object for t in m.binding.values()}
+                for st in states:
+                    for sm in _matches(st, tokens):
+                        objs = {t.object for t in sm.binding.values()}
+                        if sm.skipped <= 2 and None not in objs and not (objs <= bound):
+                            covered |= {id(t) for t in sm.binding.values()}
+            key = (len(covered), m.elements, -m.skipped)
+            if top_key is None or key > top_key:
+                top, top_key = m, key
+            if (best_key is None or key > best_key) and (admissible is None or admissible(m)):
+                best, best_key = m, key
+    # nothing the instruction could mean is reachable: the best match still says what it
+    # asks for, and the goal step reports why it cannot be done
+    return best if best is not None else top
+
+
+def _statements(
+    phrases: Sequence[Phrase],
+    tokens: Sequence[_Token],
+    bound: set[str | None],
+    request: _Match | None,
+) -> list[tuple[str, tuple[str, ...], str]]:
+    """Relations stated over mention pairs the request did not bind together: per subject
+    (the ``x`` slot) the tightest match."""
+    best: dict[str, _Match] = {}
+    for p in phrases:
+        for m in _matches(p, tokens):
+            objs = {s: t.object for s, t in m.binding.items()}
+            if any(v is None for v in objs.values()):
+                continue  # a statement about something the world lacks says nothing
+            if m.skipped > 2:
+                continue  # "X ... on Y" with words between is not a description of X
+            if request is not None and set(objs.values()) <= bound and len(bound) > 1:
+                continue  # the request's own objects ("put X on Y"): asked, not stated
+            subject = objs.get(PATIENT) or next(iter(objs.values()))
+            key = str(subject)
+            old = best.get(key)
+            if old is None or (m.skipped, -m.elements) < (old.skipped, -old.elements):
+                best[key] = m
+    out = []
+    for subject, m in best.items():
+        objs = {s: t.object or "" for s, t in m.binding.items()}
+        out.append((m.phrase.text, m.phrase.instantiate(objs), subject))
+    return out
+
+
+# --- the goal -----------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class GoalReading:
+    """The goal read from the instruction, or why there is none.
+
+    ``goal`` is ``None`` with ``error`` set when the instruction names something the world
+    lacks, asks for nothing the phrases know (``unread``: the caller may fall back to
+    scoring), or when no reading of a request is reachable. ``candidates`` are the goal
+    space's candidates with their scores, best first; ``rejected`` the readings left out and
+    why.
+    """
+
+    goal: Formula | None
+    text: str
+    error: str = ""
+    unread: bool = False
+    candidates: tuple[tuple[str, float], ...] = ()
+    rejected: tuple[tuple[str, str], ...] = ()
+    reading: Reading | None = None
+    method: str = "read"
+
+    def ok(self) -> bool:
+        return self.goal is not None
+
+    def to_dict(self) -> dict[str, Any]:
+        return {
+            "method": self.method,
+            "goal": self.text or None,
+            "error": self.error,
+            "unread": self.unread,
+            "candidates": [{"text": t, "score": s} for t, s in self.candidates[:12]],
+            "n_candidates": len(self.candidates),
+            "rejected": [{"text": t, "why": w} for t, w in self.rejected],
+            "reading": self.reading.to_dict() if self.reading else None,
+        }
+
+
+class _Space:
+    """The goal space over the task objects and the believed state: a formula is admissible
+    when it is type-correct, relaxed-reachable (every atom it needs is added by some action
+    whose precondition is relaxed-reachable; a negation by an action that deletes it) and no
+    two of its literals are mutex (every action that makes one true makes the other false)."""
+
+    def __init__(
+        self,
+        domain: Domain,
+        objects: Sequence[TypedObject],
+        state: State,
+        unseen: Sequence[TypedObject] = (),
+    ):
+        from ialp.pddl.semantics import semantics_for
+
+        self.domain = domain
+        self.objects = tuple(objects)
+        # objects nothing was perceived of yet: their grounding facts are taken as possible
+        names = {o.name for o in unseen}
+        self.state = State.of(
+            set(state.atoms)
+            | {
+                a
+                for a in _unary_atoms(domain, unseen, domain.with_role("grounding"))
+                if a.args[0] in names
+            }
+        )
+        self.sem = semantics_for(domain, tuple(sorted(set(objects))))
+        self._reached, self._deletable = self._relax()
+
+    def parse(self, text: str) -> tuple[Formula | None, str]:
+        try:
+            return parse_goal(text, self.domain, self.objects), ""
+        except IalpError as e:
+            return None, getattr(e, "reason", None) or str(e)
+
+    def _relax(self) -> tuple[set[Atom], set[Atom]]:
+        reached = set(self.state.atoms)
+        deletable: set[Atom] = set()
+        infos = [self.sem.info(a) for a in self.sem.ground_actions]
+        done: set[int] = set()
+        changed = True
+        while changed:
+            changed = False
+            for k, info in enumerate(infos):
+                if k in done or not _relaxed_holds(info.precondition, reached, self.state):
+                    continue
+                done.add(k)
+                for eff in info.effects:
+                    atom = eff.literal.atom
+                    if eff.literal.positive and atom not in reached:
+                        reached.add(atom)
+                        changed = True
+                    elif not eff.literal.positive:
+                        deletable.add(atom)
+        return reached, deletable
+
+    def reachable(self, f: Formula) -> bool:
+        for lit in _literals(f):
+            if isinstance(lit, Not):
+                if lit.arg in self.state.atoms and lit.arg not in self._deletable:
+                    return False
+            elif lit not in self._reached:
+                return False
+        lits = _literals(f)
+        for i, a in enumerate(lits):
+            for b in lits[i + 1 :]:
+                if self.mutex(a, b):
+                    return False
+        return True
+
+    def mutex(self, a: Formula, b: Formula) -> bool:
+        """``a`` and ``b`` cannot hold together: opposite literals, or every action that makes
+        either true makes the other false (and they do not both hold now)."""
+        if a == Not(b) or b == Not(a):
+            return True
+        if _lit_holds(a, self.state) and _lit_holds(b, self.state):
+            return False
+        return self._clobbers(a, b) and self._clobbers(b, a)
+
+    def _clobbers(self, a: Formula, b: Formula) -> bool:
+        """Every action that makes ``a`` true makes ``b`` false (vacuous when none does and
+        ``a`` is false now: then ``a`` can only come from elsewhere, which says nothing)."""
+        makers = 0
+        for ga in self.sem.ground_actions:
+            effs = self.sem.info(ga).effects
+            if not any(_makes(e, a) for e in effs):
+                continue
+            makers += 1
+            if not any(_makes(e, _negate(b)) for e in effs):
+                return False
+        return makers > 0
+
+
+def _unary_atoms(
+    domain: Domain, objects: Sequence[TypedObject], predicates: Sequence[str]
+) -> list[Atom]:
+    out = []
+    for pred in predicates:
+        params = domain.predicates[pred]
+        if len(params) != 1:
+            continue
+        out += [Atom(pred, (o.name,)) for o in objects if domain.is_subtype(o.type, params[0].type)]
+    return out
+
+
+def _literals(f: Formula) -> list[Formula]:
+    if isinstance(f, And):
+        return [x for part in f.args for x in _literals(part)]
+    return [f]
+
+
+def _negate(f: Formula) -> Formula:
+    return f.arg if isinstance(f, Not) else Not(f)
+
+
+def _lit_holds(f: Formula, state: State) -> bool:
+    if isinstance(f, Not):
+        return f.arg not in state.atoms
+    return f in state.atoms
+
+
+def _makes(eff: Any, lit: Formula) -> bool:
+    if isinstance(lit, Not):
+        return (not eff.literal.positive) and eff.literal.atom == lit.arg
+    return eff.literal.positive and eff.literal.atom == lit
+
+
+def _relaxed_holds(f: Formula, reached: set[Atom], state: State) -> bool:
+    """``f`` in the delete relaxation: atoms once reached stay; a negative literal is taken
+    as reachable (the relaxation ignores deletes)."""
+    from ialp.pddl.logic import Or
+
+    if isinstance(f, Atom):
+        return f in reached
+    if isinstance(f, Not):
+        return True
+    if isinstance(f, And):
+        return all(_relaxed_holds(x, reached, state) for x in f.args)
+    if isinstance(f, Or):
+        return any(_relaxed_holds(x, reached, state) for x in f.args)
+    return True
+
+
+def _conj(parts: Sequence[Formula]) -> Formula:
+    flat: list[Formula] = []
+    for p in parts:
+        for q in p.args if isinstance(p, And) else (p,):
+            if q not in flat:
+                flat.append(q)
+    return flat[0] if len(flat) == 1 else And(tuple(flat))
+
+
+def choose_goal(
+    reading: Reading,
+    domain: Domain,
+    objects: Sequence[TypedObject],
+    state: State,
+) -> GoalReading:
+    """The goal of ``reading`` over ``objects`` from the believed ``state``."""
+    if reading.missing:
+        names = ", ".join(repr(m) for m in reading.missing)
+        return GoalReading(
+            None,
+            "",
+            f"the instruction names {names}, which the robot does not see among the "
+            f"objects of the scene ({', '.join(o.name for o in objects)})",
+            reading=reading,
+        )
+    if not reading.requests:
+        return GoalReading(
+            None, "", "the domain's phrases find no request in the instruction", unread=True,
+            reading=reading,
+        )  # fmt: skip
+    space = _Space(domain, tuple(objects), state)
+    rejected: list[tuple[str, str]] = []
+    chosen: list[tuple[Formula, float]] = []
+    failures: list[str] = []
+    for req in reading.requests:
+        pick: Formula | None = None
+        for text in req.readings:
+            f, why = space.parse(text)
+            if f is None:
+                rejected.append((text, why))
+                continue
+            if not space.reachable(f):
+                rejected.append((text, "no plan reaches it from what the robot believes"))
+                continue
+            pick = f
+            break
+        if pick is None:
+            failures.append(f"{req.phrase!r} ({', '.join(req.readings)})")
+            continue
+        # a later request replaces earlier ones it cannot hold together with
+        kept: list[tuple[Formula, float]] = []
+        for f, q in chosen:
+            if any(space.mutex(a, b) for a in _literals(f) for b in _literals(pick)):
+                rejected.append((str(f), f"cannot hold together with the later {pick}"))
+                continue
+            kept.append((f, q))
+        chosen = [*kept, (pick, req.quality)]
+    if not chosen:
+        return GoalReading(
+            None,
+            "",
+            "no reading of the instruction can be reached: " + "; ".join(failures),
+            rejected=tuple(rejected),
+            reading=reading,
+        )
+    goal = _conj([f for f, _ in chosen])
+    score = sum(q for _, q in chosen)
+    candidates = _rank(goal, score, chosen, space, reading)
+    return GoalReading(
+        goal, str(goal), candidates=candidates, rejected=tuple(rejected), reading=reading
+    )
+
+
+def _rank(
+    goal: Formula,
+    score: float,
+    chosen: Sequence[tuple[Formula, float]],
+    space: _Space,
+    reading: Reading,
+) -> tuple[tuple[str, float], ...]:
+    """The chosen goal and the goal space's other candidates with their scores: a candidate
+    scores the qualities of the requests it satisfies minus one for each literal no request
+    asked for. The space: every type-correct literal over the mentioned objects that some
+    action can change (atoms not true now, negations of atoms true now) and the parts of the
+    chosen goal alone."""
+    scored: dict[str, float] = {str(goal): score}
+    asked = {str(f): q for f, q in chosen}
+    for f, q in chosen:
+        scored.setdefault(str(f), q - 0.0)
+    names = set(reading.objects)
+    for atom in _changeable(space, names):
+        lit: Formula = Not(atom) if atom in space.state.atoms else atom
+        key = str(lit)
+        if key not in scored:
+            scored[key] = asked.get(key, 0.0) - 1.0
+    return tuple(sorted(scored.items(), key=lambda kv: -kv[1]))
+
+
+def _changeable(space: _Space, names: set[str]) -> list[Atom]:
+    from ialp.pddl.semantics import semantics_for
+
+    sem = semantics_for(space.domain, tuple(sorted(set(space.objects))))
+    out: dict[Atom, None] = {}
+    for a in sem.ground_actions:
+        for eff in sem.info(a).effects:
+            atom = eff.literal.atom
+            changes = eff.literal.positive != (atom in space.state.atoms)
+            if atom.args and set(atom.args) <= names and changes:
+                out.setdefault(atom)
+    return sorted(out)
