@@ -120,3 +120,16 @@ def test_steering_text_leaves_the_gate_as_it_was():
     gate = FeasibilityGate(semantics_for(ctx.domain, tuple(sorted(set(ctx.objects)))))
     passing = gate.passing(ctx.state, ctx.goal)
     assert "stop" not in {a.name for a in passing}  # the goal does not hold: no stop
+
+
+def test_a_goal_that_already_holds_ends_with_stop_at_once():
+    from ialp.loop import run_episode
+    from ialp.planner.agent import IALPPlanner
+    from ialp.planner.config import PlannerConfig
+
+    t = replace(get_task("take_pillbox"), instruction="Close the drawer.")  # it is closed
+    be = ScriptedBackend(lambda prompt, n: [EXTRACTION] * n)
+    p = IALPPlanner(be, t.domain, PlannerConfig(variant="heuristic"), AugmentConfig())
+    p.augmenter._matcher = ObjectMatcher(default_embedder("lexical"))
+    res = run_episode(SymbolicWorld(), p, t, max_steps=5, seed=0)
+    assert res.ended_by == "stop" and res.steps == 1
