@@ -39,7 +39,11 @@ def test_find_at_detected_come_from_the_map(world):
     # the pill box lies in the shut drawer: nothing in the map matches it
     assert not find["pill_box"].value
     assert "nothing in the map matches" in find["pill_box"].evidence["reason"]
-    others = [p for p in obs.percepts if p.predicate in ("graspable", "reachable", "placeable")]
+    manip = [p for p in obs.percepts if p.predicate in ("graspable", "reachable", "placeable")]
+    assert manip
+    for p in manip:  # from the robot's clouds and model (issue 13), never the simulator
+        assert p.source.startswith("perception:") and "privileged" not in p.evidence, p
+    others = [p for p in obs.percepts if p.predicate == "opened"]
     assert others and all(p.source.startswith("privileged:") for p in others)
     assert observation_problems(obs, world.true_state()) == []
 

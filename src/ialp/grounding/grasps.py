@@ -247,6 +247,13 @@ def sample_grasps(
             for off in (0.0, math.radians(30), -math.radians(30)):
                 a = np.array([math.cos(base + off), math.sin(base + off), 0.0])
                 approaches.append(("side", a))
+            # along the object's long horizontal axis (closing across its narrow side), from
+            # the end that faces the robot
+            xy = pts[:, :2] - pts[:, :2].mean(0)
+            w, vecs = np.linalg.eigh(xy.T @ xy)
+            if w[1] > 4 * max(w[0], 1e-12):
+                major = vecs[:, 1] if vecs[:, 1] @ d >= 0 else -vecs[:, 1]
+                approaches.append(("side", np.array([major[0], major[1], 0.0])))
     # scene points near the object only
     margin = hand.max_width + hand.palm_depth + 0.1
     near = np.all((scene >= lo - margin) & (scene <= hi + margin), axis=1)

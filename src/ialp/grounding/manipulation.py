@@ -83,7 +83,8 @@ class ManipulationPerception:
         ik: IK,
         kind: Callable[[str], str],
         threshold: int = 1,
-        confirm: int = 4,
+        spread: int = 1,
+        confirm: int = 3,
         min_points: int = 25,
         free: Callable[[np.ndarray], np.ndarray] | None = None,
         goal: Callable[[str], Sequence[float] | None] | None = None,
@@ -96,6 +97,7 @@ class ManipulationPerception:
         self.ik = ik
         self.kind = kind
         self.threshold = threshold
+        self.spread = spread
         self.confirm = confirm
         self.min_points = min_points
         self.free = free
@@ -114,13 +116,14 @@ class ManipulationPerception:
         m = self.mapper.match(name)
         return None if m is None else m.instance.key
 
-    def cloud(self, name: str) -> tuple[np.ndarray, np.ndarray, str | None]:
-        """The object's points and the scene's points around it (the object's left out)."""
+    def cloud(self, name: str, *, scene: bool = True) -> tuple[np.ndarray, np.ndarray, str | None]:
+        """The object's points and (with ``scene``) the scene's points around it (the object's
+        left out)."""
         key = self._key(name)
         if key is None:
             return np.zeros((0, 3)), np.zeros((0, 3)), None
         obj = self.clouds.instance(key)
-        if not len(obj):
+        if not len(obj) or not scene:
             return obj, np.zeros((0, 3)), key
         lo, hi = obj.min(0) - 0.3, obj.max(0) + 0.3
         pts, owner = self.clouds.around(lo, hi)
@@ -168,6 +171,18 @@ class ManipulationPerception:
         if k == "openable":
             h = self.handle(name, pose)
             if h is None:
+                obj, _s, _k = self.cloud(name, scene=False)
+                seen = int(((obj[:, 2] > 0.2) & (obj[:, 2] < 1.4)).sum()) if len(obj) else 0
+                if seen < self.min_points:  # its front at hand height not seen yet
+                    return Verdict(
+                        True,
+                        {
+                            "observed": False,
+                            "points": seen,
+                            "reason": "its front not seen closely yet: the domain's convention",
+                        },
+                        0.5,
+                    )
                 return Verdict(False, {"reason": "no handle protrudes from its front"}, 0.8)
             return Verdict(True, {"handle": [round(v, 3) for v in h[0]]}, 0.9)
         if k not in ("item", "heavy"):
@@ -194,7 +209,7 @@ class ManipulationPerception:
     def handle(self, name: str, pose: Sequence[float]) -> tuple[np.ndarray, np.ndarray] | None:
         """A handle on an openable's front: the points that protrude 1–8 cm from the face
         nearest the robot; (its centre, the approach towards it) in the world."""
-        obj, _scene, _key = self.cloud(name)
+        obj, _scene, _key = self.cloud(name, scene=False)
         obj = obj[(obj[:, 2] > 0.2) & (obj[:, 2] < 1.4)] if len(obj) else obj  # hand height
         if len(obj) < 20:
             return None
@@ -203,13 +218,25 @@ class ManipulationPerception:
         if np.linalg.norm(d) < 1e-6:
             return None
         d /= np.linalg.norm(d)
-        s = obj @ d
-        face = float(np.percentile(s, 75))  # most points lie on the front face
-        sel = (s > face + 0.015) & (s < face + 0.1)
-        if sel.sum() < 4:
+        lateral = np.array([-d[1], d[0], 0.0])
+        s, t = obj @ d, obj @ lateral
+        # the front face as a line s = c0 + c1 t seen from above (the view may be oblique),
+        # fitted to the front part of the points, then to its inliers
+        X = np.stack([np.ones(len(t)), t], 1)
+        sel = s >= np.percentile(s, 60)
+        for _ in range(3):
+            if sel.sum() < 5:
+                return None
+            coef, *_ = np.linalg.lstsq(X[sel], s[sel], rcond=None)
+            r = s - X @ coef
+            sel = np.abs(r) <= 0.012
+        out = (r > 0.015) & (r < 0.1)
+        if out.sum() < 4:
             return None
-        h = np.median(obj[sel], axis=0)
-        return h, -d
+        h = np.median(obj[out], axis=0)
+        normal = np.array([d[0] - coef[1] * lateral[0], d[1] - coef[1] * lateral[1], 0.0])
+        normal /= np.linalg.norm(normal)
+        return h, -normal
 
     # --- placeable ---------------------------------------------------------------------------
     def surface(self, name: str, prefer: np.ndarray | None) -> SurfaceResult:
@@ -297,7 +324,7 @@ class ManipulationPerception:
             a = np.array([p[0] - pose[0], p[1] - pose[1], 0.0])
             a /= np.linalg.norm(a) or 1.0
             return [Choice((arm,), (tuple(p),), (tuple(a),)) for arm in self.arms]
-        obj, _s, _k = self.cloud(name)
+        obj, _s, _k = self.cloud(name, scene=False)
         if not len(obj):
             return []
         # the reach skill's point: the object's nearest side, at most 1 m high
@@ -324,7 +351,7 @@ class ManipulationPerception:
         for arm in {r[1] for r in rows}:
             sel = [r for r in rows if r[1] == arm]
             n, m = self.maps[arm].lookup(
-                np.array([r[2] for r in sel]), np.array([r[3] for r in sel])
+                np.array([r[2] for r in sel]), np.array([r[3] for r in sel]), spread=self.spread
             )
             for (i, *_), c, mm in zip(sel, n, m, strict=True):
                 score[i] = min(score[i], float(c))
@@ -434,7 +461,9 @@ class ManipulationPerception:
             p = np.asarray(ch.positions[0])
             a = np.asarray(ch.approaches[0])
             maps = [self.maps[arm] for arm in ch.arms[:1]]
-            out += base_poses(maps, p, a[None, :], free=self.free, near=(pose[0], pose[1]))
+            out += base_poses(
+                maps, p, a[None, :], free=self.free, near=(pose[0], pose[1]), spread=self.spread
+            )
             if out:
                 break
         return out

@@ -245,12 +245,29 @@ class ReachabilityMap:
 
     # --- queries ---------------------------------------------------------------------------
     def lookup(
-        self, pos: np.ndarray, approach: np.ndarray, rotation: np.ndarray | None = None
+        self,
+        pos: np.ndarray,
+        approach: np.ndarray,
+        rotation: np.ndarray | None = None,
+        *,
+        spread: int = 0,
     ) -> tuple[np.ndarray, np.ndarray]:
         """Visit counts and best manipulability for grasping-frame poses in the base frame:
         ``pos`` (N x 3), ``approach`` (N x 3, the frame's x axis); with ``rotation``
         (N x 3 x 3) the roll bin too, else summed over every roll (the skills' IK leaves the
-        roll free)."""
+        roll free). ``spread`` = k takes the best cell within k voxels of each position (a
+        sampled map is sparse; IK confirms the answer)."""
+        if spread > 0:
+            best_n = best_m = None
+            r = range(-spread, spread + 1)
+            for dx in r:
+                for dy in r:
+                    for dz in r:
+                        off = np.array([dx, dy, dz], float) * self.params.voxel
+                        n, m = self.lookup(np.atleast_2d(pos) + off, approach, rotation)
+                        best_n = n if best_n is None else np.maximum(best_n, n)
+                        best_m = m if best_m is None else np.maximum(best_m, m)
+            return best_n, best_m  # type: ignore[return-value]
         pos = np.atleast_2d(np.asarray(pos, float))
         approach = np.atleast_2d(np.asarray(approach, float))
         if pos.shape[1] != 3 or approach.shape != pos.shape:
@@ -440,12 +457,14 @@ def base_poses(
     radii: Sequence[float] = tuple(np.arange(0.35, 1.01, 0.05)),
     yaws: int = 36,
     threshold: int = 1,
+    spread: int = 0,
 ) -> list[BasePose]:
     """The inverted map: base poses (x, y, yaw on the floor) from which the grasping frame
     reaches ``target`` (world) along one of ``approaches`` (K x 3, world) in some arm's map
     with at least ``threshold`` samples. ``free(xy)`` (N x 2 -> N bool) keeps the poses where
     the base fits; ``near`` (x, y) orders them by distance from there, ties by manipulability;
-    without it, best manipulability first."""
+    without it, best manipulability first (with it: by 10 cm rings of distance, then
+    manipulability)."""
     target = np.asarray(target, float)
     approaches = np.atleast_2d(np.asarray(approaches, float))
     ang = np.arange(16) * (2 * math.pi / 16)
@@ -467,14 +486,14 @@ def base_poses(
     for a in approaches:
         la = np.stack([c * a[0] + s * a[1], -s * a[0] + c * a[1], np.full(len(bx), a[2])], 1)
         for m in maps:
-            n, man = m.lookup(local, la)
+            n, man = m.lookup(local, la, spread=spread)
             better = man > best_m
             best_m = np.where(better & (n >= threshold), man, best_m)
             best_n = np.maximum(best_n, n)
     keep = np.flatnonzero((best_n >= threshold) & (best_m > 0))
-    if near is not None:
+    if near is not None:  # the nearest 10 cm ring first, the best manipulability within it
         d = np.hypot(bx[keep] - near[0], by[keep] - near[1])
-        order = np.lexsort((-best_m[keep], np.round(d, 2)))
+        order = np.lexsort((-best_m[keep], np.floor(d / 0.1)))
     else:
         order = np.argsort(-best_m[keep], kind="stable")
     return [

@@ -45,6 +45,25 @@ class SurfaceResult:
         return self.release is not None
 
 
+def _hull_mask(ij: np.ndarray, shape: np.ndarray) -> np.ndarray:
+    """The cells inside the convex hull of the plane's cells (a board or table top is convex;
+    a far, grazing view leaves gaps between its points)."""
+    from scipy.spatial import ConvexHull, QhullError
+
+    mask = np.zeros(shape, bool)
+    mask[ij[:, 0], ij[:, 1]] = True
+    uniq = np.unique(ij, axis=0).astype(float)
+    if len(uniq) < 4:
+        return mask
+    try:
+        hull = ConvexHull(uniq)
+    except QhullError:  # all cells on a line
+        return mask
+    g = np.argwhere(np.ones(shape, bool)).astype(float)
+    inside = np.all(g @ hull.equations[:, :2].T + hull.equations[:, 2] <= 0.5, axis=1)
+    return mask | inside.reshape(shape)
+
+
 def free_surface(
     receptacle: np.ndarray,
     scene: np.ndarray | None,
@@ -54,8 +73,8 @@ def free_surface(
     prefer: np.ndarray | None = None,
     res: float = 0.02,
     plane_tol: float = 0.015,
-    min_area: float = 0.02,
-    min_points: int = 30,
+    min_area: float = 0.015,
+    min_points: int = 20,
     clearance: float = 0.03,
     margin: float = 0.02,
     max_height: float = 1.3,
@@ -105,10 +124,7 @@ def free_surface(
         lo = inl[:, :2].min(0) - res
         ij = np.floor((inl[:, :2] - lo) / res).astype(int)
         shape = ij.max(0) + 2
-        support = np.zeros(shape, bool)
-        support[ij[:, 0], ij[:, 1]] = True
-        support = ndimage.binary_closing(support, iterations=2)
-        support = ndimage.binary_fill_holes(support)
+        support = _hull_mask(ij, shape)
         # what stands above: lowest point over each cell
         above = every[(every[:, 2] > z + plane_tol) & (every[:, 2] < z + 1.5)]
         aij = np.floor((above[:, :2] - lo) / res).astype(int)

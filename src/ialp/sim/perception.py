@@ -213,6 +213,11 @@ def percepts(world: SimWorld, task: Task, *, truth: bool = False) -> list[Fact]:
                 source = f"perception:{_MAPPED[pred]}+{world.mapper.recognizer.source}"
                 out.append(Fact(Atom(pred, (name,)), value, source, evidence, confidence))
                 continue
+            if not truth and world.manip is not None and pred in _MANIPULATION:
+                value, evidence, confidence = _from_manipulation(world, pred, name)
+                source = f"perception:{_MANIPULATION[pred]}+{world.mapper.recognizer.source}"
+                out.append(Fact(Atom(pred, (name,)), value, source, evidence, confidence))
+                continue
             key = (pred, name)
             if key not in cache:
                 with world.privileged_only():
@@ -231,6 +236,28 @@ def percepts(world: SimWorld, task: Task, *, truth: bool = False) -> list[Fact]:
 
 #: The predicates map perception computes, and the mechanism each fact names.
 _MAPPED = {"at": "map-distance", "find": "voxel-map+a*", "detected": "segmentation"}
+
+
+#: The predicates manipulation perception computes from the clouds and the robot model.
+_MANIPULATION = {
+    "graspable": "grasp-sampler",
+    "reachable": "reachability-map+ik",
+    "placeable": "free-surface",
+}
+
+
+def _from_manipulation(world: SimWorld, pred: str, name: str) -> tuple[bool, dict[str, Any], float]:
+    """``graspable``/``reachable``/``placeable`` from the robot's clouds, its believed pose
+    and its model (no simulator state)."""
+    manip = world.manip
+    pose = world._robot.base
+    if pred == "graspable":
+        v = manip.graspable(name, pose)
+    elif pred == "reachable":
+        v = manip.reachable(name, pose, near=world.robot_near(name))
+    else:
+        v = manip.placeable(name, pose)
+    return v.value, dict(v.evidence), min(1.0, max(0.0, float(v.confidence)))
 
 
 def _from_map(world: SimWorld, pred: str, name: str) -> tuple[bool, dict[str, Any], float]:

@@ -14,7 +14,7 @@ from __future__ import annotations
 import math
 from collections.abc import Callable
 from itertools import pairwise, product
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -353,53 +353,94 @@ def grasp(w: SimWorld, action: GroundAction) -> SkillResult:
         raise _fail("not_seen", action, f"{obj} is inside a closed drawer", clock)
     if so.type == "heavy":
         return _grasp_two(w, action, obj, clock)
-    if not perception.fits_hand(w, obj):
-        raise _fail("not_graspable", action, f"{obj} is wider than the hand", clock)
     tried = 0
-    for arm in w._spec.arms:
-        for p, a in perception.grasp_candidates(w, obj, arm):
-            pre = p - 0.12 * a
-            ik_pre = w.ik(arm, pre, a)
-            ik_at = w.ik(arm, p, a)
-            if not (ik_pre.ok and ik_at.ok):
-                continue
-            tried += 1
-            try:
-                _move_arm(w, arm, ik_pre.q, {obj}, clock, action)
-                support = so.on or so.inside
-                allowed = {obj} | ({support} if support else set()) | _resting_on(w, obj)
-                _move_arm(w, arm, ik_at.q, allowed, clock, action, steps=5)
-            except _SkillFailure:
-                _tuck(w, arm, clock, action)
-                continue
-            _close_hand(w, arm, clock)
-            touched = _hand_contacts(w, obj, arm)
-            w._private["hand_links_touching"] = len(touched)
-            if len(touched) < 2 or not _encloses(w, arm, obj):
-                _open_hand(w, arm, clock)
-                _move_arm(w, arm, ik_pre.q, {obj}, clock, action, check=False)
-                _tuck(w, arm, clock, action)
-                continue
-            hand = w._hand_T(arm)
-            rot = w.hand_rotation_base(arm)
-            w._held = _Held(obj, (arm,), np.linalg.inv(hand) @ w.object_T(obj), {arm: rot})
-            lift = w.ik(arm, p + np.array([0, 0, 0.08]), a, rotation=rot)
-            if lift.ok:
-                _move_arm(w, arm, lift.q, {obj}, clock, action, check=False)
-            if w.config.noise and w._rng.random() < w.config.slip:
-                w._held = None
-                _open_hand(w, arm, clock)
-                w._settle(w.config.settle_seconds)
-                w._private["injected"] = "slip"
-                _tuck(w, arm, clock, action)
-                w._rasterise(w._grid)
-                raise _fail("grasp_slipped", action, "injected slip", clock)
-            _carry(w, arm, clock, action)
+    for arm, p, a in _grasp_plans(w, action, obj, clock):
+        pre = p - 0.12 * a
+        ik_pre = w.ik(arm, pre, a)
+        ik_at = w.ik(arm, p, a)
+        if not (ik_pre.ok and ik_at.ok):
+            continue
+        tried += 1
+        try:
+            _move_arm(w, arm, ik_pre.q, {obj}, clock, action)
+            support = so.on or so.inside
+            allowed = {obj} | ({support} if support else set()) | _resting_on(w, obj)
+            _move_arm(w, arm, ik_at.q, allowed, clock, action, steps=5)
+        except _SkillFailure:
+            _tuck(w, arm, clock, action)
+            continue
+        _close_hand(w, arm, clock)
+        touched = _hand_contacts(w, obj, arm)
+        w._private["hand_links_touching"] = len(touched)
+        if len(touched) < 2 or not _encloses(w, arm, obj):
+            _open_hand(w, arm, clock)
+            _move_arm(w, arm, ik_pre.q, {obj}, clock, action, check=False)
+            _tuck(w, arm, clock, action)
+            continue
+        hand = w._hand_T(arm)
+        rot = w.hand_rotation_base(arm)
+        w._held = _Held(obj, (arm,), np.linalg.inv(hand) @ w.object_T(obj), {arm: rot})
+        lift = w.ik(arm, p + np.array([0, 0, 0.08]), a, rotation=rot)
+        if lift.ok:
+            _move_arm(w, arm, lift.q, {obj}, clock, action, check=False)
+        if w.config.noise and w._rng.random() < w.config.slip:
+            w._held = None
+            _open_hand(w, arm, clock)
+            w._settle(w.config.settle_seconds)
+            w._private["injected"] = "slip"
+            _tuck(w, arm, clock, action)
             w._rasterise(w._grid)
-            return SkillResult(action, True, durations=clock.d)
+            raise _fail("grasp_slipped", action, "injected slip", clock)
+        _carry(w, arm, clock, action)
+        w._rasterise(w._grid)
+        _picked(w, obj)
+        return SkillResult(action, True, durations=clock.d)
     if tried:
         raise _fail("grasp_slipped", action, "the hand closed without holding", clock)
     raise _fail("not_in_reach", action, "no IK solution for any grasp", clock)
+
+
+def _grasp_plans(
+    w: SimWorld, action: GroundAction, obj: str, clock: _Clock
+) -> list[tuple[str, np.ndarray, np.ndarray]]:
+    """The hand poses the grasp tries, in order: with map perception the grasps ``graspable``
+    sampled on the object's cloud, the one ``reachable`` chose first; else the stand-in's."""
+    if w.manip is not None:
+        res = w.manip.grasps(obj, w._robot.base)
+        if not res.grasps:
+            why = res.reason or "no grasp survives on its cloud"
+            raise _fail("not_graspable", action, why, clock)
+        w._private["grasps"] = len(res.grasps)
+        return [
+            (ch.arms[0], np.asarray(ch.positions[0]), np.asarray(ch.approaches[0]))
+            for ch in w.manip.ordered_choices(obj, w._robot.base, every=True)[:8]
+        ]
+    if not perception.fits_hand(w, obj):
+        raise _fail("not_graspable", action, f"{obj} is wider than the hand", clock)
+    return [
+        (arm, p, a) for arm in w._spec.arms for p, a in perception.grasp_candidates(w, obj, arm)
+    ]
+
+
+def _picked(w: SimWorld, obj: str) -> None:
+    """Manipulation perception learns what the hand holds (its size from its cloud, measured
+    before the points leave the map) and stops mapping it."""
+    if w.manip is None:
+        return
+    pts, _scene, key = w.manip.cloud(obj)
+    size = None
+    if len(pts) >= 10:
+        ext = pts.max(0) - pts.min(0)
+        size = (float(max(ext[0], ext[1])) / 2 + 0.005, float(ext[2]) + 0.01)
+    w.manip.picked(obj, size)
+    if key is not None:
+        w.mapper.skip = (key,)
+
+
+def _released(w: SimWorld) -> None:
+    if w.manip is not None:
+        w.manip.released()
+        w.mapper.skip = ()
 
 
 def _resting_on(w: SimWorld, obj: str) -> set[str]:
@@ -421,7 +462,7 @@ def _carry(w: SimWorld, arm: str, clock: _Clock, action: GroundAction) -> None:
 def _grasp_two(w: SimWorld, action: GroundAction, obj: str, clock: _Clock) -> SkillResult:
     if len(w._spec.arms) < 2:
         raise _fail("not_graspable", action, "a heavy object needs two arms", clock)
-    sols = w.two_hand_solutions(obj)
+    sols = _two_hand_plan(w, obj) if w.manip is not None else w.two_hand_solutions(obj)
     if sols is None:
         raise _fail("not_in_reach", action, "no two-arm IK solution", clock)
     for arm, (pre, _at, _p, _a) in sols.items():
@@ -441,7 +482,25 @@ def _grasp_two(w: SimWorld, action: GroundAction, obj: str, clock: _Clock) -> Sk
     w._held = _Held(obj, tuple(sols), np.linalg.inv(w._hand_T(first)) @ w.object_T(obj), rots)
     _raise_both(w, 0.12, clock, action)
     w._rasterise(w._grid)
+    _picked(w, obj)
     return SkillResult(action, True, durations=clock.d)
+
+
+def _two_hand_plan(w: SimWorld, obj: str) -> dict[str, tuple[Any, Any, Any, Any]] | None:
+    """Both hands on the two-hand grasps ``graspable`` sampled on the cloud (the one
+    ``reachable`` chose first): arm -> (pre-grasp q, grasp q, point, approach)."""
+    for ch in w.manip.ordered_choices(obj, w._robot.base, every=True)[:6]:
+        out = {}
+        for arm, p, a in zip(ch.arms, ch.positions, ch.approaches, strict=True):
+            p, a = np.asarray(p), np.asarray(a)
+            at = w.ik(arm, p, a)
+            pre = w.ik(arm, p - 0.1 * a, a)
+            if not (at.ok and pre.ok):
+                break
+            out[arm] = (pre.q, at.q, p, a)
+        if len(out) == len(ch.arms) == 2:
+            return out
+    return None
 
 
 def _raise_both(w: SimWorld, dz: float, clock: _Clock, action: GroundAction) -> bool:
@@ -504,7 +563,7 @@ def _put_once(w: SimWorld, action: GroundAction, sideways: bool, clock: _Clock) 
     if w._held is None or w._held.obj != obj:
         raise _fail("gripper_empty", action, f"not holding {obj}", clock)
     _require_seen(w, action, surface, about=1)
-    spots = perception.find_spots(w, surface, obj)
+    spots = _put_spots(w, surface, obj)
     if not spots:
         raise _fail("no_free_surface", action, f"no free spot on {surface}", clock, about=1)
     held = w._held
@@ -553,6 +612,7 @@ def _put_once(w: SimWorld, action: GroundAction, sideways: bool, clock: _Clock) 
             w._apply_robot()
             continue
         w._held = None
+        _released(w)
         for arm in plan:
             _open_hand(w, arm, clock)
         w._settle(0.05)
@@ -566,6 +626,23 @@ def _put_once(w: SimWorld, action: GroundAction, sideways: bool, clock: _Clock) 
             raise _fail("not_placed", action, f"{obj} did not stay on {surface}", clock)
         return SkillResult(action, True, durations=clock.d)
     raise _fail("not_in_reach", action, f"no IK solution to put {obj} on {surface}", clock, about=1)
+
+
+def _put_spots(w: SimWorld, surface: str, obj: str) -> list[tuple[np.ndarray, float]]:
+    """Where to put ``obj`` down on ``surface``, best first: with map perception the release
+    point ``placeable`` found on the surface's cloud and the next free places; else the
+    stand-in's free spots."""
+    if w.manip is None:
+        return perception.find_spots(w, surface, obj)
+    side = 0.0 if w._holding_heavy() else -0.15
+    prefer = (w._base_T() @ np.array([0.55, side, 0.85, 1.0]))[:3]
+    res = w.manip.surface(surface, prefer)
+    if not res.ok:
+        w._private["surface"] = res.reason
+        return []
+    clear = res.chosen.clearance if res.chosen is not None else 1.0
+    pts = res.extra.get("candidates") or [res.release]
+    return [(np.asarray(p, float), clear) for p in pts]
 
 
 def place(w: SimWorld, action: GroundAction) -> SkillResult:
@@ -602,6 +679,12 @@ def _articulate(w: SimWorld, action: GroundAction, goal: float, *, grip: bool) -
     q0 = float(w._built.data.qpos[adr])
     front = w.front_axis(obj)
     h = w.handle_point(obj)
+    if w.manip is not None:  # where graspable found the handle on the cloud
+        found = w.manip.handle(obj, w._robot.base)
+        if found is None:
+            raise _fail("not_graspable", action, f"no handle found on the cloud of {obj}", clock)
+        w._private["handle_error_m"] = round(float(np.linalg.norm(found[0] - h)), 3)
+        h = np.asarray(found[0], float)
     a = -front if so.articulation.joint == "slide" else -w.object_T(obj)[:3, 0]
     start = w.ik(arm, h - 0.03 * a, a)
     back = 0.15 if so.articulation.joint == "slide" else 0.08  # a door handle is close
@@ -699,11 +782,23 @@ def adjust(w: SimWorld, action: GroundAction) -> SkillResult:
     (obj,) = action.args
     clock = _Clock()
     _require_seen(w, action, obj)
-    p = w.target_point(obj)
-    poses = w.approach_poses(obj, standoff=(0.45, -0.12))
-    if not poses:
-        raise _fail("blocked", action, "no closer free base pose", clock)
-    _drive(w, poses[0], clock, action, obj)
+    if w.manip is not None:  # the base pose the inverted reachability map proposes
+        proposed = w.manip.propose_base(obj, w._robot.base)
+        w._private["proposed_bases"] = len(proposed)
+        if not proposed:
+            raise _fail("not_in_reach", action, "no base pose reaches it in the map", clock)
+        b = proposed[0]
+        pose = np.array([b.x, b.y, b.yaw])
+        target = w.manip.targets(obj, w._robot.base)
+        p = np.asarray(target[0].positions[0]) if target else w.target_point(obj)
+        w._private["adjust_to"] = [round(b.x, 2), round(b.y, 2), round(b.yaw, 2)]
+    else:
+        p = w.target_point(obj)
+        poses = w.approach_poses(obj, standoff=(0.45, -0.12))
+        if not poses:
+            raise _fail("blocked", action, "no closer free base pose", clock)
+        pose = poses[0]
+    _drive(w, pose, clock, action, obj)
     torso = 0.35 if p[2] > 0.95 else (0.0 if p[2] < 0.5 else 0.2)
     j = w._robot.joints
     clock.add("manipulation", abs(torso - j["torso_lift_joint"]) / 0.05)

@@ -75,6 +75,7 @@ class SimConfig:
     confusion_rate: float = 0.0  # map perception: probability that a mask is mislabelled
     lookup: str = "minilm"  # map perception: minilm (text embeddings) | words
     shuffle: bool = False  # move the loose portable objects to seeded free spots at reset
+    reach_samples: int = 2_000_000  # map perception: joint samples of each arm's reachability map
 
     def __post_init__(self) -> None:
         if not (16 <= self.width <= 1920 and 16 <= self.height <= 1080):
@@ -91,6 +92,8 @@ class SimConfig:
         for name in ("miss_rate", "confusion_rate"):
             if not 0.0 <= getattr(self, name) <= 1.0:
                 raise ConfigError(f"{name} must be a probability in [0, 1]")
+        if self.reach_samples < 1000:
+            raise ConfigError(f"reach_samples must be >= 1000, got {self.reach_samples}")
         if not 0.0 <= self.localisation <= 0.5:
             raise ConfigError(f"localisation must be 0..0.5 m, got {self.localisation}")
 
@@ -163,6 +166,8 @@ class SimWorld:
         self._detected: set[str] = set()
         self._reach_cache: dict[Any, Any] = {}
         self.mapper: Any = None  # ialp.grounding.MapPerception with perception="map"
+        self.manip: Any = None  # ialp.grounding.ManipulationPerception with perception="map"
+        self._reach_maps: dict[tuple[str, str, int], Any] = {}
         self._privileged = False
         self._truth_grid: Any = None
 
@@ -195,6 +200,7 @@ class SimWorld:
         self._settle(0.3)
         if cfg.shuffle:
             self._shuffle(task)
+        self.manip = None
         self.mapper = self._make_mapper(seed) if cfg.perception == "map" else None
         return self.observe()
 
@@ -788,6 +794,10 @@ class SimWorld:
             at_distance=lambda n: 1.3 if self._is_a(n, "person") else 1.0,
             vocabulary=[o.name for o in self._require().objects],
         )
+        from ialp.grounding.clouds import CloudStore
+
+        mapper.clouds = CloudStore()
+        self.manip = self._make_manipulation(mapper)
         base = self._robot.base.copy()
         j = self._robot.joints
         for k in range(8):
@@ -802,6 +812,61 @@ class SimWorld:
         self._apply_robot()
         self._private["mapping_sweep"] = {"frames": 24, "voxels": len(mapper.map)}
         return mapper
+
+    def _make_manipulation(self, mapper: Any) -> Any:
+        """graspable/reachable/placeable from the robot's clouds and its model (the hand
+        measured from the URDF, a cached reachability map per arm, IK)."""
+        from ialp.grounding.grasps import HandGeometry
+        from ialp.grounding.manipulation import ManipulationPerception
+        from ialp.grounding.reachability import ReachParams, load_or_build
+
+        robot = self._built.scene.robot
+        maps = {}
+        for arm in self._spec.arms:
+            k = (robot, arm, self.config.reach_samples)
+            if k not in self._reach_maps:
+                self._reach_maps[k] = load_or_build(
+                    robot, arm, ReachParams(samples=self.config.reach_samples)
+                )
+            maps[arm] = self._reach_maps[k]
+        hands = {arm: HandGeometry.from_model(robot, arm) for arm in self._spec.arms}
+
+        def free(xy: np.ndarray) -> np.ndarray:
+            occ = mapper._grid()
+            ij = np.floor((xy - [occ.extent[0], occ.extent[2]]) / occ.cell).astype(int)
+            inside = (ij[:, 0] >= 0) & (ij[:, 0] < occ.blocked.shape[0])
+            inside &= (ij[:, 1] >= 0) & (ij[:, 1] < occ.blocked.shape[1])
+            ok = np.zeros(len(xy), bool)
+            ok[inside] = ~occ.blocked[ij[inside, 0], ij[inside, 1]]
+            return ok
+
+        return ManipulationPerception(
+            mapper,
+            mapper.clouds,
+            hands=hands,
+            maps=maps,
+            ik=lambda arm, p, a, base: self.ik(arm, p, a, base=base),
+            kind=self._kind,
+            free=free,
+            goal=self._move_goal,
+        )
+
+    def _move_goal(self, name: str) -> tuple[float, float, float] | None:
+        """The base pose ``move`` would drive to for ``name`` (the robot's own A* goal)."""
+        plan = self.map_plan(name, self.standoff_for(name))
+        return None if plan is None else (plan.goal.x, plan.goal.y, plan.goal.yaw)
+
+    def _kind(self, name: str) -> str:
+        """What the task's types say ``name`` is, for manipulation perception."""
+        if self._is_a(name, "heavy"):
+            return "heavy"
+        if self._is_a(name, "item"):
+            return "item"
+        if self._is_a(name, "openable"):
+            return "openable"
+        if self._is_a(name, "surface", "shelf"):
+            return "surface"
+        return "other"
 
     def two_hand_solutions(
         self, name: str, base: np.ndarray | None = None
@@ -847,9 +912,11 @@ class SimWorld:
         approach_world: np.ndarray | None,
         base: np.ndarray | None = None,
         rotation: np.ndarray | None = None,
+        **solver: Any,
     ) -> Any:
         """Inverse kinematics of ``arm`` for a grasping-frame position in the world, from the
-        base pose the robot believes it has (its plan is made in its own map frame)."""
+        base pose the robot believes it has (its plan is made in its own map frame);
+        ``solver`` passes ``iters``/``restarts`` on to :meth:`Kinematics.ik`."""
         T = self._base_T(base)
         Ti = np.linalg.inv(T)
         p = (Ti @ np.array([*p_world, 1.0]))[:3]
@@ -862,7 +929,7 @@ class SimWorld:
         )
         # from a hypothetical base pose the answer depends on the geometry alone
         start = None if base is not None else q0
-        return self._kin[arm].ik(p, a, rotation=rotation, q0=start, seed=0)
+        return self._kin[arm].ik(p, a, rotation=rotation, q0=start, seed=0, **solver)
 
     def hand_rotation_base(self, arm: str) -> np.ndarray:
         """The hand's rotation in the base frame now."""
