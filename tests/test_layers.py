@@ -2,7 +2,7 @@
 
 Layers, lowest first (a module may import its own layer's package and anything below):
 errors < registry < pddl, llm, trace < tasks, facts < observation < augment < planner
-< loop and world (beside each other: the loop drives a world) < bench < cli.
+< loop and world (beside each other: the loop drives a world) < bench and view < cli.
 Imports inside functions count too: a lazy import is still a dependency.
 """
 
@@ -30,11 +30,13 @@ LAYERS = {
     "ialp.world": 7,
     "ialp.sim": 7,
     "ialp.bench": 8,
+    "ialp.view": 8,
     "ialp.settings": 9,
     "ialp.cli": 9,
     "ialp.cli_loop": 9,
     "ialp.cli_sim": 9,
     "ialp.cli_augment": 9,
+    "ialp.cli_view": 9,
 }
 #: Same-layer imports across packages that the design allows.
 BESIDE = {
@@ -42,6 +44,7 @@ BESIDE = {
     ("ialp.cli_loop", "ialp.settings"),
     ("ialp.cli_sim", "ialp.cli_loop"),
     ("ialp.cli_augment", "ialp.cli_loop"),
+    ("ialp.view", "ialp.bench"),  # the report reads the benchmarks' outputs with their readers
 }
 
 
