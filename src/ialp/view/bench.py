@@ -228,10 +228,19 @@ def bench_view(
     t = time.perf_counter()
     index, _ = write_run_page(run)
     render_run = time.perf_counter() - t
+    t = time.perf_counter()
+    write_run_page(run / "traces", work / "loose.html")  # no episodes.jsonl: each trace read
+    render_loose = time.perf_counter() - t
     figs = [
         ViewFigure(f"render the page of a {steps}-step trace (Python)", render_trace, "s", ""),
         ViewFigure("  its size", page.stat().st_size / 2**20, "MiB", ""),
         ViewFigure(f"list a run of {episodes} episodes (Python)", render_run, "s", ""),
+        ViewFigure(
+            f"  the same {episodes} traces without episodes.jsonl (first and last lines read)",
+            render_loose,
+            "s",
+            "",
+        ),
     ]
     opened: dict[str, Any] = {}
     note = ""

@@ -33,20 +33,20 @@ FRAME_FILE = re.compile(r"^(\d+)-step(\d+)-(.+)-(rgb|depth|seg)\.png$")
 _EVIDENCE_CHARS = 400
 
 
+_PAREN = re.compile(r"[()]")
+_FLAT = re.compile(r"\([^()]*\)")
+
+
 def _section(problem: str, key: str) -> str | None:
     """The text of the balanced ``(KEY ...)`` block of a PDDL problem, or ``None``."""
     start = problem.find(f"({key}")
     if start < 0:
         return None
     depth = 0
-    for i in range(start, len(problem)):
-        ch = problem[i]
-        if ch == "(":
-            depth += 1
-        elif ch == ")":
-            depth -= 1
-            if depth == 0:
-                return problem[start : i + 1]
+    for m in _PAREN.finditer(problem, start):
+        depth += 1 if m.group() == "(" else -1
+        if depth == 0:
+            return problem[start : m.end()]
     return None
 
 
@@ -71,7 +71,12 @@ def _children(block: str) -> list[str]:
 def init_atoms(problem: str) -> list[str]:
     """The atoms of a PDDL problem's ``:init`` (its believed state), in their order."""
     block = _section(problem or "", ":init")
-    return [] if block is None else _children(block)
+    if block is None:
+        return []
+    inner = block[len("(:init") : -1]
+    if "(not" in inner or "(=" in inner:  # not flat atoms: take the slow, general way
+        return _children(block)
+    return [" ".join(a.split()) for a in _FLAT.findall(inner)]
 
 
 def problem_goal(problem: str) -> str:
@@ -166,17 +171,45 @@ def _candidates(decision: Mapping[str, Any]) -> list[dict[str, Any]]:
     return out
 
 
+_SMALL = frozenset({int, float, bool, type(None)})
+
+
+def _scalar(v: Any) -> bool:
+    return v is None or isinstance(v, str | int | float | bool)
+
+
+def _evidence(ev: Any) -> Any:
+    """A fact's evidence, kept small: its scalar fields (long strings cut) and short lists of
+    scalars; anything nested is summarised by its size (the trace keeps it whole)."""
+    if not isinstance(ev, Mapping):
+        return {} if ev is None else _clip(ev, 120)
+    if all(type(v) in _SMALL or (type(v) is str and len(v) <= 120) for v in ev.values()):
+        return ev  # the common case: flat, short fields
+    out: dict[str, Any] = {}
+    for k, v in ev.items():
+        if isinstance(v, str):
+            out[k] = v if len(v) <= 120 else v[:119] + "…"
+        elif _scalar(v) or (isinstance(v, list) and len(v) <= 8 and all(_scalar(x) for x in v)):
+            out[k] = v
+        else:
+            out[k] = f"({type(v).__name__} of {len(v) if hasattr(v, '__len__') else '?'})"
+    return out
+
+
 def _facts(facts: Iterable[Mapping[str, Any]]) -> list[list[Any]]:
-    return [
-        [
-            str(f.get("atom", "")),
-            bool(f.get("value")),
-            str(f.get("source", "")),
-            _num(f.get("confidence")),
-            _clip(f.get("evidence") or {}),
-        ]
-        for f in facts
-    ]
+    out = []
+    for f in facts:
+        conf = f.get("confidence")
+        out.append(
+            [
+                str(f.get("atom", "")),
+                bool(f.get("value")),
+                str(f.get("source", "")),
+                conf if type(conf) in (float, int) else None,
+                _evidence(f.get("evidence")),
+            ]
+        )
+    return out
 
 
 def _augment(aug: Mapping[str, Any]) -> dict[str, Any]:

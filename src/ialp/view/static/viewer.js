@@ -186,7 +186,8 @@
         const conf = el("td", "num"), bar = el("span", "conf"), fill = el("i");
         fill.style.width = (100 * (f[3] === null ? 1 : f[3])).toFixed(0) + "%";
         add(bar, fill); add(conf, bar, document.createTextNode(fmt(f[3], 2)));
-        const ev = el("td", "reason mono", f[4] === "{}" ? "" : f[4]);
+        const evText = typeof f[4] === "string" ? f[4] : (f[4] && Object.keys(f[4]).length ? JSON.stringify(f[4]) : "");
+        const ev = el("td", "reason mono", evText);
         add(tr, el("td", "atom mono", f[0]), el("td", null, f[1] ? "true" : "false"), add(el("td"), el("span", "src src-" + cls, f[2])), conf, ev);
         t.appendChild(tr);
       }
