@@ -114,3 +114,22 @@ def test_a_row_finds_its_trace_when_the_run_is_read_from_elsewhere(tmp_path: Pat
     assert resolve_trace(written, run) == t
     assert resolve_trace("", run) is None
     assert resolve_trace("runs/bench/m/traces/uniform/x.jsonl", run) is None
+
+
+def test_large_evidence_is_summarised(tmp_path: Path, llm_trace: Path) -> None:
+    recs = [json.loads(x) for x in llm_trace.read_text().splitlines()]
+    step = next(r for r in recs if r["kind"] == "step")
+    step["facts"][0]["evidence"] = {
+        "mechanism": "grasp-sampler",
+        "p": 0.5,
+        "pixels": list(range(5000)),
+        "note": "x" * 500,
+        "nested": {"a": 1},
+    }
+    p = tmp_path / "t.jsonl"
+    p.write_text("".join(json.dumps(r) + "\n" for r in recs))
+    ev = load_episode(p)["steps"][0]["facts"][0][4]
+    assert ev["mechanism"] == "grasp-sampler" and ev["p"] == 0.5
+    assert ev["pixels"] == "(list of 5000)"
+    assert ev["nested"] == "(dict of 1)"
+    assert len(ev["note"]) == 120 and ev["note"].endswith("…")
