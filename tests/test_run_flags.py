@@ -25,7 +25,7 @@ def settings(*argv, environ=None):
 @pytest.mark.parametrize(
     ("argv", "check"),
     [
-        ([], lambda s: s.planner.variant == "heuristic" and s.augment.goal == "score-pmi"),
+        ([], lambda s: s.planner.variant == "heuristic" and s.augment.goal == "read"),
         (["--planner", "llm"], lambda s: s.planner.selection == "exhaustive"),
         (["--paper"], lambda s: s.planner.variant == "ialp" and s.planner.k == 4),
         (["--paper"], lambda s: s.augment.goal == "generate"),  # the paper's goal by default

@@ -38,9 +38,9 @@ def test_episode_trace_records_sources_cache_and_reuse(tmp_path):
     first, second = steps[0], steps[1]
     # setup (extraction, goal) happens once; later steps reuse it
     assert first["augment"]["setup_reused"] is False and second["augment"]["setup_reused"]
-    assert "goal_selection" in first["augment"] and "goal_selection" not in second["augment"]
+    assert "goal_reading" in first["augment"] and "goal_reading" not in second["augment"]
     sources = {f["source"].split(":")[0] for f in first["facts"]}
-    assert {"perception", "world-sensor", "llm"} <= sources
+    assert {"perception", "world-sensor", "instruction"} <= sources  # the box: stated
     assert any(f["source"] == "belief" for f in second["facts"])
     assert first["problem"].startswith("(define (problem current)")
     assert all("candidates" in s["decision"] for s in steps)
@@ -146,8 +146,8 @@ def test_a_goal_the_llm_wrongly_believes_done_is_still_a_candidate(tmp_path):
     task = get_task("place_box")
     be = _ReadsTheInstructionAsTheState([EXTRACTION])
     planner = IALPPlanner(
-        be, task.domain, planner_config("default"), AugmentConfig(matcher="lexical"),
-        task_name=task.name,
+        be, task.domain, planner_config("default"), AugmentConfig(matcher="lexical",
+        goal="score-pmi"), task_name=task.name,
     )  # fmt: skip
     trace = tmp_path / "t.jsonl"
     run_episode(SymbolicWorld(), planner, task, trace_path=trace, max_steps=1)
@@ -156,6 +156,24 @@ def test_a_goal_the_llm_wrongly_believes_done_is_still_a_candidate(tmp_path):
     assert "(on paper_box black_table)" in believed  # the double made the mistake...
     texts = {c["text"] for c in first["augment"]["goal_selection"]["candidates"]}
     assert "(on paper_box black_table)" in texts  # ...and the goal was not thrown away
+
+
+def test_with_the_reading_a_requested_relation_is_not_asked_and_not_believed(tmp_path):
+    task = get_task("place_box")
+    be = _ReadsTheInstructionAsTheState([EXTRACTION])
+    planner = IALPPlanner(
+        be, task.domain, planner_config("default"), AugmentConfig(matcher="lexical"),
+        task_name=task.name,
+    )  # fmt: skip
+    trace = tmp_path / "t.jsonl"
+    run_episode(SymbolicWorld(), planner, task, trace_path=trace, max_steps=1)
+    first = next(r for r in read_trace(trace) if r["kind"] == "step")
+    facts = {f["atom"]: f for f in first["facts"]}
+    asked = facts["(on paper_box black_table)"]
+    assert asked["value"] is False and asked["source"] == "instruction"
+    stated = facts["(on paper_box wooden_table)"]
+    assert stated["value"] is True and stated["source"] == "instruction"
+    assert first["augment"]["goal_reading"]["goal"] == "(on paper_box black_table)"
 
 
 def test_a_relation_read_off_the_instruction_is_not_taken_for_done():
