@@ -277,6 +277,12 @@ def bench_view(
         )
         if load is not None:
             figs.append(
-                ViewFigure("  render + open, end to end", total + load.seconds, "s", "< 2", "")
+                ViewFigure(
+                    "  render + open, end to end",
+                    total + load.seconds,
+                    "s",
+                    "< 2",
+                    "met" if total + load.seconds < 2 else "NOT met",
+                )
             )
     return figs
