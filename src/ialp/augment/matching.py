@@ -190,12 +190,23 @@ class ObjectMatcher:
         embedder = self._embedder()
         descriptions = [d for o in objects for d in _describe(o)]
         texts = [t for _, t, _ in pending]
-        vectors = embedder.embed([*descriptions, *texts])
-        if vectors.shape[0] != len(descriptions) + len(texts):
-            raise ConfigError(
-                f"embedder {embedder.name!r} returned {vectors.shape[0]} vectors for "
-                f"{len(descriptions) + len(texts)} texts"
-            )
+        wanted = [*descriptions, *texts]
+        # the same object descriptions come back at every call: embed each text once
+        cache = self.__dict__.setdefault("_vectors", {})
+        new = list(dict.fromkeys(t for t in wanted if (embedder.name, t) not in cache))
+        if new:
+            fresh = embedder.embed(new)
+            if fresh.shape[0] != len(new):
+                raise ConfigError(
+                    f"embedder {embedder.name!r} returned {fresh.shape[0]} vectors for "
+                    f"{len(new)} texts"
+                )
+            for t, v in zip(new, fresh, strict=True):
+                cache[(embedder.name, t)] = v
+        vectors = np.stack([cache[(embedder.name, t)] for t in wanted])
+        if len(cache) > 20_000:  # bounded: a long benchmark sees many phrases
+            for k in list(cache)[: len(cache) // 2]:
+                del cache[k]
         obj_vecs = vectors[: len(descriptions)].reshape(len(objects), 2, -1)
         query_vecs = vectors[len(descriptions) :]
         sims = np.einsum("okd,qd->qok", obj_vecs, query_vecs).max(axis=2)  # (queries, objects)
