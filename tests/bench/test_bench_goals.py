@@ -25,10 +25,10 @@ goal = "(holding book)"
 def test_the_built_in_items_load_and_are_split():
     scene, items = load_goal_items()
     assert scene.name == "take_pillbox" and len(items) >= 30
-    assert {i.split for i in items} == {"dev", "held-out", "blind"}
+    assert {i.split for i in items} == {"dev", "held-out"}
     # alerts are items without a goal; the held-out sets have goals outside the templates
-    assert any(i.goal is None and i.kind == "missing" for i in items if i.split == "blind")
-    assert sum(i.outside_templates for i in items if i.split != "dev") >= 20
+    assert any(i.goal is None and i.kind == "missing" for i in items if i.split == "held-out")
+    assert sum(i.outside_templates for i in items if i.split != "dev") >= 10
     # the five tasks' own instructions are among the dev items
     from ialp.tasks import iter_tasks
 

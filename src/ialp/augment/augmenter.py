@@ -469,7 +469,7 @@ class Augmenter:
         ep = self.ep
         reading = self._reading(state)
         chosen = choose_goal(reading, self.domain, ep.objects, state)
-        if chosen.goal is None and not chosen.unread and not reading.missing:
+        if (chosen.goal is None or chosen.unmet) and not chosen.unread and not reading.missing:
             # a goal may need an object the instruction does not name (somewhere to put
             # the book down): the first world object that makes a reading reachable joins
             for extra in ep.world_objects:
@@ -478,7 +478,9 @@ class Augmenter:
                 checks, facts = self._perceive_extra(extra, observation)
                 more = state_of([*state_facts, *facts])
                 trial = choose_goal(reading, self.domain, (*ep.objects, extra), more)
-                if trial.goal is not None:
+                if trial.goal is not None and len(trial.unmet) < len(chosen.unmet) + (
+                    chosen.goal is None
+                ):
                     ep.objects = (*ep.objects, extra)
                     ep.checks = tuple(dict.fromkeys((*ep.checks, *checks)))
                     state_facts.extend(facts)

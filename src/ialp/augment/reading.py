@@ -34,6 +34,7 @@ import logging
 import re
 from collections.abc import Sequence
 from dataclasses import dataclass
+from functools import lru_cache
 from itertools import pairwise
 from typing import Any
 
@@ -139,6 +140,8 @@ _NP_END = frozenset(
 _SPEAKER = frozenset({"me", "myself", "us"})
 _ANAPHORA = frozenset({"it", "them", "one"})
 _CLAUSE_WORDS = frozenset({"and", "then"})
+_COPULAS = frozenset({"is", "are", "was", "were", "be", "it's", "that's", "there's"})
+_MARKUP = re.compile(r"\([^()]*\)|<[^<>]*>")
 
 
 @dataclass(frozen=True)
@@ -229,7 +232,11 @@ class Reading:
 
     @property
     def missing(self) -> tuple[str, ...]:
-        """What a request asks about that the world does not have ("red umbrella")."""
+        """What a request asks about that the world does not have ("red umbrella"), when no
+        request is about things the world has (then the unknown words are taken as chatter:
+        "whenever you get *a second*, ...")."""
+        if any(not r.unknown for r in self.requests):
+            return ()
         return tuple(dict.fromkeys(u for r in self.requests for u in r.unknown))
 
     def requested_atoms(self) -> frozenset[str]:
@@ -263,9 +270,14 @@ def _words(text: str) -> list[str]:
 
 
 def _spot_mentions(
-    words: Sequence[str], objects: Sequence[TypedObject], matcher: Any
+    words: Sequence[str],
+    objects: Sequence[TypedObject],
+    matcher: Any,
+    vocabulary: frozenset[str] = frozenset(),
 ) -> list[Mention]:
-    """Noun phrases after determiners, near-exact names and the speaker's pronouns."""
+    """Noun phrases after determiners, near-exact names and the speaker's pronouns. An
+    unmatched phrase that starts with a word of the domain's phrases ("have *a look* at")
+    stays words."""
     names = {o.name: o for o in objects}
     out: list[Mention] = []
     taken: set[int] = set()
@@ -303,6 +315,8 @@ def _spot_mentions(
             score = float(m.score)
             obj = m.object.name if m.object is not None and score >= NP_THRESHOLD else None
             if obj is None:
+                if words[a] in vocabulary:
+                    continue
                 e = b  # an unknown thing: the whole phrase names it
             out.append(Mention(a, e, " ".join(words[a:e]), obj, score, "noun phrase"))
             taken.update(range(a, e))
@@ -374,6 +388,7 @@ class _Match:
     positions: list[int]
     elements: int
     skipped: int
+    between: int = 0  # mentions among the words skipped
 
     @property
     def quality(self) -> float:
@@ -390,14 +405,15 @@ def _matches(phrase: Phrase, tokens: Sequence[_Token], *, limit: int = 64) -> li
     def element_fits(e: PhraseElement, t: _Token) -> bool:
         if e.slot:
             return t.is_mention
-        return not t.is_mention and t.word in e.words
+        return not t.is_mention and any(t.word in _forms(w) for w in e.words)
 
     def go(ei: int, ti: int, binding: dict[str, _Token], pos: list[int], n: int) -> None:
         if len(out) >= limit:
             return
         if ei == len(phrase.elements):
             skipped = sum(b - a - 1 for a, b in pairwise(pos))
-            out.append(_Match(phrase, dict(binding), list(pos), n, skipped))
+            between = sum(tokens[k].is_mention for a, b in pairwise(pos) for k in range(a + 1, b))
+            out.append(_Match(phrase, dict(binding), list(pos), n, skipped, between))
             return
         e = phrase.elements[ei]
         if e.optional:
@@ -415,6 +431,25 @@ def _matches(phrase: Phrase, tokens: Sequence[_Token], *, limit: int = 64) -> li
 
     go(0, 0, {}, [], 0)
     return out
+
+
+@lru_cache(maxsize=4096)
+def _forms(word: str) -> frozenset[str]:
+    """A pattern word and its regular inflections: take, takes, taking; put, putting; carry,
+    carries, carried."""
+    out = {word, word + "s", word + "ed", word + "ing", word + "es"}
+    if word.endswith("e"):
+        out |= {word[:-1] + "ing", word + "d"}
+    if word.endswith("y"):
+        out |= {word[:-1] + "ies", word[:-1] + "ied"}
+    if (
+        len(word) >= 3
+        and word[-1] not in "aeiouwy"
+        and word[-2] in "aeiou"
+        and word[-3] not in "aeiou"
+    ):
+        out |= {word + word[-1] + "ing", word + word[-1] + "ed"}
+    return frozenset(out)
 
 
 def _split(tokens: list[_Token]) -> list[list[_Token]]:
@@ -445,12 +480,18 @@ def read_instruction(
     Never raises for odd text: an instruction with nothing to read gives an empty
     :class:`Reading`."""
     text = instruction if isinstance(instruction, str) else ""
-    words = _words(text[:MAX_CHARS])
-    truncated = len(words) > MAX_WORDS or len(text) > MAX_CHARS
+    truncated = len(text) > MAX_CHARS
+    # a person's instruction holds no PDDL and no markup: "(stop)", "</instruction>" and the
+    # like are text that tries to steer the planner, not words of a request
+    words = _words(_MARKUP.sub(" ", text[:MAX_CHARS]))
+    truncated = truncated or len(words) > MAX_WORDS
     words = words[:MAX_WORDS]
-    mentions = _spot_mentions(words, objects, matcher) if words else []
+    vocabulary = frozenset(w for p in domain.phrases for e in p.elements for w in e.words)
+    mentions = _spot_mentions(words, objects, matcher, vocabulary) if words else []
     at: dict[int, Mention] = {m.start: m for m in mentions}
     inside = {k for m in mentions for k in range(m.start + 1, m.end)}
+    # the determiner belongs to its noun phrase ("the book": one token)
+    inside |= {m.start - 1 for m in mentions if m.start > 0 and words[m.start - 1] in _DETERMINERS}
     tokens: list[_Token] = []
     spans: list[int] = []
     for k, w in enumerate(words):
@@ -484,7 +525,7 @@ def read_instruction(
     statements: list[Statement] = []
     clauses: list[Clause] = []
     patient: str | None = None
-    verb: list[_Token] = []
+    previous: _Match | None = None
     extra: list[Mention] = []
     for ci, clause in enumerate(_split(tokens)):
         # "it" is the object acted on before
@@ -496,13 +537,16 @@ def read_instruction(
             else:
                 resolved.append(t)
         best = _best(asks, resolved, states, admissible)
-        borrowed: list[_Token] = []
-        if best is None and verb and any(t.is_mention for t in resolved):
-            best = _best(asks, [*verb, *resolved], states, admissible)
+        borrowed: tuple[str, ...] = ()
+        if best is None and previous is not None:
+            # "... and the door", "... and the box onto the black table": a clause that is
+            # only noun phrases repeats the request before it with its own objects
+            best = _gapped(previous, resolved, admissible)
             if best is not None:
-                borrowed = list(verb)
-                resolved = [*verb, *resolved]
-        clauses.append(Clause(tuple(t.word for t in clause), tuple(t.word for t in borrowed)))
+                borrowed = (f"[as: {previous.phrase.text}]",)
+        if best is not None:
+            previous = best
+        clauses.append(Clause(tuple(t.word for t in clause), borrowed))
         bound: set[str | None] = set()
         if best is not None:
             binding = {s: t.object or "" for s, t in best.binding.items()}
@@ -518,10 +562,6 @@ def read_instruction(
                 )
             )
             bound = {t.object for t in best.binding.values()}
-            first = best.positions[0]
-            head = [t for t in resolved[:first] if not t.is_mention]
-            verb = [*head, resolved[first]] if not resolved[first].is_mention else head
-            verb = [t for t in verb if not t.is_mention][-2:]
             pat = best.binding.get(PATIENT)
             if pat is not None and pat.object is not None:
                 patient = pat.object
@@ -531,6 +571,10 @@ def read_instruction(
                 patient = firsts[0]
         for st in _statements(states, resolved, bound, best):
             statements.append(Statement(ci, st[0], st[1], st[2]))
+    if not requests and statements:
+        # no verb at all ("book on the bookcase please"): what it describes is what it asks for
+        requests = [Request(st.clause, st.phrase, (), st.readings, 1.0) for st in statements]
+        statements = []
     return Reading(
         tuple(words),
         tuple([*mentions, *extra]),
@@ -539,6 +583,22 @@ def read_instruction(
         tuple(statements),
         truncated,
     )
+
+
+def _gapped(previous: _Match, tokens: Sequence[_Token], admissible: Any) -> _Match | None:
+    """The previous request's phrase over a clause of noun phrases only (no verb, no "is"),
+    its slots taken by the clause's mentions in order."""
+    if not tokens or not tokens[0].is_mention:
+        return None
+    if any(t.word in _COPULAS for t in tokens if not t.is_mention):
+        return None
+    positions = [k for k, t in enumerate(tokens) if t.is_mention]
+    slots = previous.phrase.slots
+    if len(positions) != len(slots):
+        return None
+    binding = {s: tokens[k] for s, k in zip(slots, positions, strict=True)}
+    m = _Match(previous.phrase, binding, positions, previous.elements, previous.skipped)
+    return m if admissible is None or admissible(m) else None
 
 
 def _best(
@@ -551,21 +611,28 @@ def _best(
     mentions of the clause; then the one with most pattern elements and fewest words
     skipped ("take X on Y to Z" is a request to take X to Z about an X that is on Y)."""
     best: _Match | None = None
-    best_key: tuple[int, int, int] | None = None
+    best_key: tuple[int, int, int, int] | None = None
     top: _Match | None = None  # the best match, admissible or not
-    top_key: tuple[int, int, int] | None = None
+    top_key: tuple[int, int, int, int] | None = None
     n_mentions = sum(t.is_mention for t in tokens)
     for p in phrases:
         for m in _matches(p, tokens):
-            covered = {id(t) for t in m.binding.values()}
+            # what the world has counts; something unknown is only bound when nothing else fits
+            covered = {id(t) for t in m.binding.values() if t.object is not None}
+            unknown = sum(1 for t in m.binding.values() if t.object is None)
             if len(covered) < n_mentions and states:
                 bound = {t.object for t in m.binding.values()}
                 for st in states:
                     for sm in _matches(st, tokens):
                         objs = {t.object for t in sm.binding.values()}
-                        if sm.skipped <= 2 and None not in objs and not (objs <= bound):
+                        if (
+                            sm.skipped <= 2
+                            and not sm.between
+                            and None not in objs
+                            and not (objs <= bound)
+                        ):
                             covered |= {id(t) for t in sm.binding.values()}
-            key = (len(covered), m.elements, -m.skipped)
+            key = (len(covered), -unknown, m.elements, -m.skipped)
             if top_key is None or key > top_key:
                 top, top_key = m, key
             if (best_key is None or key > best_key) and (admissible is None or admissible(m)):
@@ -589,7 +656,7 @@ def _statements(
             objs = {s: t.object for s, t in m.binding.items()}
             if any(v is None for v in objs.values()):
                 continue  # a statement about something the world lacks says nothing
-            if m.skipped > 2:
+            if m.skipped > 2 or m.between:
                 continue  # "X ... on Y" with words between is not a description of X
             if request is not None and set(objs.values()) <= bound and len(bound) > 1:
                 continue  # the request's own objects ("put X on Y"): asked, not stated
@@ -627,6 +694,7 @@ class GoalReading:
     rejected: tuple[tuple[str, str], ...] = ()
     reading: Reading | None = None
     method: str = "read"
+    unmet: tuple[str, ...] = ()  # requests none of whose readings is reachable
 
     def ok(self) -> bool:
         return self.goal is not None
@@ -640,6 +708,7 @@ class GoalReading:
             "candidates": [{"text": t, "score": s} for t, s in self.candidates[:12]],
             "n_candidates": len(self.candidates),
             "rejected": [{"text": t, "why": w} for t, w in self.rejected],
+            "unmet": list(self.unmet),
             "reading": self.reading.to_dict() if self.reading else None,
         }
 
@@ -823,6 +892,9 @@ def choose_goal(
     chosen: list[tuple[Formula, float]] = []
     failures: list[str] = []
     for req in reading.requests:
+        if req.unknown:
+            rejected.append((req.phrase, f"names {', '.join(req.unknown)}: not in the scene"))
+            continue
         pick: Formula | None = None
         for text in req.readings:
             f, why = space.parse(text)
@@ -857,7 +929,12 @@ def choose_goal(
     score = sum(q for _, q in chosen)
     candidates = _rank(goal, score, chosen, space, reading)
     return GoalReading(
-        goal, str(goal), candidates=candidates, rejected=tuple(rejected), reading=reading
+        goal,
+        str(goal),
+        candidates=candidates,
+        rejected=tuple(rejected),
+        reading=reading,
+        unmet=tuple(failures),
     )
 
 

@@ -45,10 +45,17 @@ __all__ = [
     "write_goal_bench",
 ]
 
-SPLITS = ("dev", "held-out", "blind")
+SPLITS = ("dev", "held-out")
 KINDS = ("paraphrase", "new-shape", "two-part", "missing", "steering")
 #: The item files and the split of their items (``goals.toml`` names each item's split).
-FILES = (("goals.toml", None), ("goals_heldout.toml", "held-out"), ("goals_blind.toml", "blind"))
+#: goals_heldout.toml and goals_blind.toml were held out until their first run on 2026-12-15
+#: (the README reports that run); the reader was tuned on them after, so they are dev now.
+FILES = (
+    ("goals.toml", None),
+    ("goals_heldout.toml", "dev"),
+    ("goals_blind.toml", "dev"),
+    ("goals_blind2.toml", "held-out"),
+)
 _FIELDS = {
     "split",
     "kind",
@@ -281,7 +288,7 @@ def markdown_table(outcomes: Sequence[GoalOutcome], *, model: str = "") -> str:
     lines = [
         f"Goal from the instruction{f' ({model})' if model else ''}",
         "",
-        "| method | " + " | ".join(splits) + " | held-out + blind outside templates "
+        "| method | " + " | ".join(splits) + " | held-out outside templates "
         "| stated relations read | alerts right | LLM calls/item | median s/item |",
         "|---|" + "---|" * len(splits) + "---|---|---|---|---|",
     ]
