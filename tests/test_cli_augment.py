@@ -34,3 +34,21 @@ def test_odd_instructions_get_a_message_or_no_goal_never_a_traceback(instruction
     captured = capsys.readouterr()
     text = " ".join((captured.out + captured.err).split())
     assert says in text and "Traceback" not in text
+
+
+@pytest.mark.parametrize(
+    ("instruction", "says"),
+    [("Bring me the red umbrella.", "'red umbrella'"), ("", "the instruction is empty")],
+)
+def test_run_with_an_impossible_instruction_alerts_at_once_saying_why(
+    instruction, says, tmp_path, capsys
+):
+    trace = tmp_path / "t.jsonl"
+    argv = ["run", "take_pillbox", "--instruction", instruction, "--trace", str(trace)]
+    assert main(argv) == 0
+    text = " ".join(capsys.readouterr().out.split())
+    assert "ended by alert after 1 steps" in text and "not judged" in text
+    from ialp.trace import read_trace
+
+    step = next(r for r in read_trace(trace) if r["kind"] == "step")
+    assert step["decision"]["action"] == "(alert)" and says in step["decision"]["reason"]

@@ -202,6 +202,11 @@ def cmd_run(args: argparse.Namespace, out: Console) -> int:
     from ialp.world import WORLDS
 
     task = get_task(args.task)
+    judged = args.instruction is None
+    if not judged:
+        from dataclasses import replace as _replace
+
+        task = _replace(task, instruction=args.instruction)
     settings = settings_from(args)
     cfg = settings.planner
     world = WORLDS.make(settings.world, **settings.world_options)
@@ -279,15 +284,18 @@ def cmd_run(args: argparse.Namespace, out: Console) -> int:
             if b is not None:
                 b.close()
     verdict = "[green]SUCCESS[/green]" if res.success else "[red]FAILURE[/red]"
+    reached = f"goal reached: {res.goal_reached}"
+    if not judged:  # the task's gold goal belongs to its own instruction
+        verdict, reached = "DONE", "not judged (--instruction replaced the task's own)"
     out.print(
-        f"{verdict}: ended by {res.ended_by} after {res.steps} steps; goal reached: "
-        f"{res.goal_reached}; {res.llm_calls} LLM calls; planning {res.planning_s:.1f} s; "
+        f"{verdict}: ended by {res.ended_by} after {res.steps} steps; {reached}; "
+        f"{res.llm_calls} LLM calls; planning {res.planning_s:.1f} s; "
         f"wall {time.perf_counter() - t_start:.1f} s"
     )
     out.print(f"trace: {trace}")
     episode_files(world, trace, frames=args.save_frames, out=out)
     world.close()
-    return 0 if res.success else 1
+    return 0 if res.success or not judged else 1
 
 
 def episode_files(world: Any, trace: Path, *, frames: bool, out: Console) -> None:
@@ -535,6 +543,10 @@ def register(sub: argparse._SubParsersAction, bsub: argparse._SubParsersAction) 
     )
     s.add_argument("--max-steps", type=int, help="step limit of the episode (default 25)")
     s.add_argument("--seed", type=int, default=0)
+    s.add_argument(
+        "--instruction",
+        help="another instruction for the task's scene (the episode is then not judged)",
+    )
     s.add_argument("--trace", help="trace file (default: runs/TASK-TIME.jsonl)")
     s.add_argument(
         "--save-frames",
