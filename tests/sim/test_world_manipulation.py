@@ -90,10 +90,10 @@ def test_adjust_drives_to_the_base_pose_the_inverted_map_proposes(world):
     world._detected.clear()
     world.mapper.forget_view()
     world.observe()
-    _r, obs = act(world, task, "(scan paper_box)")
+    _r, _obs = act(world, task, "(scan paper_box)")
     proposed = world.manip.propose_base("paper_box", world._robot.base)
     assert proposed
-    r, obs = act(world, task, "(adjust paper_box)")
+    r, _obs = act(world, task, "(adjust paper_box)")
     assert r.ok
     assert world.privileged()["adjust_to"] == [
         round(proposed[0].x, 2),

@@ -56,6 +56,7 @@ class HandGeometry:
     grasp_depth: float = 0.035
     mu: float = 0.5
     source: str = "default"
+    centre_by_width: bool = False  # hands on the sides: the centre lies width/2 behind the front
 
     def __post_init__(self) -> None:
         if not 0 < self.min_width < self.max_width <= 1.0:
@@ -285,8 +286,9 @@ def sample_grasps(
         ins[inb] = mask[ray[..., 0][inb], ray[..., 1][inb]]
         exits = np.argmax(~ins, axis=1)
         closed = ins.all(axis=1)
+        before = len(found)
         for r, i in enumerate(picks):
-            if len(found) >= 3 * keep:
+            if len(found) - before >= keep:  # enough from this approach
                 break
             k = int(exits[r])
             if closed[r]:
@@ -359,6 +361,9 @@ def _place_hand(
     first, last = float(along.min()), float(along.max())
     extent = last - first
     axis_point = mid[0] * u + mid[1] * v
+    if hand.centre_by_width:  # a one-view cloud shows the front: assume depth ≈ width
+        pos = axis_point + a * (first + width / 2)
+        return (pos, width / 2) if _clear(scene, hand, pos, a, g, b, width) else "collision"
     for depth in (hand.grasp_depth, 0.025, 0.015):
         depth = min(depth, max(0.005, extent / 2))
         pos = axis_point + a * (first + depth)

@@ -88,6 +88,8 @@ class ManipulationPerception:
         min_points: int = 25,
         free: Callable[[np.ndarray], np.ndarray] | None = None,
         goal: Callable[[str], Sequence[float] | None] | None = None,
+        arm_points: Callable[[str, np.ndarray, np.ndarray], np.ndarray] | None = None,
+        link_radius: float = 0.045,
     ) -> None:
         self.mapper = mapper
         self.clouds = clouds
@@ -102,6 +104,8 @@ class ManipulationPerception:
         self.min_points = min_points
         self.free = free
         self.goal = goal
+        self.arm_points = arm_points
+        self.link_radius = link_radius
         self.held: str | None = None
         self.held_size: tuple[float, float] | None = None  # footprint radius, height
         self.chosen_grasp: dict[str, Choice] = {}
@@ -147,7 +151,7 @@ class ManipulationPerception:
         )
         if k == "heavy":  # both hands from the sides: keep the grasps closing across the base
             res = GraspResult(
-                tuple(g for g in res.grasps if g.kind == "side"),
+                tuple(g for g in res.grasps if g.kind == "side" and abs(g.closing[2]) < 0.3),
                 res.points,
                 res.pairs,
                 res.rejected,
@@ -264,6 +268,13 @@ class ManipulationPerception:
             res = self.surface(name, prefer)
             self.release[name] = res
             if not res.ok:
+                seen = len(self.cloud(name, scene=False)[0])
+                if seen < 4 * self.min_points:  # not seen closely yet: the domain's convention
+                    return Verdict(
+                        True,
+                        {"observed": False, "points": seen, "reason": res.reason},
+                        0.5,
+                    )
                 return Verdict(False, {"reason": res.reason}, 0.8)
             s = res.chosen
             ev = {
@@ -291,23 +302,31 @@ class ManipulationPerception:
             ]
         if k == "heavy":
             out = []
+            obj, _s, _k = self.cloud(name, scene=False)
+            top = float(obj[:, 2].max()) if len(obj) else 0.0
             for g in self.grasps(name, pose).grasps:
                 if len(self.arms) < 2:
                     break
                 p, a, c = np.array(g.position), np.array(g.approach), np.array(g.closing)
+                c = np.array([c[0], c[1], 0.0]) / (np.linalg.norm(c[:2]) or 1.0)
                 left = np.array([-a[1], a[0], 0.0])  # the base's left, facing the object
                 side = c if c @ left > 0 else -c
-                pr = p - side * g.width / 2
-                pl = p + side * g.width / 2
-                out.append(
-                    Choice(
-                        ("right", "left"),
-                        (tuple(pr), tuple(pl)),
-                        (tuple(side), tuple(-side)),
-                        g,
-                        0.1,
+                p[2] = max(p[2], top - 0.045)  # grip near the rim, 1 cm into the wall
+                pr = p - side * (g.width / 2 - 0.01)
+                pl = p + side * (g.width / 2 - 0.01)
+                for tilt in (0.0, 1.0):  # straight in from the sides, then from above the rim
+                    ar = side + tilt * np.array([0.0, 0.0, -1.0])
+                    al = -side + tilt * np.array([0.0, 0.0, -1.0])
+                    ar, al = ar / np.linalg.norm(ar), al / np.linalg.norm(al)
+                    out.append(
+                        Choice(
+                            ("right", "left"),
+                            (tuple(pr), tuple(pl)),
+                            (tuple(ar), tuple(al)),
+                            g,
+                            0.1,
+                        )
                     )
-                )
             return out
         if k == "openable":
             h = self.handle(name, pose)
@@ -389,12 +408,15 @@ class ManipulationPerception:
         choices = self.targets(name, pose)
         if not choices:
             why = "nothing to reach: no grasp, handle or free place"
-            if (
+            ev0: dict[str, Any] = {"from": frm}
+            seen = len(self.cloud(name, scene=False)[0])
+            if seen < 4 * self.min_points or (
                 self.kind(name) in ("item", "heavy")
                 and self.grasps(name, pose).points < self.min_points
             ):
-                why = "not seen closely yet: no grasp to reach"
-            v = Verdict(False, {"reason": why, "from": frm}, 0.7)
+                why = "not seen closely yet: nothing to reach for"
+                ev0["observed"] = False
+            v = Verdict(False, {"reason": why, **ev0}, 0.7)
             self._reach[ck] = v
             return v
         score = self.map_scores(choices, pose)
@@ -405,6 +427,7 @@ class ManipulationPerception:
             self._reach[ck] = v
             return v
         base = np.asarray(pose, float)
+        hits = 0
         for i in order[: self.confirm]:
             ch = choices[i]
             ok = True
@@ -414,6 +437,10 @@ class ManipulationPerception:
                 r = self.ik(arm, p, a, base)
                 if not r.ok or (pre > 0 and not self.ik(arm, p - pre * a, a, base).ok):
                     ok = False
+                    break
+                if self._arm_hits(name, arm, r.q, base):
+                    ok = False
+                    hits += 1
                     break
             if ok:
                 self.chosen_grasp[name] = ch
@@ -428,9 +455,33 @@ class ManipulationPerception:
                 v = Verdict(True, ev, 0.95)
                 self._reach[ck] = v
                 return v
-        v = Verdict(False, {**ev, "reason": "IK found no solution for the best map cells"}, 0.8)
+        why = "IK found no solution for the best map cells"
+        if hits:
+            why = f"the arm would hit the scene's points at {hits} IK solution(s)"
+        v = Verdict(False, {**ev, "reason": why}, 0.8)
         self._reach[ck] = v
         return v
+
+    def _arm_hits(self, name: str, arm: str, q: np.ndarray, base: np.ndarray) -> bool:
+        """Whether the arm at ``q`` passes within ``link_radius`` of scene points other than
+        the target's (for an item, also not its support: points below its bottom)."""
+        if self.arm_points is None:
+            return False
+        from scipy.spatial import cKDTree
+
+        pts = np.asarray(self.arm_points(arm, q, base), float)
+        r = self.link_radius
+        scene, owner = self.clouds.around(pts.min(0) - r, pts.max(0) + r)
+        key = self._key(name)
+        if key is not None and key in self.clouds._index:
+            obj = self.clouds.instance(key)
+            scene = scene[owner != self.clouds._index[key]]
+            if self.kind(name) in ("item", "heavy") and len(obj):
+                scene = scene[scene[:, 2] > obj[:, 2].min() + 0.01]
+        if not len(scene):
+            return False
+        d, _ = cKDTree(pts).query(scene, distance_upper_bound=r)
+        return bool(np.isfinite(d).sum() >= 3)
 
     def ordered_choices(
         self, name: str, pose: Sequence[float], *, every: bool = False
@@ -450,23 +501,46 @@ class ManipulationPerception:
             order = [first] + [c for c in order if c != first]
         return order
 
-    def propose_base(self, name: str, pose: Sequence[float]) -> list[BasePose]:
+    def propose_base(self, name: str, pose: Sequence[float], *, confirm: int = 8) -> list[BasePose]:
         """Base poses from which ``name`` becomes reachable (the inverted map), nearest the
-        robot's pose first, only where the robot's map says the base fits."""
+        robot's pose first, only where the robot's map says the base fits; the first of the
+        nearest ``confirm`` that IK confirms for every hand is moved to the front."""
         choices = self.targets(name, pose)
         if not choices:
             return []
-        out: list[BasePose] = []
         for ch in choices[:3]:
-            p = np.asarray(ch.positions[0])
-            a = np.asarray(ch.approaches[0])
-            maps = [self.maps[arm] for arm in ch.arms[:1]]
-            out += base_poses(
-                maps, p, a[None, :], free=self.free, near=(pose[0], pose[1]), spread=self.spread
-            )
-            if out:
-                break
-        return out
+            found = self._base_poses_for(ch, pose)
+            for k, b in enumerate(found[:confirm]):
+                base = np.array([b.x, b.y, b.yaw])
+                if all(
+                    self.ik(arm, np.asarray(p), np.asarray(a), base).ok
+                    and (
+                        ch.pre <= 0
+                        or self.ik(
+                            arm, np.asarray(p) - ch.pre * np.asarray(a), np.asarray(a), base
+                        ).ok
+                    )
+                    for arm, p, a in zip(ch.arms, ch.positions, ch.approaches, strict=True)
+                ):
+                    self.chosen_grasp[name] = ch  # what the grasp tries first from there
+                    return [b, *found[:k], *found[k + 1 :]]
+        return self._base_poses_for(choices[0], pose)
+
+    def _base_poses_for(self, ch: Choice, pose: Sequence[float]) -> list[BasePose]:
+        """The inverted map's base poses for every hand of ``ch``."""
+        others = [
+            (self.maps[arm], np.asarray(q), np.asarray(b))
+            for arm, q, b in zip(ch.arms[1:], ch.positions[1:], ch.approaches[1:], strict=True)
+        ]
+        return base_poses(
+            [self.maps[ch.arms[0]]],
+            np.asarray(ch.positions[0]),
+            np.asarray(ch.approaches[0])[None, :],
+            free=self.free,
+            near=(pose[0], pose[1]),
+            spread=self.spread,
+            also=others,
+        )
 
     def picked(self, name: str, size: tuple[float, float] | None) -> None:
         """The hand closed on ``name``: its points leave the cloud and its size is kept."""
@@ -492,4 +566,5 @@ def _bimanual() -> HandGeometry:
         palm_depth=0.0,
         grasp_depth=0.0,
         source="both hands",
+        centre_by_width=True,
     )

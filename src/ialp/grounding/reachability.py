@@ -458,11 +458,14 @@ def base_poses(
     yaws: int = 36,
     threshold: int = 1,
     spread: int = 0,
+    also: Sequence[tuple[ReachabilityMap, np.ndarray, np.ndarray]] = (),
 ) -> list[BasePose]:
     """The inverted map: base poses (x, y, yaw on the floor) from which the grasping frame
     reaches ``target`` (world) along one of ``approaches`` (K x 3, world) in some arm's map
     with at least ``threshold`` samples. ``free(xy)`` (N x 2 -> N bool) keeps the poses where
-    the base fits; ``near`` (x, y) orders them by distance from there, ties by manipulability;
+    the base fits; ``also`` lists more (map, point, approach) that must be reached from the
+    same pose (the other hand of a two-handed grasp); ``near`` (x, y) orders them by distance
+    from there, ties by manipulability;
     without it, best manipulability first (with it: by 10 cm rings of distance, then
     manipulability)."""
     target = np.asarray(target, float)
@@ -490,6 +493,14 @@ def base_poses(
             better = man > best_m
             best_m = np.where(better & (n >= threshold), man, best_m)
             best_n = np.maximum(best_n, n)
+    for m, p, a in also:  # more hands that must reach from the same base pose
+        p, a = np.asarray(p, float), np.asarray(a, float)
+        dx, dy = p[0] - bx, p[1] - by
+        lp = np.stack([c * dx + s * dy, -s * dx + c * dy, np.full(len(bx), p[2])], 1)
+        la = np.stack([c * a[0] + s * a[1], -s * a[0] + c * a[1], np.full(len(bx), a[2])], 1)
+        n, man = m.lookup(lp, la, spread=spread)
+        best_n = np.where(n >= threshold, best_n, 0)
+        best_m = np.minimum(best_m, man)
     keep = np.flatnonzero((best_n >= threshold) & (best_m > 0))
     if near is not None:  # the nearest 10 cm ring first, the best manipulability within it
         d = np.hypot(bx[keep] - near[0], by[keep] - near[1])

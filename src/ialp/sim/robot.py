@@ -25,6 +25,7 @@ import site
 import sys
 import xml.etree.ElementTree as ET
 from dataclasses import dataclass
+from itertools import pairwise
 from pathlib import Path
 from typing import TYPE_CHECKING
 
@@ -170,9 +171,24 @@ class Kinematics:
         self.model: pinocchio.Model = pin.buildReducedModel(full, lock, pin.neutral(full))
         self.data = self.model.createData()
         self.frame = self.model.getFrameId(self.spec.grasp_frame(arm))
+        tool = f"arm_{arm}_tool_link" if len(self.spec.arms) > 1 else "arm_tool_link"
+        self._tool = self.model.getFrameId(tool)
         self.lower = np.array(self.model.lowerPositionLimit)
         self.upper = np.array(self.model.upperPositionLimit)
         self._pin = pin
+
+    def arm_points(self, q: np.ndarray, step: float = 0.03) -> np.ndarray:
+        """Points along the arm from the upper arm to the wrist (base frame, spaced ``step``)
+        at joint positions ``q``: the links a collision check of an IK solution tests."""
+        pin = self._pin
+        pin.framesForwardKinematics(self.model, self.data, np.asarray(q, float))
+        nodes = [np.array(self.data.oMi[j].translation) for j in range(4, self.model.njoints)]
+        nodes.append(np.array(self.data.oMf[self._tool].translation))
+        out = [nodes[0]]
+        for a, b in pairwise(nodes):
+            n = max(1, int(np.linalg.norm(b - a) / step))
+            out += [a + (b - a) * k / n for k in range(1, n + 1)]
+        return np.array(out)
 
     def fk(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Position and rotation of the grasping frame in the base frame."""

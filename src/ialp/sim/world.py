@@ -846,10 +846,16 @@ class SimWorld:
             hands=hands,
             maps=maps,
             ik=lambda arm, p, a, base: self.ik(arm, p, a, base=base),
+            arm_points=self._arm_points,
             kind=self._kind,
             free=free,
             goal=self._move_goal,
         )
+
+    def _arm_points(self, arm: str, q: np.ndarray, base: np.ndarray) -> np.ndarray:
+        """Points along ``arm`` at joints ``q`` in the world, from the base pose ``base``."""
+        pts = self._kin[arm].arm_points(q)
+        return pts @ self._base_T(base)[:3, :3].T + self._base_T(base)[:3, 3]
 
     def _move_goal(self, name: str) -> tuple[float, float, float] | None:
         """The base pose ``move`` would drive to for ``name`` (the robot's own A* goal)."""
