@@ -298,7 +298,7 @@ def cmd_bench_grounding(args: argparse.Namespace, out: Console) -> int:
 
     preds = [p.strip() for p in args.predicates.split(",") if p.strip()]
     scenes = [s.strip() for s in args.scenes.split(",") if s.strip()]
-    conditions = [(0.0, 0.0), (args.miss_rate, args.confusion_rate)]
+    conditions = list(dict.fromkeys([(0.0, 0.0), (args.miss_rate, args.confusion_rate)]))
     reports = []
     out_dir = Path(args.out)
     with Progress(console=out) as progress:
@@ -320,6 +320,11 @@ def cmd_bench_grounding(args: argparse.Namespace, out: Console) -> int:
                     progress=lambda bar=bar: progress.advance(bar),
                 )
             )
+    if set(preds) & {"graspable", "reachable", "placeable"} and args.reach_samples:
+        from ialp.bench.grounding import measure_reach_map
+
+        out.print(f"building a reachability map of {args.reach_samples:,} samples (timed)...")
+        reports[0].extra["reach_map"] = measure_reach_map(args.reach_samples)
     text = markdown(
         reports, scenes=scenes, seeds=args.seeds, poses=args.poses, first_seed=args.first_seed
     )
@@ -332,7 +337,9 @@ def cmd_bench_grounding(args: argparse.Namespace, out: Console) -> int:
 
 def register_grounding(bsub: argparse._SubParsersAction) -> None:
     b = bsub.add_parser(
-        "grounding", help="map perception's find/at/detected against the simulator's truth"
+        "grounding",
+        help="map perception's find/at/detected (or graspable/reachable/placeable) against "
+        "the simulator's truth",
     )
     b.add_argument("--predicates", default="find,at,detected")
     b.add_argument("--scenes", default="room,studio")
@@ -347,5 +354,12 @@ def register_grounding(bsub: argparse._SubParsersAction) -> None:
     b.add_argument("--miss-rate", type=float, default=0.1, help="faulty condition's misses")
     b.add_argument("--confusion-rate", type=float, default=0.05, help="and its confusions")
     b.add_argument("--lookup", default="minilm", help="minilm (default) or words")
+    b.add_argument(
+        "--reach-samples",
+        type=int,
+        default=2_000_000,
+        help="with graspable/reachable/placeable: build a reachability map of this many "
+        "samples afresh and time it and its lookups (0: skip)",
+    )
     b.add_argument("--out", default="runs/bench", help="output folder")
     b.set_defaults(func=cmd_bench_grounding)

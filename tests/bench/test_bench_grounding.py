@@ -61,3 +61,41 @@ def test_the_command_writes_its_tables(tmp_path, capsys):
     assert "ms per step" in out and "seeds 100–100" in out
     errors = [json.loads(x) for x in (tmp_path / "grounding-errors.jsonl").read_text().splitlines()]
     assert all(e["seed"] == 100 for e in errors)  # the held-out seeds really are used
+
+
+def test_manipulation_predicates_are_judged_by_what_the_simulator_does(tmp_path):
+    rep = run_grounding(
+        predicates=("graspable", "reachable", "placeable"),
+        scenes=("room",),
+        seeds=1,
+        poses=1,
+        lookup="words",
+        pictures=tmp_path,
+    )
+    assert set(rep.counts) == {
+        "graspable",
+        "reachable",
+        "placeable",
+        "reachable from the move pose",
+    }
+    assert rep.counts["graspable"].n > 0 and rep.counts["placeable"].n > 0
+    assert len(rep.step_seconds) == 1
+    assert {"chosen_grasp_tried", "unobserved_prior", "far_unobserved_left_out"} <= set(rep.extra)
+    for e in rep.errors:  # every disagreement carries its evidence
+        assert e["atom"].startswith("(") and "evidence" in e
+    folder = next((tmp_path / "manipulation").iterdir())
+    assert {p.name for p in folder.iterdir()} >= {"reachability.png", "surface.png"}
+
+
+def test_map_and_manipulation_predicates_are_run_apart():
+    with pytest.raises(ConfigError, match="separately"):
+        run_grounding(predicates=("find", "graspable"))
+
+
+def test_the_reachability_map_is_timed():
+    from ialp.bench.grounding import measure_reach_map
+
+    r = measure_reach_map(samples=20_000)
+    assert r["samples"] == 20_000 and r["cells"] > 0
+    assert r["build_s"] > 0 and r["lookups_per_s"] > 0 and r["lookups6_per_s"] > 0
+    assert 0.0 < r["hit_rate_of_new_samples"] < 1.0

@@ -28,7 +28,7 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["GroundingReport", "run_grounding"]
+__all__ = ["GroundingReport", "measure_reach_map", "run_grounding"]
 
 PREDICATES = ("find", "at", "detected")
 
@@ -69,6 +69,7 @@ class GroundingReport:
     counts: dict[str, Counts] = field(default_factory=dict)
     step_seconds: list[float] = field(default_factory=list)
     errors: list[dict[str, Any]] = field(default_factory=list)
+    extra: dict[str, Any] = field(default_factory=dict)
 
     def rows(self) -> list[dict[str, Any]]:
         return [
@@ -117,16 +118,36 @@ def run_grounding(
     pictures: Path | None = None,
     progress: Any = None,
 ) -> GroundingReport:
+    from ialp.bench.grounding_manip import MANIPULATION, run_manipulation
     from ialp.errors import ConfigError
     from ialp.sim import perception as sim_perception
     from ialp.sim.world import SimConfig, SimWorld
     from ialp.tasks import get_task
 
-    unknown = sorted(set(predicates) - set(PREDICATES))
+    unknown = sorted(set(predicates) - set(PREDICATES) - set(MANIPULATION))
     if unknown:
         raise ConfigError(
             f"bench grounding: unknown predicate(s) {', '.join(unknown)}; accepted: "
-            + ", ".join(PREDICATES)
+            + ", ".join((*PREDICATES, *MANIPULATION))
+        )
+    if set(predicates) <= set(MANIPULATION):
+        return run_manipulation(
+            scenes=scenes,
+            seeds=seeds,
+            poses=poses,
+            predicates=predicates,
+            miss_rate=miss_rate,
+            confusion_rate=confusion_rate,
+            lookup=lookup,
+            task=task,
+            first_seed=first_seed,
+            pictures=None if pictures is None else pictures / "manipulation",
+            progress=progress,
+        )
+    if set(predicates) & set(MANIPULATION):
+        raise ConfigError(
+            "bench grounding: run find/at/detected and graspable/reachable/placeable "
+            "separately (they are judged with different protocols)"
         )
     cond = f"miss {miss_rate:g}, confusion {confusion_rate:g}"
     report = GroundingReport(cond, {p: Counts() for p in predicates})
@@ -208,11 +229,18 @@ def markdown(
     poses: int,
     first_seed: int = 0,
 ) -> str:
+    manip = any(p in ("graspable", "reachable", "placeable") for r in reports for p in r.counts)
+    protocol = (
+        "targets drawn among the items, openables and surfaces, the robot near its move pose "
+        "(one time in three 25-50 cm further back), every judged atom over the task's 14 objects"
+        if manip
+        else "every atom over the task's 14 objects"
+    )
     lines = [
         f"Grounding predicates from the robot's map against the simulator's truth: scenes "
         f"{', '.join(scenes)}, seeds {first_seed}–{first_seed + seeds - 1} each (seed 0 as "
         f"written, other seeds with the portable objects moved), {poses} robot poses per seed, "
-        "every atom over the task's 14 objects.",
+        f"{protocol}.",
         "",
         "| recognition | predicate | atoms | true | precision | recall |",
         "|---|---|---|---|---|---|",
@@ -227,9 +255,27 @@ def markdown(
     for rep in reports:
         if rep.step_seconds:
             lines.append(
-                f"{rep.condition}: the three predicates over 14 objects take "
+                f"{rep.condition}: the {', '.join(rep.counts)} predicates over 14 objects take "
                 f"{1000 * statistics.median(rep.step_seconds):.0f} ms per step (median; "
                 f"max {1000 * max(rep.step_seconds):.0f} ms)."
+            )
+        ex = rep.extra
+        if ex.get("chosen_grasp_tried"):
+            lines.append(
+                f"{rep.condition}: the grasp or handle graspable chose lifted or opened the "
+                f"target in {ex['chosen_grasp_lifted']}/{ex['chosen_grasp_tried']} judged "
+                f"cases; {ex.get('unobserved_prior', 0)} judged atoms were answered by the "
+                "convention for objects not seen closely yet; "
+                f"{ex.get('far_unobserved_left_out', 0)} far reachable atoms of unseen objects "
+                "were left out."
+            )
+        if ex.get("reach_map"):
+            r = ex["reach_map"]
+            lines.append(
+                f"Reachability map ({r['arm']} arm, {r['samples']:,} joint samples, "
+                f"{r['cells']:,} cells): built in {r['build_s']:.1f} s; lookup "
+                f"{r['lookups_per_s']:,.0f} poses/s (roll-free), "
+                f"{r['lookups6_per_s']:,.0f} poses/s (6D)."
             )
     return "\n".join(lines) + "\n"
 
@@ -250,3 +296,34 @@ def write(reports: Sequence[GroundingReport], out: Path, text: str) -> dict[str,
             for e in rep.errors:
                 fh.write(json.dumps({"condition": rep.condition, **e}, default=str) + "\n")
     return paths
+
+
+def measure_reach_map(
+    samples: int = 2_000_000, robot: str = "tiago_dual", arm: str = "right"
+) -> dict[str, Any]:
+    """Build the reachability map afresh (not from the cache) and time it, and time lookups of
+    a million poses drawn from other joint samples."""
+    from ialp.grounding.reachability import Chain, ReachParams, build_map
+    from ialp.sim.robot import Kinematics
+
+    kin = Kinematics(robot, arm)
+    chain = Chain(kin.model, kin.frame)
+    m = build_map(chain, ReachParams(samples=samples))
+    rng = np.random.default_rng(12345)
+    q = rng.uniform(chain.lower, chain.upper, (1_000_000, len(chain.lower)))
+    pos, rot = chain.fk(q)
+    t = time.perf_counter()
+    n, _ = m.lookup(pos, rot[:, :, 0])
+    roll_free = time.perf_counter() - t
+    t = time.perf_counter()
+    m.lookup(pos, rot[:, :, 0], rot)
+    six = time.perf_counter() - t
+    return {
+        "arm": arm,
+        "samples": samples,
+        "cells": len(m),
+        "build_s": m.build_seconds,
+        "lookups_per_s": len(pos) / roll_free,
+        "lookups6_per_s": len(pos) / six,
+        "hit_rate_of_new_samples": float((n > 0).mean()),
+    }

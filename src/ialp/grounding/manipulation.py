@@ -89,7 +89,7 @@ class ManipulationPerception:
         free: Callable[[np.ndarray], np.ndarray] | None = None,
         goal: Callable[[str], Sequence[float] | None] | None = None,
         arm_points: Callable[[str, np.ndarray, np.ndarray], np.ndarray] | None = None,
-        link_radius: float = 0.045,
+        link_radius: float = 0.05,
     ) -> None:
         self.mapper = mapper
         self.clouds = clouds
@@ -470,6 +470,7 @@ class ManipulationPerception:
         from scipy.spatial import cKDTree
 
         pts = np.asarray(self.arm_points(arm, q, base), float)
+        pts = pts[np.linalg.norm(pts - pts[-1], axis=1) > 0.06]  # the hand meets X there
         r = self.link_radius
         scene, owner = self.clouds.around(pts.min(0) - r, pts.max(0) + r)
         key = self._key(name)

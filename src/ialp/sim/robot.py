@@ -178,12 +178,14 @@ class Kinematics:
         self._pin = pin
 
     def arm_points(self, q: np.ndarray, step: float = 0.03) -> np.ndarray:
-        """Points along the arm from the upper arm to the wrist (base frame, spaced ``step``)
-        at joint positions ``q``: the links a collision check of an IK solution tests."""
+        """Points along the arm from the upper arm through the wrist to the grasping frame
+        (base frame, spaced ``step``) at joint positions ``q``: the links a collision check of
+        an IK solution tests."""
         pin = self._pin
         pin.framesForwardKinematics(self.model, self.data, np.asarray(q, float))
         nodes = [np.array(self.data.oMi[j].translation) for j in range(4, self.model.njoints)]
         nodes.append(np.array(self.data.oMf[self._tool].translation))
+        nodes.append(np.array(self.data.oMf[self.frame].translation))
         out = [nodes[0]]
         for a, b in pairwise(nodes):
             n = max(1, int(np.linalg.norm(b - a) / step))
