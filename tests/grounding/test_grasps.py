@@ -74,11 +74,13 @@ def test_nan_points_are_left_out():
 
 
 def test_the_hand_is_measured_from_the_robot_model():
-    hand = HandGeometry.from_model("tiago_dual", "right")
+    from ialp.sim.robot import hand_geometry
+
+    hand = hand_geometry("tiago_dual", "right")
     assert 0.08 <= hand.max_width <= 0.15  # the hey5 hand wraps objects up to about 11 cm
     assert hand.source.startswith("tiago_dual")
     assert hand.span > 0.03 and hand.finger_reach > 0
-    left = HandGeometry.from_model("tiago_dual", "left")
+    left = hand_geometry("tiago_dual", "left")
     assert left.max_width == pytest.approx(hand.max_width, abs=1e-3)
 
 

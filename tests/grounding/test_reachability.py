@@ -16,9 +16,8 @@ from ialp.grounding.reachability import (
     base_poses,
     build_map,
     cache_dir,
-    load_or_build,
 )
-from ialp.sim.robot import Kinematics
+from ialp.sim.robot import Kinematics, reachability_map
 
 SMALL = ReachParams(samples=20_000)
 
@@ -72,21 +71,21 @@ def test_lookup_checks_its_input(small_map):
 
 
 def test_the_cache_is_reused_and_rebuilt_when_corrupt_or_stale(tmp_path, caplog):
-    m1 = load_or_build("tiago_dual", "right", SMALL, directory=tmp_path)
+    m1 = reachability_map("tiago_dual", "right", SMALL, directory=tmp_path)
     files = list(tmp_path.glob("reach-tiago_dual-right-*.npz"))
     assert len(files) == 1
-    m2 = load_or_build("tiago_dual", "right", SMALL, directory=tmp_path)
+    m2 = reachability_map("tiago_dual", "right", SMALL, directory=tmp_path)
     assert m2.key == m1.key and m2.build_seconds == pytest.approx(m1.build_seconds)
     assert np.array_equal(m1.cells, m2.cells)
     files[0].write_bytes(b"not a map")
     with caplog.at_level(logging.WARNING, logger="ialp.grounding.reachability"):
-        m3 = load_or_build("tiago_dual", "right", SMALL, directory=tmp_path)
+        m3 = reachability_map("tiago_dual", "right", SMALL, directory=tmp_path)
     assert "unreadable" in caplog.text and np.array_equal(m3.cells, m1.cells)
     caplog.clear()
     stale = ReachabilityMap(SMALL, m1.cells, m1.counts, m1.manip, key="an-older-model")
     stale.save(files[0])
     with caplog.at_level(logging.WARNING, logger="ialp.grounding.reachability"):
-        m4 = load_or_build("tiago_dual", "right", SMALL, directory=tmp_path)
+        m4 = reachability_map("tiago_dual", "right", SMALL, directory=tmp_path)
     assert "stale" in caplog.text and m4.key == m1.key
     assert ReachabilityMap.load(files[0]).key == m1.key  # the rebuilt map replaced it
 

@@ -37,7 +37,7 @@ from typing import Any
 
 import numpy as np
 
-from ialp.bench.grounding import Counts, GroundingReport
+from ialp.bench.grounding_counts import Counts, GroundingReport
 
 __all__ = ["MANIPULATION", "run_manipulation"]
 

@@ -29,6 +29,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -74,20 +75,24 @@ class HandGeometry:
 
     @classmethod
     def from_model(
-        cls, robot: str = "tiago_dual", arm: str = "right", wrap: float = 0.75
+        cls,
+        urdf: str | Path,
+        grasp_frame: str,
+        hand_prefix: str,
+        *,
+        wrap: float = 0.75,
+        source: str = "",
     ) -> HandGeometry:
-        """Measure the hand of ``robot``'s ``arm`` from its URDF with Pinocchio: fingertips and
-        thumb tip with the hand open and closed (the closure the simulated hand uses), in the
-        grasping frame. A wrap grasp holds an object up to ``wrap`` of the gap the closing
-        fingers and thumb sweep."""
+        """Measure a hand from its robot's URDF with Pinocchio: fingertips (``*flex_3*``
+        links) and thumb tip (``*thumb_flex_2*``) under ``hand_prefix`` with the hand open and
+        closed (the closure the simulated hand uses: flex joints 0.79 rad, thumb abduction
+        1.2 rad), in ``grasp_frame``. A wrap grasp holds an object up to ``wrap`` of the gap
+        the closing fingers and thumb sweep."""
         import pinocchio as pin
 
-        from ialp.sim.robot import description_dir, robot_spec
-
-        spec = robot_spec(robot)
-        model = pin.buildModelFromUrdf(str(description_dir() / spec.urdf))
+        model = pin.buildModelFromUrdf(str(urdf))
         data = model.createData()
-        prefix = spec.hand_prefix(arm)
+        prefix = hand_prefix
         tips = [
             f.name
             for f in model.frames
@@ -96,8 +101,10 @@ class HandGeometry:
             and ("flex_3" in f.name or "thumb_flex_2" in f.name)
         ]
         if not tips:
-            raise ConfigError(f"{robot}: no fingertip links under {prefix!r} in the model")
-        grasp = model.getFrameId(spec.grasp_frame(arm))
+            raise ConfigError(f"{urdf}: no fingertip links under {prefix!r} in the model")
+        if not model.existFrame(grasp_frame):
+            raise ConfigError(f"{urdf}: no frame {grasp_frame!r} in the model")
+        grasp = model.getFrameId(grasp_frame)
         where = {}
         for c in (0.0, 1.0):
             q = pin.neutral(model)
@@ -124,7 +131,7 @@ class HandGeometry:
             finger_reach=round(float(closed[:, 0].max()) + 0.035, 4),
             finger_back=round(max(0.01, -float(closed[:, 0].min())), 4),
             span=round(float(np.ptp(opened[:, 2])) / 2, 4),
-            source=f"{robot}:{prefix}*",
+            source=source or f"{Path(urdf).stem}:{prefix}*",
         )
 
 

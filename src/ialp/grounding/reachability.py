@@ -389,30 +389,30 @@ def cache_dir() -> Path:
     return Path(base) / "ialp"
 
 
-def map_key(model_text: bytes, arm: str, params: ReachParams) -> str:
-    """The cache key: the robot model's bytes, the arm, the parameters and the format."""
+def map_key(model_text: bytes, name: str, params: ReachParams) -> str:
+    """The cache key: the robot model's bytes, the map's name, the parameters, the format."""
     h = hashlib.sha256(model_text)
-    h.update(json.dumps({"arm": arm, "params": asdict(params), "format": FORMAT}).encode())
+    h.update(json.dumps({"name": name, "params": asdict(params), "format": FORMAT}).encode())
     return h.hexdigest()[:24]
 
 
 def load_or_build(
-    robot: str,
-    arm: str,
+    model: Any,
+    frame_id: int,
+    model_text: bytes,
+    name: str,
     params: ReachParams | None = None,
     *,
     directory: Path | None = None,
     progress: Callable[[int, int], None] | None = None,
 ) -> ReachabilityMap:
-    """The map of ``robot``'s ``arm`` from the cache, built (and cached) when the file is
-    missing, unreadable or stale (another model or other parameters: logged)."""
-    from ialp.sim.robot import Kinematics, description_dir
-
+    """The map of the chain from ``model``'s root to ``frame_id`` (a reduced Pinocchio model
+    of one arm), named ``name`` (robot and arm), from the cache, built (and cached) when the
+    file is missing, unreadable or stale (built from another model text or other parameters:
+    logged). ``model_text`` (the URDF's bytes) keys the cache."""
     params = params or ReachParams()
-    kin = Kinematics(robot, arm)
-    model_text = (description_dir() / kin.spec.urdf).read_bytes()
-    key = map_key(model_text, arm, params)
-    path = (directory or cache_dir()) / f"reach-{robot}-{arm}-{params.samples}.npz"
+    key = map_key(model_text, name, params)
+    path = (directory or cache_dir()) / f"reach-{name}-{params.samples}.npz"
     if path.exists():
         try:
             m = ReachabilityMap.load(path)
@@ -427,10 +427,8 @@ def load_or_build(
         except ConfigError as e:
             log.warning("%s: rebuilding", e)
     else:
-        log.info(
-            "building the reachability map of %s %s arm (%d samples)", robot, arm, params.samples
-        )
-    m = build_map(Chain(kin.model, kin.frame), params, key=key, progress=progress)
+        log.info("building the reachability map %s (%d samples)", name, params.samples)
+    m = build_map(Chain(model, frame_id), params, key=key, progress=progress)
     try:
         m.save(path)
     except OSError as e:  # a read-only cache: keep the map in memory

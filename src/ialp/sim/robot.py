@@ -27,7 +27,7 @@ import xml.etree.ElementTree as ET
 from dataclasses import dataclass
 from itertools import pairwise
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -38,7 +38,16 @@ if TYPE_CHECKING:
 
 log = logging.getLogger(__name__)
 
-__all__ = ["ROBOTS", "IKResult", "Kinematics", "RobotSpec", "description_dir", "mujoco_urdf"]
+__all__ = [
+    "ROBOTS",
+    "IKResult",
+    "Kinematics",
+    "RobotSpec",
+    "description_dir",
+    "hand_geometry",
+    "mujoco_urdf",
+    "reachability_map",
+]
 
 
 @dataclass(frozen=True)
@@ -257,3 +266,36 @@ class Kinematics:
             if best is None or err < best.error:
                 best = IKResult(False, q, err, iters)
         return best  # type: ignore[return-value]  # one start at least
+
+
+def hand_geometry(robot: str = "tiago_dual", arm: str = "right") -> Any:
+    """The hand of ``robot``'s ``arm`` measured from its URDF
+    (:meth:`ialp.grounding.grasps.HandGeometry.from_model`)."""
+    from ialp.grounding.grasps import HandGeometry
+
+    spec = robot_spec(robot)
+    return HandGeometry.from_model(
+        description_dir() / spec.urdf,
+        spec.grasp_frame(arm),
+        spec.hand_prefix(arm),
+        source=f"{robot}:{spec.hand_prefix(arm)}*",
+    )
+
+
+def reachability_map(
+    robot: str = "tiago_dual",
+    arm: str = "right",
+    params: Any = None,
+    *,
+    directory: Path | None = None,
+    progress: Any = None,
+) -> Any:
+    """The cached reachability map of ``robot``'s torso and ``arm``
+    (:func:`ialp.grounding.reachability.load_or_build`, keyed by the URDF's bytes)."""
+    from ialp.grounding.reachability import load_or_build
+
+    kin = Kinematics(robot, arm)
+    text = (description_dir() / kin.spec.urdf).read_bytes()
+    return load_or_build(
+        kin.model, kin.frame, text, f"{robot}-{arm}", params, directory=directory, progress=progress
+    )

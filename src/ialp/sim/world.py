@@ -816,20 +816,20 @@ class SimWorld:
     def _make_manipulation(self, mapper: Any) -> Any:
         """graspable/reachable/placeable from the robot's clouds and its model (the hand
         measured from the URDF, a cached reachability map per arm, IK)."""
-        from ialp.grounding.grasps import HandGeometry
         from ialp.grounding.manipulation import ManipulationPerception
-        from ialp.grounding.reachability import ReachParams, load_or_build
+        from ialp.grounding.reachability import ReachParams
+        from ialp.sim.robot import hand_geometry, reachability_map
 
         robot = self._built.scene.robot
         maps = {}
         for arm in self._spec.arms:
             k = (robot, arm, self.config.reach_samples)
             if k not in self._reach_maps:
-                self._reach_maps[k] = load_or_build(
+                self._reach_maps[k] = reachability_map(
                     robot, arm, ReachParams(samples=self.config.reach_samples)
                 )
             maps[arm] = self._reach_maps[k]
-        hands = {arm: HandGeometry.from_model(robot, arm) for arm in self._spec.arms}
+        hands = {arm: hand_geometry(robot, arm) for arm in self._spec.arms}
 
         def free(xy: np.ndarray) -> np.ndarray:
             occ = mapper._grid()
