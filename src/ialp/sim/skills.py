@@ -686,10 +686,20 @@ def _articulate(w: SimWorld, action: GroundAction, goal: float, *, grip: bool) -
         w._private["handle_error_m"] = round(float(np.linalg.norm(found[0] - h)), 3)
         h = np.asarray(found[0], float)
     a = -front if so.articulation.joint == "slide" else -w.object_T(obj)[:3, 0]
-    start = w.ik(arm, h - 0.03 * a, a)
     back = 0.15 if so.articulation.joint == "slide" else 0.08  # a door handle is close
-    pre = w.ik(arm, h - back * a, a)
-    if not (start.ok and pre.ok):
+    free = [x for x in w._spec.arms if w._held is None or x not in w._held.arms]
+    if w.manip is not None:  # the arm reachable chose first, then any other free arm
+        chosen = w.manip.chosen_grasp.get(obj)
+        if chosen is not None and chosen.arms[0] in free:
+            free = [chosen.arms[0]] + [x for x in free if x != chosen.arms[0]]
+    else:
+        free = free[:1]
+    for arm in free:
+        start = w.ik(arm, h - 0.03 * a, a)
+        pre = w.ik(arm, h - back * a, a)
+        if start.ok and pre.ok:
+            break
+    else:
         raise _fail("not_in_reach", action, f"no IK solution to the handle of {obj}", clock)
     _move_arm(w, arm, pre.q, {obj}, clock, action)
     _move_arm(w, arm, start.q, {obj}, clock, action, steps=4, check=False)
