@@ -77,8 +77,12 @@ def test_missing_items_need_no_goal_and_relations_must_hold(tmp_path):
     )
     _, items = load_goal_items(p)
     assert items[-1].goal is None and items[-1].missing == "banana"
-    p.write_text(ITEMS.replace('goal = "(on book bookshelf)"', 'goal = "(on book bookshelf)"\n'
-                               'relations = ["(on book wooden_table)"]'))
+    p.write_text(
+        ITEMS.replace(
+            'goal = "(on book bookshelf)"',
+            'goal = "(on book bookshelf)"\nrelations = ["(on book wooden_table)"]',
+        )
+    )
     with pytest.raises(ConfigError, match="not so in the scene"):
         load_goal_items(p)
     p.write_text(ITEMS.replace('split = "dev"', 'split = "dev"\nkind = "odd"'))
