@@ -114,23 +114,32 @@ def test_candidates_already_true_are_left_out_and_unknown_methods_refused():
 
 
 @pytest.mark.integration
-@pytest.mark.parametrize("name", ["place_box", "lift_bucket"])
-def test_real_model_finds_the_goal_from_what_the_robot_knows(smollm2, minilm, name):  # noqa: F811
-    """The default method, given only what the augmentation itself knows at the first step —
-    the objects it extracted from the instruction and matched, and what was *sensed* (never
-    the world's true state, nor the gold goal's objects) — finds the goals of the two tasks it
-    finds in the episodes (the README's goal table; ``ialp bench goals`` measures more)."""
+@pytest.mark.parametrize(
+    ("name", "method"),
+    [
+        ("place_box", "score-pmi"),
+        ("lift_bucket", "score-pmi"),
+        *((t, "read") for t in ("place_box", "lift_bucket", "take_jacket", "take_pillbox",
+                                "insert_book")),
+    ],
+)  # fmt: skip
+def test_real_model_finds_the_goal_from_what_the_robot_knows(smollm2, minilm, name, method):  # noqa: F811
+    """A goal method, given only what the augmentation itself knows at the first step — the
+    objects it extracted from the instruction and matched, and what was *sensed* (never the
+    world's true state, nor the gold goal's objects) — finds the task's goal: ``score-pmi``
+    for the two tasks it finds, the default ``read`` for all five (``ialp bench goals``
+    measures more)."""
     from ialp.augment.augmenter import AugmentConfig, Augmenter
     from ialp.pddl.logic import equivalent
     from ialp.world import SymbolicWorld
 
     task = get_task(name)
     obs = SymbolicWorld().reset(task)
-    aug = Augmenter(smollm2, task.domain, AugmentConfig(), matcher=minilm)
+    aug = Augmenter(smollm2, task.domain, AugmentConfig(goal=method), matcher=minilm)
     aug.reset(task.instruction, obs)
     built = aug.build(obs)
     assert built.context is not None, built.goal_error
-    sel = built.record["goal_selection"]
+    sel = built.record["goal_selection" if method == "score-pmi" else "goal_reading"]
     assert equivalent(built.context.goal, task.goal), sel
 
 
