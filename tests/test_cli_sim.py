@@ -71,9 +71,11 @@ def test_run_in_the_sim_saves_frames_and_the_map(tmp_path, capsys):
     lines = [json.loads(x) for x in trace.read_text().splitlines()]
     steps = [r for r in lines if "outcome" in r]
     assert steps and all(s["observation"]["frames"][0]["rgb"] == [240, 320, 3] for s in steps)
-    # privileged stand-ins are marked as such in the trace
-    facts = [f for s in steps for f in s["facts"] if f["atom"].startswith("(reachable")]
-    assert facts and all(f["source"].startswith("privileged:") for f in facts)
+    # every grounding predicate comes from the robot's own perception, none from the truth
+    grounding = ("(at ", "(find ", "(detected ", "(graspable ", "(reachable ", "(placeable ")
+    facts = [f for s in steps for f in s["facts"] if f["atom"].startswith(grounding)]
+    assert facts and all(f["source"].startswith("perception:") for f in facts)
+    assert {f["atom"].split()[0] for f in facts} == {g.strip() for g in grounding}
 
 
 @pytest.mark.integration

@@ -41,4 +41,4 @@ def test_default_preset_with_the_embedded_model_reads_only_observations(smollm2,
         seed=1,
     )
     assert report.ok, report.problems
-    assert report.steps >= 2 and report.prompts >= 2
+    assert report.steps >= 2 and report.prompts >= 1  # the default reads the goal without one
