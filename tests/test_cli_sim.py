@@ -79,6 +79,25 @@ def test_run_in_the_sim_saves_frames_and_the_map(tmp_path, capsys):
 
 
 @pytest.mark.integration
+def test_the_pill_box_in_the_shut_drawer_is_taken_on_what_the_robot_predicts(tmp_path, capsys):
+    """The map has never seen the box (it lies in the shut drawer): ``at``/``find`` of it say
+    ``observed: False``; after ``move drawer`` the robot keeps what its action predicts
+    (``belief``, by the move) until the open drawer shows the box."""
+    trace = tmp_path / "t.jsonl"
+    rc = main(["run", "take_pillbox", "--world", "sim", "--trace", str(trace)])
+    out = capsys.readouterr().out
+    assert rc == 0 and "SUCCESS" in out, out
+    steps = [r for r in map(json.loads, trace.read_text().splitlines()) if "outcome" in r]
+    first = {f["atom"]: f for f in steps[0]["facts"]}
+    assert first["(find pill_box)"]["value"] is False
+    assert first["(find pill_box)"]["evidence"]["observed"] is False
+    kept = [f for s in steps for f in s["facts"] if f["atom"] == "(at pill_box)"]
+    predicted = [f for f in kept if f["source"] == "belief"]
+    assert predicted and predicted[0]["evidence"]["predicted_by"] == "(move drawer)"
+    assert kept[-1]["source"].startswith("perception:")  # seen at last
+
+
+@pytest.mark.integration
 def test_bench_sim_prints_its_figures(tmp_path, capsys):
     assert main(["bench", "sim", "--no-episodes", "--seeds", "1", "--out", str(tmp_path)]) == 0
     rows = json.loads((tmp_path / "sim.json").read_text())

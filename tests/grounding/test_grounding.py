@@ -183,6 +183,9 @@ def test_map_perception_predicates_and_their_reasons():
     assert v.value and v.evidence["path_m"] > 0 and v.evidence["match"] == 1.0
     no = mp.find("pill box", (-1.5, -1.5))
     assert not no.value and "nothing in the map matches 'pill box'" in no.evidence["reason"]
+    assert no.evidence["observed"] is False  # never seen: the augmentation may predict it
+    assert mp.at("pill box", (-1.5, -1.5)).evidence["observed"] is False
+    assert "observed" not in mp.at("red box", (-1.5, -1.5)).evidence  # seen, and far
     assert mp.at("red box", (0.3, -0.6)).value and not mp.at("red box", (-1.5, -1.5)).value
     assert not mp.detected("red box").value  # no look yet
     mp.integrate(f, (-1.5, -1.5), look=True)

@@ -169,6 +169,7 @@ class _Episode:
     checks: tuple[Atom, ...] = ()
     setup_record: dict[str, Any] = field(default_factory=dict)
     belief: dict[Atom, Fact] = field(default_factory=dict)
+    predicted: dict[Atom, str] = field(default_factory=dict)  # grounding atoms from effects
     history: list[str] = field(default_factory=list)
     last: str = ""
     asked_relations: bool = False
@@ -625,6 +626,7 @@ class Augmenter:
             backend=self.backend,
             vlm=self.vlm,
             belief=dict(ep.belief),
+            predicted=dict(ep.predicted),
         )
         facts: list[Fact] = []
         asked: list[Atom] = []
@@ -668,11 +670,17 @@ class Augmenter:
         return facts
 
     def update(self, action: GroundAction, result: SkillResult, state_before: Any) -> None:
-        """Record the outcome; carry ``on``/``in`` forward through the action's effects."""
+        """Record the outcome; carry ``on``/``in`` forward through the action's effects, and
+        keep the grounding atoms the effects predict (``predicted``) for percepts that could
+        not look. A failed action withdraws the predictions about its own arguments."""
         ep = self.ep
         outcome = "succeeded" if result.ok else f"failed: {result.reason}"
         ep.last = f"{action} {outcome}"
         ep.history.append(f"{action}: {outcome}")
+        if not result.ok:
+            ep.predicted = {
+                a: by for a, by in ep.predicted.items() if not set(a.args) & set(action.args)
+            }
         if not result.ok or action.name in ("stop", "alert") or state_before is None:
             return
         sem = semantics_for(self.domain, tuple(sorted(set(ep.objects))))
@@ -680,6 +688,12 @@ class Augmenter:
             after = sem.apply(state_before, action, check=False)
         except Exception:  # an action over objects outside the task: nothing to carry
             return
+        grounding = set(self.domain.with_role("grounding"))
+        ep.predicted = {
+            a: ep.predicted.get(a, str(action))
+            for a in after.atoms
+            if a.predicate in grounding and (a not in state_before.atoms or a in ep.predicted)
+        }
         new: dict[Atom, Fact] = {}
         for atom in ep.belief:
             value = atom in after.atoms

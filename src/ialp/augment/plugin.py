@@ -28,6 +28,10 @@ class PredicateContext:
     backend: Any = None  # ialp.llm Backend for promptable predicates
     vlm: Any = None  # a vision-capable Backend, when configured
     belief: Mapping[Atom, Fact] = field(default_factory=dict)
+    #: atoms the domain's action model predicts true after the robot's own successful actions
+    #: (from the state it believed), with the action that made each: what a percept marked
+    #: ``observed: False`` may fall back on
+    predicted: Mapping[Atom, str] = field(default_factory=dict)
     options: dict[str, Any] = field(default_factory=dict)
 
 

@@ -34,6 +34,12 @@ class PerceptPredicate:
     for ``detected``, a grasp sampler for ``graspable``...); this plugin turns the latest
     percept into a fact with its evidence. With no percept the value is False (closed world)
     and the evidence says that nothing was perceived.
+
+    A percept whose evidence says ``observed: False`` is perception admitting it could not
+    look (the object was never in view: a pill box in a shut drawer has no place in the map).
+    When the robot's own actions predict the atom true (``context.predicted``: ``move drawer``
+    brings the robot to what it believes is in the drawer), that prediction stands, with
+    source ``belief`` and the percept kept as evidence; otherwise the percept's value does.
     """
 
     name: str
@@ -48,6 +54,10 @@ class PerceptPredicate:
         if p is None:
             return Fact(atom, False, f"{self.source_prefix}:none", {"note": "no percept"})
         evidence = {"mechanism": p.mechanism, **dict(p.evidence)}
+        by = context.predicted.get(atom)
+        if not p.value and by is not None and p.evidence.get("observed") is False:
+            kept = {"predicted_by": by, "perception": {"source": p.source, **evidence}}
+            return Fact(atom, True, "belief", kept, 0.5)
         # a stand-in computed from a simulator's state keeps saying so, all the way to the trace
         source = p.source if p.source.startswith("privileged:") else None
         source = source or f"{self.source_prefix}:{p.mechanism}"

@@ -13,6 +13,11 @@ robot believes it stands:
 * ``detected X``: X's mask is in the frame of the robot's last look (its pixels and the match
   score are the evidence).
 
+Where the map has nothing that matches X (the robot has never seen it: it may lie in a shut
+drawer), ``find`` and ``at`` are false with ``observed: False`` in their evidence: perception
+cannot tell, and the augmentation may keep what the robot's own actions predict instead
+(:class:`ialp.augment.predicates.PerceptPredicate`).
+
 Nothing here reads a simulator's state: a real robot feeds it its own frames and poses.
 """
 
@@ -128,7 +133,8 @@ class MapPerception:
         """``plan``: a plan already made for ``name`` (else one is made with ``goal_kw``)."""
         m = self.match(name)
         if m is None:
-            return Verdict(False, {"reason": f"nothing in the map matches {self.describe(name)!r}"})
+            why = f"nothing in the map matches {self.describe(name)!r}"
+            return Verdict(False, {"reason": why, "observed": False}, 0.5)
         here = self.at(name, pose)
         if here.value:  # the robot stands there: the path is empty
             return Verdict(
@@ -155,7 +161,7 @@ class MapPerception:
     def at(self, name: str, pose: Sequence[float]) -> Verdict:
         m = self.match(name)
         if m is None:
-            return Verdict(False, {"reason": "not in the map"})
+            return Verdict(False, {"reason": "not in the map", "observed": False}, 0.5)
         pts = m.instance.points(self.map.size)
         # voxel centres lie up to half a voxel inside the surface they saw
         d = max(
