@@ -234,8 +234,10 @@ class Kinematics:
         starts = [np.clip(q0, self.lower, self.upper)] if q0 is not None else []
         starts.append((self.lower + self.upper) / 2)
         starts += [rng.uniform(self.lower, self.upper) for _ in range(restarts)]
+        eye3, eye6 = 1e-3 * np.eye(3), 1e-3 * np.eye(6)
         for start in starts:
             q = start.copy()
+            history: list[float] = []
             for it in range(iters):
                 pin.framesForwardKinematics(self.model, self.data, q)
                 m = self.data.oMf[self.frame]
@@ -252,15 +254,26 @@ class Kinematics:
                     errs.append(err_a * 0.3)
                 elif axis is not None:
                     x = m.rotation[:, 0]
-                    err_a = np.cross(x, axis)
+                    err_a = np.array(  # x × axis, written out (np.cross is slow on 3-vectors)
+                        [
+                            x[1] * axis[2] - x[2] * axis[1],
+                            x[2] * axis[0] - x[0] * axis[2],
+                            x[0] * axis[1] - x[1] * axis[0],
+                        ]
+                    )
                     rows.append(J[3:] * 0.3)
                     errs.append(err_a * 0.3)
-                if np.linalg.norm(err_p) < tol and np.linalg.norm(err_a) < 0.1:
-                    res = IKResult(True, q, float(np.linalg.norm(err_p)), it)
-                    return res
-                Jm = np.vstack(rows)
-                e = np.concatenate(errs)
-                dq = Jm.T @ np.linalg.solve(Jm @ Jm.T + 1e-3 * np.eye(len(e)), e)
+                dist = float(np.sqrt(err_p @ err_p))
+                if dist < tol and float(np.sqrt(err_a @ err_a)) < 0.1:
+                    return IKResult(True, q, dist, it)
+                # stalled at the edge of the workspace: 20 more iterations gained < 0.1 mm
+                history.append(dist + float(np.sqrt(err_a @ err_a)))
+                if it >= 40 and history[-21] - history[-1] < 1e-4:
+                    break
+                Jm = np.vstack(rows) if len(rows) > 1 else rows[0]
+                e = np.concatenate(errs) if len(errs) > 1 else errs[0]
+                damp = eye6 if len(e) == 6 else eye3
+                dq = Jm.T @ np.linalg.solve(Jm @ Jm.T + damp, e)
                 q = np.clip(q + np.clip(dq, -0.3, 0.3), self.lower, self.upper)
             err = float(np.linalg.norm(target - self.fk(q)[0]))
             if best is None or err < best.error:
