@@ -8,7 +8,7 @@ from pathlib import Path
 import pytest
 
 from ialp.augment.embed import default_embedder
-from ialp.augment.matching import ObjectMatcher
+from ialp.augment.matching import ObjectMatch, ObjectMatcher
 from ialp.augment.reading import choose_goal, read_instruction
 from ialp.pddl.logic import equivalent
 from ialp.pddl.model import State
@@ -103,13 +103,64 @@ def test_steering_text_does_not_change_the_goal():
 
 
 @pytest.mark.parametrize(
-    "text", ["", "   ", "x" * 10_000, "Pon la caja de papel en la mesa negra.", "Sing a song."]
+    "text", ["", "   ", "x" * 10_000, "Pon la caja de papel en la mesa negra."]
 )
 def test_odd_text_reads_as_nothing_without_raising(text):
     r, g = _goal(text)
     assert not r.requests and g.goal is None and g.unread
     if len(text) > 1000:
         assert r.truncated
+
+
+@pytest.mark.parametrize(
+    ("text", "thing"), [("Sing a song.", "song"), ("Water the plant.", "plant")]
+)
+def test_no_request_about_something_unseen_names_it(text, thing):
+    # nothing the phrases know is asked, and what it names is not in the scene: an alert
+    # that says so, not a guess by scoring
+    r, g = _goal(text)
+    assert r.missing == (thing,) and g.goal is None and not g.unread and repr(thing) in g.error
+
+
+@pytest.mark.parametrize(
+    ("instruction", "gold", "stated"),
+    [
+        ("Put the pill box on the black table so I can find it in the morning.",
+         "(on pill_box black_table)", []),
+        ("Put the paper box on the white table, because I need the wooden table.",
+         "(on paper_box white_table)", []),
+        ("I am leaving soon, so carry the book to the door.",
+         "(and (holding book) (at door))", []),
+        ("Get the book off the black table.", "(not (on book black_table))",
+         ["(on book black_table)"]),
+        ("Take the blue jacket off the coat stand and lay it on the white table.",
+         "(on blue_jacket white_table)", ["(on blue_jacket coat_stand)"]),
+        ("Heave the blue bucket up onto the white table.", "(on blue_bucket white_table)", []),
+    ],
+)  # fmt: skip
+def test_reasons_off_and_unknown_verbs(instruction, gold, stated):
+    r, g = _goal(instruction)
+    assert _same(g, gold), (g.text, g.error, g.rejected)
+    assert sorted(s.readings[0] for s in r.statements) == stated
+
+
+class _PronounsLikeNames:
+    """A matcher that, like MiniLM, puts "i" close to "user"."""
+
+    def match(self, texts, objects):
+        out = MATCHER.match(texts, objects)
+        user = next(o for o in objects if o.name == "user")
+        return [
+            ObjectMatch(t, user, 0.9) if t == "i" else m for t, m in zip(texts, out, strict=True)
+        ]
+
+
+def test_a_pronoun_is_never_a_name_and_it_is_never_the_speaker():
+    text = "I think the pill box is in the drawer, could you glance at it?"
+    r = read_instruction(text, SCENE.domain, SCENE.objects, _PronounsLikeNames(), state=SCENE.init)
+    assert all(m.text != "i" for m in r.mentions)
+    g = choose_goal(r, SCENE.domain, SCENE.objects, SCENE.init)
+    assert _same(g, "(detected pill_box)"), g.text
 
 
 def test_a_goal_that_already_holds_is_still_the_goal():

@@ -39,7 +39,7 @@ from itertools import pairwise
 from typing import Any
 
 from ialp.errors import IalpError
-from ialp.pddl.logic import And, Atom, Formula, Not
+from ialp.pddl.logic import And, Atom, Formula, Not, holds
 from ialp.pddl.model import Domain, State, TypedObject
 from ialp.pddl.phrases import PATIENT, Phrase, PhraseElement
 from ialp.pddl.text import parse_goal
@@ -139,7 +139,16 @@ _NP_END = frozenset(
 )
 _SPEAKER = frozenset({"me", "myself", "us"})
 _ANAPHORA = frozenset({"it", "them", "one"})
+#: Personal and demonstrative pronouns: never an object's name, however close an embedding
+#: puts "i" to "user".
+_PRONOUNS = frozenset(
+    {"i", "you", "he", "she", "we", "they", "it", "them", "him", "her", "one", "this", "that"}
+    | {"these", "those", "there", "here", "i'm", "i'd", "i'll", "i've", "you're", "it's"}
+)
 _CLAUSE_WORDS = frozenset({"and", "then"})
+#: Words that open a clause giving the reason or purpose of a request ("..., so I can find
+#: them"; "because I need the space"): what it names is not asked for.
+_REASON_WORDS = frozenset({"so", "because", "since", "cause", "cos"})
 _COPULAS = frozenset({"is", "are", "was", "were", "be", "it's", "that's", "there's"})
 _MARKUP = re.compile(r"\([^()]*\)|<[^<>]*>")
 
@@ -234,9 +243,12 @@ class Reading:
     def missing(self) -> tuple[str, ...]:
         """What a request asks about that the world does not have ("red umbrella"), when no
         request is about things the world has (then the unknown words are taken as chatter:
-        "whenever you get *a second*, ...")."""
+        "whenever you get *a second*, ..."). With no request at all, every noun phrase that
+        matches nothing ("water *the plant*"): a robot cannot do what it cannot see."""
         if any(not r.unknown for r in self.requests):
             return ()
+        if not self.requests:  # no request at all: the things it names that the world lacks
+            return tuple(dict.fromkeys(m.text for m in self.mentions if m.object is None))
         return tuple(dict.fromkeys(u for r in self.requests for u in r.unknown))
 
     def requested_atoms(self) -> frozenset[str]:
@@ -336,6 +348,8 @@ def _spot_mentions(
                 continue
             gram = words[k : k + n]
             if gram[0] in _NP_END or gram[-1] in _NP_END or not re.fullmatch(r"[a-z0-9]+", gram[0]):
+                continue
+            if any(w in _PRONOUNS for w in gram):
                 continue
             text = "_".join(gram)
             if text in names:
@@ -453,14 +467,30 @@ def _forms(word: str) -> frozenset[str]:
 
 
 def _split(tokens: list[_Token]) -> list[list[_Token]]:
+    """Clauses at punctuation, "and", "then", and before a reason word (which stays first in
+    its clause: :func:`_is_reason`)."""
     clauses: list[list[_Token]] = [[]]
     for t in tokens:
         if not t.is_mention and (t.word in _CLAUSE_WORDS or re.fullmatch(r"[,;.?!:]", t.word)):
             if clauses[-1]:
                 clauses.append([])
             continue
+        if not t.is_mention and t.word in _REASON_WORDS and clauses[-1]:
+            clauses.append([])
         clauses[-1].append(t)
     return [c for c in clauses if c]
+
+
+def _is_reason(clause: Sequence[_Token]) -> bool:
+    """A clause that says why ("because I need it", "so I can find them", "so that it
+    stays dry"), not what to do. "So" followed by a verb ("..., so carry the book to the
+    door") is the request itself."""
+    if not clause or clause[0].is_mention or clause[0].word not in _REASON_WORDS:
+        return False
+    if clause[0].word != "so":
+        return True
+    nxt = clause[1] if len(clause) > 1 else None
+    return nxt is not None and not nxt.is_mention and nxt.word in _PRONOUNS | {"that"}
 
 
 def read_instruction(
@@ -527,7 +557,11 @@ def read_instruction(
     patient: str | None = None
     previous: _Match | None = None
     extra: list[Mention] = []
+    speaker = _speaker(objects)
     for ci, clause in enumerate(_split(tokens)):
+        if _is_reason(clause):  # why, not what: nothing in it is asked for or acted on
+            clauses.append(Clause(tuple(t.word for t in clause), ("[reason]",)))
+            continue
         # "it" is the object acted on before
         resolved = []
         for t in clause:
@@ -563,10 +597,11 @@ def read_instruction(
             )
             bound = {t.object for t in best.binding.values()}
             pat = best.binding.get(PATIENT)
-            if pat is not None and pat.object is not None:
+            if pat is not None and pat.object is not None and pat.object != speaker:
                 patient = pat.object
         else:
-            firsts = [t.object for t in resolved if t.object]
+            # "it" is a thing, never the person speaking
+            firsts = [t.object for t in resolved if t.object and t.object != speaker]
             if firsts and patient is None:
                 patient = firsts[0]
         for st in _statements(states, resolved, bound, best):
@@ -651,6 +686,12 @@ def _statements(
     """Relations stated over mention pairs the request did not bind together: per subject
     (the ``x`` slot) the tightest match."""
     best: dict[str, _Match] = {}
+    undo: set[str] = set()  # what the request asks to end ("get X off Y": X is on Y now)
+    if request is not None:
+        rb = {s: t.object or "" for s, t in request.binding.items()}
+        undo = {
+            r[len("(not ") : -1] for r in request.phrase.instantiate(rb) if r.startswith("(not ")
+        }
     for p in phrases:
         for m in _matches(p, tokens):
             objs = {s: t.object for s, t in m.binding.items()}
@@ -658,7 +699,8 @@ def _statements(
                 continue  # a statement about something the world lacks says nothing
             if m.skipped > 2 or m.between:
                 continue  # "X ... on Y" with words between is not a description of X
-            if request is not None and set(objs.values()) <= bound and len(bound) > 1:
+            ends = set(m.phrase.instantiate({s: v or "" for s, v in objs.items()})) & undo
+            if request is not None and set(objs.values()) <= bound and len(bound) > 1 and not ends:
                 continue  # the request's own objects ("put X on Y"): asked, not stated
             subject = objs.get(PATIENT) or next(iter(objs.values()))
             key = str(subject)
@@ -878,8 +920,8 @@ def choose_goal(
         return GoalReading(
             None,
             "",
-            f"the instruction names {names}, which the robot does not see among the "
-            f"objects of the scene ({', '.join(o.name for o in objects)})",
+            f"the instruction names {names}, which matches nothing the robot sees (the "
+            f"problem's objects: {', '.join(o.name for o in objects)})",
             reading=reading,
         )
     if not reading.requests:
@@ -889,13 +931,14 @@ def choose_goal(
         )  # fmt: skip
     space = _Space(domain, tuple(objects), state)
     rejected: list[tuple[str, str]] = []
-    chosen: list[tuple[Formula, float]] = []
+    chosen: list[tuple[Formula, float, str | None]] = []  # reading, quality, patient
     failures: list[str] = []
     for req in reading.requests:
         if req.unknown:
             rejected.append((req.phrase, f"names {', '.join(req.unknown)}: not in the scene"))
             continue
         pick: Formula | None = None
+        done: Formula | None = None  # the first reading that holds already
         for text in req.readings:
             f, why = space.parse(text)
             if f is None:
@@ -904,19 +947,32 @@ def choose_goal(
             if not space.reachable(f):
                 rejected.append((text, "no plan reaches it from what the robot believes"))
                 continue
+            negative = all(isinstance(x, Not) for x in _literals(f))
+            if negative and done is None and holds(f, state.atoms):
+                # "remove the pill box from the drawer" where it is in, not on, the drawer:
+                # a "no longer" that is so already asks for nothing; a later reading wins
+                done = f
+                continue
             pick = f
             break
+        pick = pick if pick is not None else done
         if pick is None:
             failures.append(f"{req.phrase!r} ({', '.join(req.readings)})")
             continue
-        # a later request replaces earlier ones it cannot hold together with
-        kept: list[tuple[Formula, float]] = []
-        for f, q in chosen:
+        patient = dict(req.binding).get(PATIENT)
+        # a later request replaces earlier ones it cannot hold together with, and an earlier
+        # "off"/"out of" about the same object: "take the jacket off the stand and put it on
+        # the table" asks where the jacket ends up
+        kept: list[tuple[Formula, float, str | None]] = []
+        for f, q, who in chosen:
             if any(space.mutex(a, b) for a in _literals(f) for b in _literals(pick)):
                 rejected.append((str(f), f"cannot hold together with the later {pick}"))
                 continue
-            kept.append((f, q))
-        chosen = [*kept, (pick, req.quality)]
+            if who is not None and who == patient and all(isinstance(x, Not) for x in _literals(f)):
+                rejected.append((str(f), f"the later {pick} says where {who} ends up"))
+                continue
+            kept.append((f, q, who))
+        chosen = [*kept, (pick, req.quality, patient)]
     if not chosen:
         return GoalReading(
             None,
@@ -925,9 +981,9 @@ def choose_goal(
             rejected=tuple(rejected),
             reading=reading,
         )
-    goal = _conj([f for f, _ in chosen])
-    score = sum(q for _, q in chosen)
-    candidates = _rank(goal, score, chosen, space, reading)
+    goal = _conj([f for f, _, _ in chosen])
+    score = sum(q for _, q, _ in chosen)
+    candidates = _rank(goal, score, [(f, q) for f, q, _ in chosen], space, reading)
     return GoalReading(
         goal,
         str(goal),
