@@ -113,7 +113,12 @@ def test_odd_text_reads_as_nothing_without_raising(text):
 
 
 @pytest.mark.parametrize(
-    ("text", "thing"), [("Sing a song.", "song"), ("Water the plant.", "plant")]
+    ("text", "thing"),
+    [
+        ("Sing a song.", "song"),
+        ("Water the plant.", "plant"),
+        ("Put the book on the sofa.", "sofa"),
+    ],
 )
 def test_no_request_about_something_unseen_names_it(text, thing):
     # nothing the phrases know is asked, and what it names is not in the scene: an alert
@@ -136,6 +141,15 @@ def test_no_request_about_something_unseen_names_it(text, thing):
         ("Take the blue jacket off the coat stand and lay it on the white table.",
          "(on blue_jacket white_table)", ["(on blue_jacket coat_stand)"]),
         ("Heave the blue bucket up onto the white table.", "(on blue_bucket white_table)", []),
+        ("Don't leave the blue jacket on the coat stand; put it on the bookshelf.",
+         "(on blue_jacket bookshelf)", []),
+        ("Before you bring me the pill box, make sure the drawer is closed.",
+         "(and (holding pill_box) (at user) (not (opened drawer)))", []),
+        ("Put the pill box on the bookshelf. Don't keep holding it afterwards.",
+         "(and (on pill_box bookshelf) (not (holding pill_box)))", []),
+        ("Open the drawer and the door for me, and then come back here.",
+         "(and (opened drawer) (opened door) (at user))", []),
+        ("I see you have the book. Put it on the white table.", "(on book white_table)", []),
     ],
 )  # fmt: skip
 def test_reasons_off_and_unknown_verbs(instruction, gold, stated):

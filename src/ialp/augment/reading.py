@@ -137,7 +137,7 @@ _NP_END = frozenset(
         "also",
     ]
 )
-_SPEAKER = frozenset({"me", "myself", "us"})
+_SPEAKER = frozenset({"me", "myself", "us", "here"})  # "come back here": where the speaker is
 _ANAPHORA = frozenset({"it", "them", "one"})
 #: Personal and demonstrative pronouns: never an object's name, however close an embedding
 #: puts "i" to "user".
@@ -149,6 +149,13 @@ _CLAUSE_WORDS = frozenset({"and", "then"})
 #: Words that open a clause giving the reason or purpose of a request ("..., so I can find
 #: them"; "because I need the space"): what it names is not asked for.
 _REASON_WORDS = frozenset({"so", "because", "since", "cause", "cos"})
+#: Words that turn a request round ("don't leave the jacket on the stand"), unless the phrase
+#: itself has them ("don't keep holding it").
+_NEGATIONS = frozenset({"don't", "dont", "not", "never", "doesn't", "shouldn't", "mustn't"})
+#: "I see ...", "I think ...": the speaker's own view of the scene, not a request.
+_VIEW_VERBS = frozenset(
+    {"see", "saw", "think", "know", "guess", "notice", "noticed", "believe", "suppose", "reckon"}
+)
 _COPULAS = frozenset({"is", "are", "was", "were", "be", "it's", "that's", "there's"})
 _MARKUP = re.compile(r"\([^()]*\)|<[^<>]*>")
 
@@ -485,6 +492,8 @@ def _is_reason(clause: Sequence[_Token]) -> bool:
     """A clause that says why ("because I need it", "so I can find them", "so that it
     stays dry"), not what to do. "So" followed by a verb ("..., so carry the book to the
     door") is the request itself."""
+    if len(clause) > 1 and clause[0].word == "i" and clause[1].word in _VIEW_VERBS:
+        return True  # "I see you've still got the book": what the speaker sees
     if not clause or clause[0].is_mention or clause[0].word not in _REASON_WORDS:
         return False
     if clause[0].word != "so":
@@ -559,8 +568,11 @@ def read_instruction(
     extra: list[Mention] = []
     speaker = _speaker(objects)
     for ci, clause in enumerate(_split(tokens)):
-        if _is_reason(clause):  # why, not what: nothing in it is asked for or acted on
+        if _is_reason(clause):  # why, or what the speaker sees: nothing in it is asked for
             clauses.append(Clause(tuple(t.word for t in clause), ("[reason]",)))
+            named = [t.object for t in clause if t.object and t.object != speaker]
+            if named and patient is None:  # "I think the box is in the drawer, get it"
+                patient = named[0]
             continue
         # "it" is the object acted on before
         resolved = []
@@ -585,12 +597,20 @@ def read_instruction(
         if best is not None:
             binding = {s: t.object or "" for s, t in best.binding.items()}
             unknown = tuple(t.unknown for t in best.binding.values() if t.unknown)
+            readings = () if unknown else best.phrase.instantiate(binding)
+            used = set(best.positions)
+            negate = any(
+                t.word in _NEGATIONS and k not in used and not t.is_mention
+                for k, t in enumerate(resolved)
+            )
+            if negate:
+                readings = tuple(_negated(r) for r in readings if not r.startswith("(and"))
             requests.append(
                 Request(
                     ci,
-                    best.phrase.text,
+                    ("not: " if negate else "") + best.phrase.text,
                     tuple(sorted(binding.items())),
-                    () if unknown else best.phrase.instantiate(binding),
+                    readings,
                     best.quality,
                     unknown,
                 )
@@ -620,6 +640,13 @@ def read_instruction(
     )
 
 
+def _negated(reading: str) -> str:
+    """``(not R)``, or R itself for ``(not R)``."""
+    if reading.startswith("(not ") and reading.endswith(")"):
+        return reading[len("(not ") : -1]
+    return f"(not {reading})"
+
+
 def _gapped(previous: _Match, tokens: Sequence[_Token], admissible: Any) -> _Match | None:
     """The previous request's phrase over a clause of noun phrases only (no verb, no "is"),
     its slots taken by the clause's mentions in order."""
@@ -627,7 +654,12 @@ def _gapped(previous: _Match, tokens: Sequence[_Token], admissible: Any) -> _Mat
         return None
     if any(t.word in _COPULAS for t in tokens if not t.is_mention):
         return None
-    positions = [k for k, t in enumerate(tokens) if t.is_mention]
+    # "... and the door for me": the person it is done for is not another object
+    positions = [
+        k
+        for k, t in enumerate(tokens)
+        if t.is_mention and not (k > 0 and tokens[k - 1].word == "for" and t.word in _SPEAKER)
+    ]
     slots = previous.phrase.slots
     if len(positions) != len(slots):
         return None
@@ -667,7 +699,10 @@ def _best(
                             and not (objs <= bound)
                         ):
                             covered |= {id(t) for t in sm.binding.values()}
-            key = (len(covered), -unknown, m.elements, -m.skipped)
+            # a slot on something unknown still explains a mention: "put the book down on
+            # the sofa" is about a sofa (that the room lacks), not a request to let go
+            explained = len(covered) + (unknown if not m.between else 0)
+            key = (explained, m.elements, -unknown, -m.skipped)
             if top_key is None or key > top_key:
                 top, top_key = m, key
             if (best_key is None or key > best_key) and (admissible is None or admissible(m)):
