@@ -41,6 +41,7 @@ __all__ = ["INJECTED", "SKILLS", "interrupted"]
 
 
 _PENETRATION = 0.015  # deeper contacts than this between robot and scene are collisions
+_HANDLE_LOOK = 1.0  # scan looks at an openable no higher than this (m): where handles are
 
 
 class _Clock:
@@ -326,6 +327,10 @@ def _scan_with_map(w: SimWorld, action: GroundAction, target: str, clock: _Clock
     has it nowhere) and segment the frame."""
     m = w.mapper.match(target)
     centre = None if m is None else m.instance.centroid(w.mapper.map.size)
+    if centre is not None and w._kind(target) == "openable":
+        # it opens by its handle, which the hand reaches at hand height: look there (what
+        # the map has of a door may be its top, and the handle then falls out of view)
+        centre = np.array([centre[0], centre[1], min(float(centre[2]), _HANDLE_LOOK)])
     if centre is not None:
         _look_at(w, centre, clock)
     frame = w.render()
@@ -661,9 +666,124 @@ def lift(w: SimWorld, action: GroundAction) -> SkillResult:
     return _put(w, action, sideways=False)
 
 
+_FOLLOW_STEPS = 8  # the joint's travel is followed in this many steps, halved where the arm lags
+_MIN_STEP = {"hinge": math.radians(1.0), "slide": 0.005}
+_BASE_FOLLOW = 0.3  # how far (m) the base may step after a handle it can no longer reach
+_BASE_STEPS = (0.04, 0.08, 0.12)  # the base's steps along the handle's motion (m)
+
+
+def _handle_path(
+    w: SimWorld, obj: str, grip0: np.ndarray, q0: float
+) -> Callable[[float], np.ndarray]:
+    """Where the grip on ``obj``'s handle goes as its joint turns from ``q0``: along the slide
+    axis for a drawer, about the hinge for a door (the furniture's model, not its state)."""
+    so = w._built.scene.object(obj)
+    if so.articulation is not None and so.articulation.joint == "slide":
+        axis = w.front_axis(obj)
+        return lambda q: grip0 + (q - q0) * axis
+    c = w.object_T(obj)[:3, 3]  # a door's frame sits on its hinge, axis up
+
+    def at(q: float) -> np.ndarray:
+        ca, sa = math.cos(q - q0), math.sin(q - q0)
+        d = grip0 - c
+        return c + np.array([ca * d[0] - sa * d[1], sa * d[0] + ca * d[1], d[2]])
+
+    return at
+
+
+def _follows(
+    w: SimWorld,
+    arm: str,
+    path: Callable[[float], np.ndarray],
+    a: np.ndarray,
+    q0: float,
+    goal: float,
+    q_arm: np.ndarray,
+    joint: str,
+) -> float:
+    """How far along ``path`` (towards ``goal``) the arm, starting at ``q_arm``, can keep
+    the grip, by IK alone (the plan, before the hand moves)."""
+    saved = _arm_q(w, arm)
+    _set_arm(w, arm, q_arm)  # IK starts from the joints the robot has
+    try:
+        return _walk(q0, goal, joint, lambda q: _ik_keep(w, arm, path(q), a))
+    finally:
+        _set_arm(w, arm, saved)
+
+
+def _ik_keep(w: SimWorld, arm: str, p: np.ndarray, a: np.ndarray) -> bool:
+    r = w.ik(arm, p, a)
+    if r.ok:
+        _set_arm(w, arm, r.q)
+    return bool(r.ok)
+
+
+def _walk(q0: float, goal: float, joint: str, step_to: Callable[[float], bool]) -> float:
+    """Step a joint from ``q0`` towards ``goal`` while ``step_to(q)`` succeeds: equal steps,
+    halved (down to the minimum) where it fails; the joint value reached."""
+    full = (goal - q0) / _FOLLOW_STEPS
+    least = math.copysign(min(_MIN_STEP[joint], abs(full)), full) if full else 0.0
+    reached, step = q0, full
+    while abs(goal - reached) > 1e-9 and step:
+        q = goal if abs(step) >= abs(goal - reached) else reached + step
+        if step_to(q):
+            reached = q
+            continue
+        if abs(step) <= abs(least) * 1.001:
+            break
+        step = step / 2 if abs(step / 2) >= abs(least) else least
+    return reached
+
+
+def _base_fits(w: SimWorld, base: np.ndarray) -> bool:
+    """The base fits at ``base`` (believed pose): on the robot's own map when it has one, and
+    where its bumpers would not hit anything (the true obstacles)."""
+    true = base + w._base_error
+    if not w.collision_grid().is_free((float(true[0]), float(true[1]))):
+        return False
+    if w.manip is not None and w.manip.free is not None:
+        return bool(w.manip.free(np.asarray([base[:2]], float))[0])
+    return True
+
+
+def _step_after(
+    w: SimWorld, arm: str, hold: np.ndarray, ahead: np.ndarray, a: np.ndarray, origin: np.ndarray
+) -> tuple[np.ndarray, np.ndarray] | None:
+    """A base pose a few centimetres along the handle's motion (or beside it) from which the
+    hand keeps the grip at ``hold`` and reaches ``ahead``: (base, arm joints), or ``None``."""
+    d = np.array([ahead[0] - hold[0], ahead[1] - hold[1]])
+    if np.linalg.norm(d) < 1e-6:
+        yaw = w._robot.base[2]
+        d = np.array([math.cos(yaw), math.sin(yaw)])
+    d /= np.linalg.norm(d)
+    side = np.array([-d[1], d[0]])
+    now = w._robot.base.copy()
+    saved = _arm_q(w, arm)
+    try:
+        for k, lat in product(_BASE_STEPS, (0.0, 0.04, -0.04)):
+            base = now.copy()
+            base[:2] += k * d + lat * side
+            if np.linalg.norm(base[:2] - origin[:2]) > _BASE_FOLLOW or not _base_fits(w, base):
+                continue
+            w._robot.base = base  # IK from there, starting at the joints the arm has
+            _set_arm(w, arm, saved)
+            keep = w.ik(arm, hold, a)
+            if not keep.ok:
+                continue
+            _set_arm(w, arm, keep.q)
+            if w.ik(arm, ahead, a).ok:
+                return base, keep.q
+    finally:
+        w._robot.base = now
+        _set_arm(w, arm, saved)
+    return None
+
+
 def _articulate(w: SimWorld, action: GroundAction, goal: float, *, grip: bool) -> SkillResult:
-    """Move a drawer or door joint towards ``goal`` with the hand on its handle; stop where
-    the arm can no longer follow."""
+    """Move a drawer or door joint towards ``goal`` with the hand on its handle, in steps that
+    shrink where the arm lags; where the arm can no longer follow, the base steps a few
+    centimetres after the handle (where it fits) and the hand goes on; stop where neither can.
+    Of the free arms the one whose plan follows the handle furthest is used."""
     (obj,) = action.args
     clock = _Clock()
     so = w._built.scene.object(obj)
@@ -675,6 +795,7 @@ def _articulate(w: SimWorld, action: GroundAction, goal: float, *, grip: bool) -
     if arm is None:
         raise _fail("gripper_full", action, "no free arm", clock)
     _require_seen(w, action, obj)
+    joint = so.articulation.joint
     adr = w._built.joint_qpos[obj]
     q0 = float(w._built.data.qpos[adr])
     front = w.front_axis(obj)
@@ -685,8 +806,8 @@ def _articulate(w: SimWorld, action: GroundAction, goal: float, *, grip: bool) -
             raise _fail("not_graspable", action, f"no handle found on the cloud of {obj}", clock)
         w._private["handle_error_m"] = round(float(np.linalg.norm(found[0] - h)), 3)
         h = np.asarray(found[0], float)
-    a = -front if so.articulation.joint == "slide" else -w.object_T(obj)[:3, 0]
-    back = 0.15 if so.articulation.joint == "slide" else 0.08  # a door handle is close
+    a = -front if joint == "slide" else -w.object_T(obj)[:3, 0]
+    back = 0.15 if joint == "slide" else 0.08  # a door handle is close
     free = [x for x in w._spec.arms if w._held is None or x not in w._held.arms]
     if w.manip is not None:  # the arm reachable chose first, then any other free arm
         chosen = w.manip.chosen_grasp.get(obj)
@@ -694,44 +815,77 @@ def _articulate(w: SimWorld, action: GroundAction, goal: float, *, grip: bool) -
             free = [chosen.arms[0]] + [x for x in free if x != chosen.arms[0]]
     else:
         free = free[:1]
-    for arm in free:
-        start = w.ik(arm, h - 0.03 * a, a)
-        pre = w.ik(arm, h - back * a, a)
+    path = _handle_path(w, obj, h - 0.03 * a, q0)
+    plans = []
+    for x in free:
+        start = w.ik(x, h - 0.03 * a, a)
+        pre = w.ik(x, h - back * a, a)
         if start.ok and pre.ok:
-            break
-    else:
+            far = _follows(w, x, path, a, q0, goal, start.q, joint) if len(free) > 1 else goal
+            plans.append((abs(far - q0), x, start, pre))
+            if abs(far - goal) < 1e-9:
+                break
+    if not plans:
         raise _fail("not_in_reach", action, f"no IK solution to the handle of {obj}", clock)
+    _, arm, start, pre = max(plans, key=lambda t: t[0])  # the first of the furthest
     _move_arm(w, arm, pre.q, {obj}, clock, action)
     _move_arm(w, arm, start.q, {obj}, clock, action, steps=4, check=False)
     if grip:
         _close_hand(w, arm, clock, to=0.7)
-    steps = 8
-    reached = q0
     inside = [o.name for o in w._built.scene.objects if o.free and w._rests(o.name, obj, "in")]
-    for k in range(1, steps + 1):
-        q = q0 + (goal - q0) * k / steps
-        prev_h = w.handle_point(obj)
+    origin = w._robot.base.copy()
+
+    def grip_at(q: float) -> np.ndarray:
+        """Where the hand holds the handle with the joint at ``q`` (it follows the handle)."""
         old = w._joint_targets[obj]
         w._joint_targets[obj] = q
         w._apply_robot()
-        new_h = w.handle_point(obj)
-        r = w.ik(
-            arm, new_h - 0.03 * (a if so.articulation.joint == "slide" else -w.front_axis(obj)), a
-        )
+        p = w.handle_point(obj) - 0.03 * (a if joint == "slide" else -w.front_axis(obj))
+        w._joint_targets[obj] = old
+        w._apply_robot()
+        return p
+
+    def step_to(q: float) -> bool:
+        prev_h = w.handle_point(obj)
+        r = w.ik(arm, grip_at(q), a)
         if not r.ok:
-            w._joint_targets[obj] = old
-            w._apply_robot()
-            break
+            return False
+        w._joint_targets[obj] = q
         _set_arm(w, arm, r.q)
+        w._apply_robot()
         for o in inside:  # what lies in a drawer rides along
             adr_o = w._built.free_qpos[o]
-            w._built.data.qpos[adr_o : adr_o + 3] += new_h - prev_h
+            w._built.data.qpos[adr_o : adr_o + 3] += w.handle_point(obj) - prev_h
         w._apply_robot()
-        reached = q
+        return True
+
+    reached = q0
+    moved = []
+    while True:
+        reached = _walk(reached, goal, joint, step_to)
+        if abs(goal - reached) < 1e-9 or len(moved) >= 12:
+            break
+        nxt = reached + (goal - q0) / _FOLLOW_STEPS
+        nxt = goal if abs(nxt - q0) > abs(goal - q0) else nxt
+        stepped = _step_after(w, arm, grip_at(reached), grip_at(nxt), a, origin)
+        if stepped is None:
+            break
+        base, q_arm = stepped
+        d = float(np.linalg.norm(base[:2] - w._robot.base[:2]))
+        w._robot.base = base
+        _set_arm(w, arm, q_arm)
+        w._apply_robot()
+        clock.add("navigation", d / BASE_SPEED + 0.5)
+        moved.append(round(d, 3))
+    if moved:
+        w._private["base_followed_m"] = moved
+        w._grid.invalidate()
     clock.add("manipulation", abs(reached - q0) / 0.1 + 2.0)
     if grip:
         _open_hand(w, arm, clock)
-    _move_arm(w, arm, pre.q, set(), clock, action, check=False)
+    hand = w._hand_T(arm)
+    away = w.ik(arm, hand[:3, 3] - back * hand[:3, 0], hand[:3, 0]) if moved else pre
+    _move_arm(w, arm, away.q if away.ok else pre.q, set(), clock, action, check=False)
     _tuck(w, arm, clock, action)
     w._settle(0.3)
     w._rasterise(w._grid)
