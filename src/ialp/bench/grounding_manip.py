@@ -124,7 +124,8 @@ def _look(w: Any, target: str) -> None:
 
 def _succeeds(w: Any, target: str, kind: str, goal: Sequence[float] | None, perceive: bool) -> bool:
     """Whether the simulator's skill lifts (or opens) ``target``: from here, after ``adjust``
-    (with perception), and from the move pose; with ``perceive`` off, the stand-in's grasps."""
+    (with perception), from the move pose and after ``adjust`` there; with ``perceive`` off,
+    the stand-in's grasps from here and the move pose."""
     from ialp.pddl.model import GroundAction
     from ialp.sim import perception
 
@@ -137,7 +138,9 @@ def _succeeds(w: Any, target: str, kind: str, goal: Sequence[float] | None, perc
     if not perceive:
         w.manip = None
     try:
-        tries = ["here", "adjust", "goal"] if perceive else ["here", "goal"]
+        # the robot's ways to a grasp: from here, after adjusting here, from the pose move
+        # drives to, and after adjusting there (move, adjust, grasp is how plans go)
+        tries = ["here", "adjust", "goal", "goal+adjust"] if perceive else ["here", "goal"]
         for how in tries:
             snap = _Snapshot(w)
             if how == "adjust":
@@ -146,12 +149,19 @@ def _succeeds(w: Any, target: str, kind: str, goal: Sequence[float] | None, perc
                     continue
                 w.observe()
                 w.execute(GroundAction("scan", (target,)))
-            elif how == "goal":
+            elif how in ("goal", "goal+adjust"):
                 if goal is None:
                     continue
                 w.manip = saved
                 _teleport(w, goal)
                 _look(w, target)
+                if how == "goal+adjust":
+                    r = w.execute(GroundAction("adjust", (target,)))
+                    if not r.ok:
+                        snap.restore(w)
+                        continue
+                    w.observe()
+                    w.execute(GroundAction("scan", (target,)))
                 if not perceive:
                     w.manip = None
             r = w.execute(GroundAction(name, (target,)))
