@@ -84,7 +84,7 @@ class ManipulationPerception:
         kind: Callable[[str], str],
         threshold: int = 1,
         spread: int = 1,
-        confirm: int = 3,
+        confirm: int = 5,
         min_points: int = 25,
         free: Callable[[np.ndarray], np.ndarray] | None = None,
         goal: Callable[[str], Sequence[float] | None] | None = None,
@@ -210,6 +210,28 @@ class ManipulationPerception:
         ev["best"] = res.grasps[0].summary()
         return Verdict(True, ev, min(1.0, 0.5 + res.grasps[0].score / 2))
 
+    def _front_at_hand_height(
+        self, name: str, pose: Sequence[float]
+    ) -> tuple[np.ndarray, np.ndarray] | None:
+        """The point of an openable's cloud nearest ``pose`` between 0.8 and 1.1 m (where a
+        handle would be; 1 m up on its nearest side when none is that high) and the horizontal
+        approach towards it: a far door's handle is a few centimetres the cloud cannot
+        resolve, but its front is seen."""
+        obj, _scene, _key = self.cloud(name, scene=False)
+        if len(obj) < 20:
+            return None
+        band = obj[(obj[:, 2] >= 0.8) & (obj[:, 2] <= 1.1)]
+        pts = band if len(band) else obj
+        d = np.hypot(pts[:, 0] - pose[0], pts[:, 1] - pose[1])
+        p = pts[int(np.argmin(d))].copy()
+        if not len(band):
+            p[2] = min(1.0, float(obj[:, 2].max()))
+        a = np.array([p[0] - pose[0], p[1] - pose[1], 0.0])
+        n = float(np.linalg.norm(a))
+        if n < 1e-6:
+            return None
+        return p, a / n
+
     def handle(self, name: str, pose: Sequence[float]) -> tuple[np.ndarray, np.ndarray] | None:
         """A handle on an openable's front: the points that protrude 1–8 cm from the face
         nearest the robot; (its centre, the approach towards it) in the world."""
@@ -291,8 +313,10 @@ class ManipulationPerception:
             self.seconds += time.perf_counter() - t
 
     # --- reachable ---------------------------------------------------------------------------
-    def targets(self, name: str, pose: Sequence[float]) -> list[Choice]:
-        """Hand poses (world) that would work on ``name`` from ``pose``, best first."""
+    def targets(self, name: str, pose: Sequence[float], *, predict: bool = False) -> list[Choice]:
+        """Hand poses (world) that would work on ``name`` from ``pose``, best first. With
+        ``predict`` (``pose`` is where the robot would stand, not where it is), an openable
+        whose handle the cloud does not resolve yet is worked at its front at hand height."""
         k = self.kind(name)
         if k == "item":
             return [
@@ -330,6 +354,8 @@ class ManipulationPerception:
             return out
         if k == "openable":
             h = self.handle(name, pose)
+            if h is None and predict:
+                h = self._front_at_hand_height(name, pose)
             if h is None:
                 return []
             p = h[0] - 0.03 * h[1]  # the pull skill's grip, 3 cm before the handle
@@ -405,7 +431,7 @@ class ManipulationPerception:
         if ck in self._reach:
             v = self._reach[ck]
             return v
-        choices = self.targets(name, pose)
+        choices = self.targets(name, pose, predict=not near)
         if not choices:
             why = "nothing to reach: no grasp, handle or free place"
             ev0: dict[str, Any] = {"from": frm}
