@@ -203,3 +203,55 @@ def test_a_users_domain_reads_with_its_own_phrases(tmp_path):
     want = parse_goal("(and (carrying cup) (not (dirty cup)))", task.domain, task.objects)
     assert g.goal is not None and equivalent(g.goal, want)
     assert [s.readings[0] for s in r.statements] == ["(sits cup counter)"]
+
+
+@pytest.mark.parametrize(
+    ("instruction", "gold", "add", "remove"),
+    [
+        # two things share what is said of the second
+        ("I want the pill box and the book both sitting on the white table.",
+         "(and (on pill_box white_table) (on book white_table))", [], []),
+        # a clause of noun phrases takes the verb of the request before
+        ("I want the blue bucket up on the white table and the door open.",
+         "(and (on blue_bucket white_table) (opened door))", [], []),
+        # a relative clause describes; "the white one" is the white table
+        ("Put the book on the wooden table, and the paper box that's there now on the white "
+         "one.", "(and (on book wooden_table) (on paper_box white_table))", [], []),
+        ("Shut the drawer that someone left open.", "(not (opened drawer))",
+         ["(opened drawer)"], []),
+        # the later request keeps the earlier one's other reading: carried there, still held
+        ("Carry the book over to the white table and hang on to it there.",
+         "(and (holding book) (at white_table))", [], []),
+        # two requests in one clause
+        ("Wait at the wooden table with the blue jacket in your hands.",
+         "(and (holding blue_jacket) (at wooden_table))", [], []),
+        # irregular forms, and a clause opened by "once"
+        ("Once you've got the door open, wait by the coat stand.",
+         "(and (opened door) (at coat_stand))", [], []),
+        # "there" is the place named before; the speaker's own plans ask nothing
+        ("I'll be at the bookshelf soon. Bring the pill box over there.",
+         "(and (holding pill_box) (at bookshelf))", ["(opened drawer)"], []),
+        ("Bring the paper box to the black table and keep hold of it, I want to look it over.",
+         "(and (holding paper_box) (at black_table))", [], []),
+        # a thing named alone is what "that" means next
+        ("Get the blue bucket off the floor, and the blue jacket, put that on the white table.",
+         "(and (not (on blue_bucket floor)) (on blue_jacket white_table))", [], []),
+        # slips of the keyboard in names, but "look" stays "look"
+        ("Grab the blue buckt and carry it to the white tabel, but dont put it down.",
+         "(and (holding blue_bucket) (at white_table))", [], []),
+        ("Have a look at the door.", "(detected door)", [], []),
+    ],
+)  # fmt: skip
+def test_sentence_structure_beyond_one_clause_one_request(instruction, gold, add, remove):
+    _, g = _goal(instruction, _state(add, remove))
+    assert _same(g, gold), (g.text, g.error)
+
+
+def test_what_someone_did_is_stated_not_asked():
+    state = _state(["(on book white_table)"], ["(on book black_table)"])
+    r, g = _goal(
+        "Someone moved the book to the white table. Put it back on the black table.", state
+    )
+    assert _same(g, "(on book black_table)"), (g.text, g.error)
+    assert [s.readings[0] for s in r.statements] == ["(on book white_table)"]
+    assert r.clauses[0].borrowed[0] == "[report]"

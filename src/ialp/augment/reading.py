@@ -5,25 +5,34 @@ No LLM is needed to read a sentence of the kinds a domain's phrases describe
 (:mod:`ialp.pddl.phrases`), so a 135M model's guesses never decide the goal's shape:
 
 1. **Mentions.** The instruction is split into words. Each noun phrase after a determiner
-   ("the pill box", "a red umbrella") is matched to the world's objects with the object
-   matcher (MiniLM; threshold 0.5); other word groups only count when they name an object
-   nearly exactly (similarity >= 0.8) or are a pronoun for the speaker ("me"). A noun phrase
-   that matches nothing is kept as an unknown mention. "it"/"them" mean the object acted on
-   in the clause before.
-2. **Clauses.** The words are split into clauses at punctuation, "and" and "then". A clause
-   without a verb of its own ("... and the door") borrows the verb of the clause before it.
+   ("the pill box", "a red umbrella", "the box of pills") is matched to the world's objects
+   with the object matcher (MiniLM; threshold 0.5); "the white one" is read with the head
+   noun of an earlier phrase, and a one-keystroke slip in a name word ("buckt") is corrected.
+   Other word groups only count when they name an object nearly exactly (similarity >= 0.8)
+   or are a pronoun for the speaker ("me"). A noun phrase that matches nothing is kept as an
+   unknown mention. "it"/"them" (and "that" standing alone) mean the object acted on in the
+   clause before; "over there" the last thing named in an earlier clause.
+2. **Clauses.** The words are split into clauses at punctuation, "and"/"or", "then", "but"
+   and subordinating words ("while", "when", "once"). Clauses of reasons, of what the speaker
+   sees or will do, and reports of what someone did ask for nothing (a report's result is a
+   statement); relative clauses ("the drawer that someone left open") only describe. A clause
+   without a verb of its own ("... and the door") borrows the request or the verb of the
+   clause before it; "X and Y <something said of Y>" says it of X too.
 3. **Requests.** Each clause is matched against the domain's ``asks`` patterns: the words of
    a pattern must appear in order (other words may come between them) and each slot must fall
    on a mention. The best match has the most pattern elements, then the fewest words skipped.
-   Its meanings, in the phrase's order, are the clause's readings. A match whose slot falls on
-   an unknown mention means the instruction asks about something the world lacks.
+   Its meanings, in the phrase's order, are the clause's readings; the words before or after
+   it may hold one more request about other things. A match whose slot falls on an unknown
+   mention means the instruction asks about something the world lacks.
 4. **Statements.** The ``states`` patterns over pairs of mentions that the clause's request
    did not bind ("the book *from the black table*") are relations the instruction says hold
    now.
 5. **The goal.** Each request contributes its first reading that is type-correct over the
    task objects and reachable from the believed state; a later request that cannot hold
    together with an earlier one replaces it (the instruction's last word on an object counts:
-   "pick the box ... and place it on the table" ends with the box on the table). The score of
+   "pick the box ... and place it on the table" ends with the box on the table), unless the
+   earlier request has another reading the later one leaves standing ("carry it to the table
+   and hold on to it": carried there). The score of
    a goal is the sum, over the requests it satisfies, of the matched pattern's length minus
    the words skipped; every other candidate of the goal space is listed with its score.
 """
@@ -139,24 +148,75 @@ _NP_END = frozenset(
 )
 _SPEAKER = frozenset({"me", "myself", "us", "here"})  # "come back here": where the speaker is
 _ANAPHORA = frozenset({"it", "them", "one"})
+#: "that"/"this" standing alone ("put that on the table"): the thing spoken of, like "it".
+_DEMONSTRATIVES = frozenset({"that", "this"})
+#: Someone, anything...: never an object's name ("someone left it open" is not the user).
+_INDEFINITE = frozenset(
+    {"someone", "somebody", "anyone", "anybody", "everyone", "everybody", "nobody", "no-one"}
+    | {"something", "anything", "everything", "nothing"}
+)
+#: The past and participle forms that are not the regular -ed ("you've got the door open").
+_IRREGULAR = {
+    "bring": ("brought",),
+    "buy": ("bought",),
+    "come": ("came",),
+    "find": ("found",),
+    "get": ("got", "gotten"),
+    "give": ("gave", "given"),
+    "go": ("went", "gone"),
+    "hang": ("hung",),
+    "have": ("had", "has"),
+    "hold": ("held",),
+    "keep": ("kept",),
+    "lay": ("laid",),
+    "leave": ("left",),
+    "put": ("put",),
+    "see": ("saw", "seen"),
+    "set": ("set",),
+    "shut": ("shut",),
+    "stand": ("stood",),
+    "take": ("took", "taken"),
+    "throw": ("threw", "thrown"),
+}
 #: Personal and demonstrative pronouns: never an object's name, however close an embedding
 #: puts "i" to "user".
 _PRONOUNS = frozenset(
     {"i", "you", "he", "she", "we", "they", "it", "them", "him", "her", "one", "this", "that"}
     | {"these", "those", "there", "here", "i'm", "i'd", "i'll", "i've", "you're", "it's"}
+    | {"you've", "you'd", "you'll", "we're", "they're", "he's", "she's", "that's"}
+    | _INDEFINITE
 )
 _CLAUSE_WORDS = frozenset({"and", "then"})
+#: Words that open a clause of their own ("... and hang on to it *while you come to me*").
+_SUBORDINATORS = frozenset({"while", "whilst", "when", "until", "till", "once", "but"})
 #: Words that open a clause giving the reason or purpose of a request ("..., so I can find
 #: them"; "because I need the space"): what it names is not asked for.
 _REASON_WORDS = frozenset({"so", "because", "since", "cause", "cos"})
 #: Words that turn a request round ("don't leave the jacket on the stand"), unless the phrase
 #: itself has them ("don't keep holding it").
 _NEGATIONS = frozenset({"don't", "dont", "not", "never", "doesn't", "shouldn't", "mustn't"})
+#: "I want to ...", "I'd like to ...": what the speaker means to do, not a request.
+_INTENT_VERBS = frozenset({"want", "need", "wanna", "like", "love", "plan", "hope", "wish", "have"})
 #: "I see ...", "I think ...": the speaker's own view of the scene, not a request.
 _VIEW_VERBS = frozenset(
     {"see", "saw", "think", "know", "guess", "notice", "noticed", "believe", "suppose", "reckon"}
 )
 _COPULAS = frozenset({"is", "are", "was", "were", "be", "it's", "that's", "there's"})
+_COORDINATORS = frozenset({"and", "or", "nor"})
+_RELATIVES = frozenset({"that", "which", "who", "where"})
+_RELATIVE_COPULAS = frozenset({"that's", "which's", "who's"})
+#: Words after "that's" that say where without naming a place ("that's there now").
+_ADVERBS = frozenset({"there", "here", "now", "still", "currently", "already", "right", "just"})
+_POSTURES = frozenset({"lying", "sitting", "standing", "resting", "hanging", "kept", "left"})
+#: Who may have done something the instruction reports ("someone moved the book").
+_SUBJECTS = frozenset({"i", "we", "he", "she", "they", "you"}) | _INDEFINITE
+#: Past forms without -ed (the reports of :func:`_is_report`).
+_PAST = frozenset(
+    {"brought", "came", "found", "got", "gave", "went", "hung", "had", "held", "kept", "laid"}
+    | {"left", "put", "saw", "set", "shut", "stood", "took", "threw", "dropped", "forgot"}
+)
+#: Words of speech that carry nothing ("so, um, my jacket, could you, like, ...").
+_FILLERS = frozenset({"um", "uh", "er", "erm", "like", "so", "well", "oh", "ok", "okay"})
 _MARKUP = re.compile(r"\([^()]*\)|<[^<>]*>")
 
 
@@ -311,9 +371,18 @@ def _spot_mentions(
                 and j - i <= 4
                 and words[j] not in _NP_END
                 and words[j] not in _DETERMINERS
+                and (words[j] not in _PRONOUNS or (words[j] == "one" and j > i + 1))
                 and re.fullmatch(r"[a-z0-9']+", words[j])
             ):
                 j += 1
+                if words[j - 1] == "one":
+                    break  # "the white one": the noun is the one spoken of before
+                if (
+                    j + 1 < len(words)
+                    and words[j] == "of"
+                    and words[j + 1] not in _DETERMINERS | _PRONOUNS | _NP_END
+                ):
+                    j += 1  # "the box of pills": "of" and a bare noun belong to the phrase
             if j > i + 1:
                 spans.append((i + 1, j))
                 i = j
@@ -322,9 +391,15 @@ def _spot_mentions(
     # each phrase and its prefixes ("the drawer open" names the drawer): the best-matching
     # prefix is the mention, the longest among those within 0.02 of the best
     prefixes = [(a, e) for a, b in spans for e in range(a + 1, b + 1)]
-    texts = [" ".join(words[a:e]) for a, e in prefixes]
-    if texts and objects:
-        found = dict(zip(prefixes, matcher.match(texts, objects), strict=True))
+    known = _name_words(objects)
+    spelled = [w if w in vocabulary else _spelled(w, known) for w in words]
+    readings = [(p, " ".join(t)) for p in prefixes for t in _one(spelled, *p, spans)]
+    if readings and objects:
+        found: dict[tuple[int, int], Any] = {}
+        scored = matcher.match([t for _, t in readings], objects)
+        for (p, _), m in zip(readings, scored, strict=True):
+            if p not in found or float(m.score) > float(found[p].score):
+                found[p] = m
         for a, b in spans:
             options = [(e, found[(a, e)]) for e in range(a + 1, b + 1)]
             top = max(float(m.score) for _, m in options)
@@ -333,6 +408,8 @@ def _spot_mentions(
             )
             score = float(m.score)
             obj = m.object.name if m.object is not None and score >= NP_THRESHOLD else None
+            if words[a] in vocabulary and words[a] not in known and e == a + 1:
+                obj = None  # "have a look": a word of the phrases, not a name
             if obj is None:
                 if words[a] in vocabulary:
                     continue
@@ -377,6 +454,46 @@ def _spot_mentions(
             out.append(Mention(a, b, " ".join(words[a:b]), m.object.name, float(m.score), "name"))
             taken.update(range(a, b))
     return sorted(out, key=lambda m: m.start)
+
+
+def _name_words(objects: Sequence[TypedObject]) -> frozenset[str]:
+    """The words of the objects' names and types ("blue_bucket": blue, bucket)."""
+    return frozenset(w for o in objects for n in (o.name, o.type) for w in n.split("_") if w)
+
+
+def _spelled(word: str, known: frozenset[str]) -> str:
+    """``word``, or the one name word it is a slip of the keyboard for ("buckt", "tabel"):
+    one letter left out, added, changed or two swapped, in words of five letters or more
+    ("look" is not a slip for "book")."""
+    if len(word) < 5 or word in known:
+        return word
+    near = [k for k in known if len(k) >= 5 and _one_slip(word, k)]
+    return near[0] if len(near) == 1 else word
+
+
+def _one_slip(a: str, b: str) -> bool:
+    """``a`` and ``b`` differ by one insertion, deletion, substitution or swap of neighbours."""
+    if a == b or abs(len(a) - len(b)) > 1:
+        return False
+    if len(a) == len(b):
+        diff = [i for i in range(len(a)) if a[i] != b[i]]
+        if len(diff) == 1:
+            return True
+        i, j = [*diff, 0, 0][:2]
+        return len(diff) == 2 and j == i + 1 and a[i] == b[j] and a[j] == b[i]
+    short, long_ = (a, b) if len(a) < len(b) else (b, a)
+    return any(long_[:i] + long_[i + 1 :] == short for i in range(len(long_)))
+
+
+def _one(words: Sequence[str], a: int, e: int, spans: Sequence[tuple[int, int]]) -> list[list[str]]:
+    """The ways to read the words of a noun phrase: "one" at its end stands for the head
+    noun of a noun phrase before it ("the wooden table ... the white one": the white table),
+    each such noun one reading (the matcher keeps the best)."""
+    phrase = list(words[a:e])
+    if len(phrase) < 2 or phrase[-1] not in ("one", "ones"):
+        return [phrase]
+    heads = {words[b - 1] for _, b in spans if b <= a and words[b - 1] not in ("one", "ones")}
+    return [[*phrase[:-1], h] for h in sorted(heads)] or [phrase[:-1]]
 
 
 def _speaker(objects: Sequence[TypedObject]) -> str | None:
@@ -458,7 +575,7 @@ def _matches(phrase: Phrase, tokens: Sequence[_Token], *, limit: int = 64) -> li
 def _forms(word: str) -> frozenset[str]:
     """A pattern word and its regular inflections: take, takes, taking; put, putting; carry,
     carries, carried."""
-    out = {word, word + "s", word + "ed", word + "ing", word + "es"}
+    out = {word, word + "s", word + "ed", word + "ing", word + "es", *_IRREGULAR.get(word, ())}
     if word.endswith("e"):
         out |= {word[:-1] + "ing", word + "d"}
     if word.endswith("y"):
@@ -473,19 +590,92 @@ def _forms(word: str) -> frozenset[str]:
     return frozenset(out)
 
 
-def _split(tokens: list[_Token]) -> list[list[_Token]]:
+def _split(tokens: list[_Token]) -> list[tuple[str, list[_Token]]]:
     """Clauses at punctuation, "and", "then", and before a reason word (which stays first in
-    its clause: :func:`_is_reason`)."""
-    clauses: list[list[_Token]] = [[]]
+    its clause: :func:`_is_reason`); each with the word that joined it to the clause before
+    ("and", "or", "nor", punctuation, or "" when nothing did)."""
+    clauses: list[tuple[str, list[_Token]]] = [("", [])]
+    joint = ""
     for t in tokens:
-        if not t.is_mention and (t.word in _CLAUSE_WORDS or re.fullmatch(r"[,;.?!:]", t.word)):
-            if clauses[-1]:
-                clauses.append([])
+        if not t.is_mention and (
+            t.word in _CLAUSE_WORDS | _COORDINATORS or re.fullmatch(r"[,;.?!:]", t.word)
+        ):
+            # "and" after a comma still joins with "and"; a full stop ends any joint
+            joint = t.word if t.word in _COORDINATORS or joint not in _COORDINATORS else joint
+            if t.word in ".?!;:":
+                joint = t.word
+            if clauses[-1][1]:
+                clauses.append((joint, []))
+            else:
+                clauses[-1] = (joint if len(clauses) > 1 else "", [])
             continue
-        if not t.is_mention and t.word in _REASON_WORDS and clauses[-1]:
-            clauses.append([])
-        clauses[-1].append(t)
-    return [c for c in clauses if c]
+        if not t.is_mention and t.word in _REASON_WORDS | _SUBORDINATORS and clauses[-1][1]:
+            clauses.append(("", []))
+        joint = ""
+        clauses[-1][1].append(t)
+    return [(j, c) for j, c in clauses if c]
+
+
+def _relatives(clause: Sequence[_Token]) -> tuple[list[_Token], list[list[_Token]]]:
+    """The clause without its relative clauses, and each relative clause as a description of
+    the thing it follows ("the drawer *that someone left open*", "the box *that's on the
+    table*"): what it says is so now, never what is asked for. A relative clause with its own
+    subject runs to the end of the clause; one of "that's"/"which is" takes the adverbs after
+    it ("that's there now"), else a place ("that's lying on the table")."""
+    main: list[_Token] = []
+    described: list[list[_Token]] = []
+    k = 0
+    while k < len(clause):
+        t = clause[k]
+        rel = (
+            not t.is_mention
+            and main
+            and main[-1].is_mention
+            and (t.word in _RELATIVES or t.word in _RELATIVE_COPULAS)
+        )
+        if not rel:
+            main.append(t)
+            k += 1
+            continue
+        nxt = clause[k + 1] if k + 1 < len(clause) else None
+        copula = t.word in _RELATIVE_COPULAS or (
+            nxt is not None and not nxt.is_mention and nxt.word in _COPULAS
+        )
+        if not copula and (nxt is None or not (nxt.is_mention or nxt.word in _PRONOUNS)):
+            main.append(t)  # "that" with no clause of its own after it
+            k += 1
+            continue
+        j = k + 1 + (t.word not in _RELATIVE_COPULAS and copula)
+        if copula:
+            adverbs = j
+            while j < len(clause) and not clause[j].is_mention and clause[j].word in _ADVERBS:
+                j += 1
+            if j == adverbs:
+                while j < len(clause) and not clause[j].is_mention and clause[j].word in _POSTURES:
+                    j += 1
+                if j + 1 < len(clause) and not clause[j].is_mention and clause[j + 1].is_mention:
+                    j += 2  # "that's (lying) on the table"
+        else:
+            j = len(clause)
+        described.append([main[-1], *clause[k + 1 : j]])
+        k = j
+    return main, described
+
+
+def _is_report(clause: Sequence[_Token]) -> bool:
+    """A clause that tells what someone did ("someone moved the book to the white table",
+    "I left my jacket on the chair"): a pronoun for its subject, then a verb in the past
+    tense."""
+    words = [t for t in clause if not (not t.is_mention and t.word in _FILLERS)]
+    if len(words) < 2:
+        return False
+    subject, verb = words[0], words[1]
+    if subject.is_mention or subject.word not in _SUBJECTS:
+        return False  # "the drawer left open" says how it should be, not what was done
+    if verb.is_mention or verb.word in _PRONOUNS:
+        return False
+    w = verb.word
+    return (w.endswith("ed") and len(w) > 4) or w in _PAST
 
 
 def _is_reason(clause: Sequence[_Token]) -> bool:
@@ -494,6 +684,16 @@ def _is_reason(clause: Sequence[_Token]) -> bool:
     door") is the request itself."""
     if len(clause) > 1 and clause[0].word == "i" and clause[1].word in _VIEW_VERBS:
         return True  # "I see you've still got the book": what the speaker sees
+    words = [t.word if not t.is_mention else "" for t in clause if t.word not in _FILLERS]
+    if words[:1] == ["i'll"] and words[1:2] != ["need"] and "you" not in words[1:3]:
+        return True  # "I'll be at the bookshelf", "I'll take them from you": the speaker's act
+    if (
+        len(words) > 3
+        and words[0] in ("i", "i'd")
+        and words[1] in _INTENT_VERBS
+        and words[2] == "to"
+    ):
+        return True  # "I want to look it over": what the speaker will do
     if not clause or clause[0].is_mention or clause[0].word not in _REASON_WORDS:
         return False
     if clause[0].word != "so":
@@ -565,9 +765,15 @@ def read_instruction(
     clauses: list[Clause] = []
     patient: str | None = None
     previous: _Match | None = None
+    previous_verb: _Token | None = None  # the verb of the last request
     extra: list[Mention] = []
     speaker = _speaker(objects)
-    for ci, clause in enumerate(_split(tokens)):
+    split = _split(tokens)
+    seen: list[str] = []  # the objects of the clauses before, in order
+    for ci, (_joint, clause) in enumerate(split):
+        nxt_joint, nxt = split[ci + 1] if ci + 1 < len(split) else ("", [])
+        if ci > 0:
+            seen.extend(t.object for t in split[ci - 1][1] if t.object)
         if _is_reason(clause):  # why, or what the speaker sees: nothing in it is asked for
             clauses.append(Clause(tuple(t.word for t in clause), ("[reason]",)))
             named = [t.object for t in clause if t.object and t.object != speaker]
@@ -576,53 +782,157 @@ def read_instruction(
             continue
         # "it" is the object acted on before
         resolved = []
-        for t in clause:
-            if not t.is_mention and t.word in _ANAPHORA and patient is not None:
+        for k, t in enumerate(clause):
+            after = clause[k + 1] if k + 1 < len(clause) else None
+            demonstrative = (
+                t.word in _DEMONSTRATIVES
+                and k > 0
+                and not clause[k - 1].is_mention
+                and clause[k - 1].word not in _NP_END
+                and (after is None or (not after.is_mention and after.word in _NP_END))
+            )  # "put that on the table"; not "the box that ...", "after that"
+            here = {u.object for u in clause if u.object}
+            if any(not u.is_mention and u.word in _ANAPHORA for u in clause):
+                here.add(patient)
+            place = [o for o in seen if o != speaker and o not in here]
+            if (
+                t.word == "there"
+                and k > 0
+                and clause[k - 1].word in ("over", "to", "out")
+                and place
+            ):
+                # "I'll be at the bookshelf ... bring my pills over there": the place named
+                # last before
+                resolved.append(_Token(t.word, place[-1]))
+                extra.append(Mention(-1, -1, t.word, place[-1], 1.0, "there"))
+            elif (
+                not t.is_mention and (t.word in _ANAPHORA or demonstrative) and patient is not None
+            ):
                 resolved.append(_Token(t.word, patient))
                 extra.append(Mention(-1, -1, t.word, patient, 1.0, "it"))
             else:
                 resolved.append(t)
+        resolved, described = _relatives(resolved)
+        notes: list[str] = [f"[describes: {' '.join(t.word for t in d)}]" for d in described]
+        for d in described:
+            for st in _statements(states, d, set(), None):
+                statements.append(Statement(ci, st[0], st[1], st[2]))
+        if _is_report(resolved):
+            # what someone did: its result is so now ("someone moved the book to the white
+            # table": the book is on the white table), and nothing is asked
+            told = _best(asks, resolved, (), admissible=None)
+            clauses.append(Clause(tuple(t.word for t in clause), ("[report]", *notes)))
+            if told is not None and not any(t.unknown for t in told.binding.values()):
+                binding = {k: t.object or "" for k, t in told.binding.items()}
+                first = told.phrase.instantiate(binding)[0]
+                if not first.startswith(("(not", "(and")):
+                    subject = binding.get(PATIENT) or next(iter(binding.values()))
+                    told_text = "[report] " + told.phrase.text
+                    statements.append(Statement(ci, told_text, (first,), subject))
+                pat = told.binding.get(PATIENT)
+                if pat is not None and pat.object is not None and pat.object != speaker:
+                    patient = pat.object
+            continue
         best = _best(asks, resolved, states, admissible)
-        borrowed: tuple[str, ...] = ()
+        borrowed: tuple[str, ...] = tuple(notes)
+        if (
+            best is None
+            and nxt_joint in _COORDINATORS
+            and resolved
+            and resolved[-1].is_mention
+            and nxt
+            and nxt[0].is_mention
+        ):
+            # "I want the pill box and the book both on the table": the pill box shares what
+            # is said of the book
+            shared = _best(asks, [*resolved, *nxt[1:]], states, admissible)
+            if shared is not None and any(k >= len(resolved) for k in shared.positions):
+                best = shared
+                borrowed = (*borrowed, "[shares: " + " ".join(t.word for t in nxt[1:]) + "]")
         if best is None and previous is not None:
             # "... and the door", "... and the box onto the black table": a clause that is
             # only noun phrases repeats the request before it with its own objects
             best = _gapped(previous, resolved, admissible)
             if best is not None:
-                borrowed = (f"[as: {previous.phrase.text}]",)
+                borrowed = (*borrowed, f"[as: {previous.phrase.text}]")
+        if best is None and previous_verb is not None and resolved and resolved[0].is_mention:
+            # "I want the bucket on the table and the door open": the verb before, with
+            # this clause's words
+            lent = _best(asks, [previous_verb, *resolved], states, admissible)
+            if lent is not None and 0 in lent.positions:
+                best = _Match(
+                    lent.phrase,
+                    lent.binding,
+                    [k - 1 for k in lent.positions if k > 0],
+                    lent.elements,
+                    lent.skipped,
+                    lent.between,
+                )
+                borrowed = (*borrowed, f"[verb: {previous_verb.word}]")
         if best is not None:
             previous = best
+            first = best.positions[0] if best.positions else None
+            if first is not None and first < len(resolved) and not resolved[first].is_mention:
+                previous_verb = resolved[first]
         clauses.append(Clause(tuple(t.word for t in clause), borrowed))
         bound: set[str | None] = set()
-        if best is not None:
-            binding = {s: t.object or "" for s, t in best.binding.items()}
-            unknown = tuple(t.unknown for t in best.binding.values() if t.unknown)
-            readings = () if unknown else best.phrase.instantiate(binding)
-            used = set(best.positions)
+        matched = [best] if best is not None else []
+        if best is not None and best.positions:
+            # "wait at the table with my jacket in your hands": a second request in the
+            # words before or after the first, on a thing the first did not bind
+            taken_objs = {t.object for t in best.binding.values()}
+            lo, hi = min(best.positions), max(best.positions) + 1
+            for start, part in ((0, resolved[:lo]), (hi, resolved[hi:])):
+                more = _best(asks, part, (), admissible) if part else None
+                if (
+                    more is None
+                    or not more.positions
+                    or more.phrase.elements[0].slot
+                    or any(t.object in taken_objs for t in more.binding.values())
+                    or not admissible(more)
+                ):
+                    continue
+                shifted = [k + start for k in more.positions]
+                second = _Match(more.phrase, more.binding, shifted, more.elements, more.skipped)
+                matched = [second, best] if start == 0 else [best, second]
+                break
+        for n, one in enumerate(matched):
+            # the words that belong to this request: a "not" before the second request
+            # ("wait here, but don't put it down") is the second's
+            lo = 0 if n == 0 else max(matched[0].positions) + 1
+            hi = max(one.positions) + 1 if n == 0 and len(matched) > 1 else len(resolved)
+            binding = {s: t.object or "" for s, t in one.binding.items()}
+            unknown = tuple(t.unknown for t in one.binding.values() if t.unknown)
+            readings = () if unknown else one.phrase.instantiate(binding)
+            used = set(one.positions)
             negate = any(
                 t.word in _NEGATIONS and k not in used and not t.is_mention
                 for k, t in enumerate(resolved)
+                if lo <= k < hi
             )
             if negate:
                 readings = tuple(_negated(r) for r in readings if not r.startswith("(and"))
             requests.append(
                 Request(
                     ci,
-                    ("not: " if negate else "") + best.phrase.text,
+                    ("not: " if negate else "") + one.phrase.text,
                     tuple(sorted(binding.items())),
                     readings,
-                    best.quality,
+                    one.quality,
                     unknown,
                 )
             )
-            bound = {t.object for t in best.binding.values()}
-            pat = best.binding.get(PATIENT)
+            bound |= {t.object for t in one.binding.values()}
+            pat = one.binding.get(PATIENT)
             if pat is not None and pat.object is not None and pat.object != speaker:
                 patient = pat.object
-        else:
-            # "it" is a thing, never the person speaking
+        if not matched:
+            # "it" is a thing, never the person speaking; a clause that only names a thing
+            # ("and the jacket, put that on ...", "so, my jacket, could you ...") makes it the
+            # thing spoken of
             firsts = [t.object for t in resolved if t.object and t.object != speaker]
-            if firsts and patient is None:
+            words_only = [t for t in resolved if not t.is_mention and t.word not in _FILLERS]
+            if firsts and (patient is None or (len(firsts) == 1 and not words_only)):
                 patient = firsts[0]
         for st in _statements(states, resolved, bound, best):
             statements.append(Statement(ci, st[0], st[1], st[2]))
@@ -966,7 +1276,8 @@ def choose_goal(
         )  # fmt: skip
     space = _Space(domain, tuple(objects), state)
     rejected: list[tuple[str, str]] = []
-    chosen: list[tuple[Formula, float, str | None]] = []  # reading, quality, patient
+    # reading, quality, patient, the request's other readings
+    chosen: list[tuple[Formula, float, str | None, list[Formula]]] = []
     failures: list[str] = []
     for req in reading.requests:
         if req.unknown:
@@ -974,6 +1285,7 @@ def choose_goal(
             continue
         pick: Formula | None = None
         done: Formula | None = None  # the first reading that holds already
+        others: list[Formula] = []  # the request's later readings that could be meant
         for text in req.readings:
             f, why = space.parse(text)
             if f is None:
@@ -988,8 +1300,10 @@ def choose_goal(
                 # a "no longer" that is so already asks for nothing; a later reading wins
                 done = f
                 continue
-            pick = f
-            break
+            if pick is None:
+                pick = f
+            else:
+                others.append(f)
         pick = pick if pick is not None else done
         if pick is None:
             failures.append(f"{req.phrase!r} ({', '.join(req.readings)})")
@@ -998,16 +1312,23 @@ def choose_goal(
         # a later request replaces earlier ones it cannot hold together with, and an earlier
         # "off"/"out of" about the same object: "take the jacket off the stand and put it on
         # the table" asks where the jacket ends up
-        kept: list[tuple[Formula, float, str | None]] = []
-        for f, q, who in chosen:
-            if any(space.mutex(a, b) for a in _literals(f) for b in _literals(pick)):
+        kept: list[tuple[Formula, float, str | None, list[Formula]]] = []
+        for f, q, who, alts in chosen:
+            if _clash(space, f, pick):
+                # "carry the book to the table and hold on to it there": the earlier request
+                # had another reading (carried there) that the later one leaves standing
+                fit = next((g for g in alts if not _clash(space, g, pick)), None)
+                if fit is not None:
+                    rejected.append((str(f), f"the later {pick} leaves the reading {fit}"))
+                    kept.append((fit, q, who, []))
+                    continue
                 rejected.append((str(f), f"cannot hold together with the later {pick}"))
                 continue
             if who is not None and who == patient and all(isinstance(x, Not) for x in _literals(f)):
                 rejected.append((str(f), f"the later {pick} says where {who} ends up"))
                 continue
-            kept.append((f, q, who))
-        chosen = [*kept, (pick, req.quality, patient)]
+            kept.append((f, q, who, alts))
+        chosen = [*kept, (pick, req.quality, patient, others)]
     if not chosen:
         return GoalReading(
             None,
@@ -1016,9 +1337,9 @@ def choose_goal(
             rejected=tuple(rejected),
             reading=reading,
         )
-    goal = _conj([f for f, _, _ in chosen])
-    score = sum(q for _, q, _ in chosen)
-    candidates = _rank(goal, score, [(f, q) for f, q, _ in chosen], space, reading)
+    goal = _conj([f for f, _, _, _ in chosen])
+    score = sum(q for _, q, _, _ in chosen)
+    candidates = _rank(goal, score, [(f, q) for f, q, _, _ in chosen], space, reading)
     return GoalReading(
         goal,
         str(goal),
@@ -1027,6 +1348,11 @@ def choose_goal(
         reading=reading,
         unmet=tuple(failures),
     )
+
+
+def _clash(space: _Space, f: Formula, g: Formula) -> bool:
+    """Some literal of ``f`` and some literal of ``g`` cannot hold together."""
+    return any(space.mutex(a, b) for a in _literals(f) for b in _literals(g))
 
 
 def _rank(
