@@ -255,3 +255,23 @@ def test_what_someone_did_is_stated_not_asked():
     assert _same(g, "(on book black_table)"), (g.text, g.error)
     assert [s.readings[0] for s in r.statements] == ["(on book white_table)"]
     assert r.clauses[0].borrowed[0] == "[report]"
+
+
+@pytest.mark.parametrize(
+    ("instruction", "gold", "add", "remove"),
+    [
+        # where the robot goes last is where it ends up
+        ("Go over to the coat stand and grab the blue jacket, then come back to me with it.",
+         "(and (holding blue_jacket) (at user))", [], []),
+        # what the gripper senses it holds
+        ("Put whatever you're holding on the white table.", "(on book white_table)",
+         ["(holding book)"], ["(on book black_table)"]),
+        # a dash ends a clause; curly apostrophes are apostrophes
+        ("The blue jacket is on the coat stand - take it to the door.",
+         "(and (holding blue_jacket) (at door))", [], []),
+        ("Don\u2019t leave the door open.", "(not (opened door))", ["(opened door)"], []),
+    ],
+)  # fmt: skip
+def test_places_held_things_and_punctuation(instruction, gold, add, remove):
+    _, g = _goal(instruction, _state(add, remove))
+    assert _same(g, gold), (g.text, g.error)

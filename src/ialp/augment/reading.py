@@ -344,7 +344,10 @@ class Reading:
 
 
 def _words(text: str) -> list[str]:
-    """Lower-case words and clause punctuation (``,`` ``;`` ``.`` ``?`` ``!`` ``:``)."""
+    """Lower-case words and clause punctuation (``,`` ``;`` ``.`` ``?`` ``!`` ``:``; a dash
+    between words ends a clause too)."""
+    text = re.sub(r"\s[-\u2013\u2014]+\s|\u2014", " ; ", text)  # a dash between words
+    text = text.replace("\u2019", "'").replace("\u2018", "'")  # curly apostrophes
     return re.findall(r"[a-z0-9]+(?:'[a-z]+)?|[,;.?!:]", text.lower())
 
 
@@ -494,6 +497,31 @@ def _one(words: Sequence[str], a: int, e: int, spans: Sequence[tuple[int, int]])
         return [phrase]
     heads = {words[b - 1] for _, b in spans if b <= a and words[b - 1] not in ("one", "ones")}
     return [[*phrase[:-1], h] for h in sorted(heads)] or [phrase[:-1]]
+
+
+_HELD = re.compile(r"(?:whatever|what) (?:you're|you are) (?:holding|carrying)(?: now)?")
+
+
+def _held(
+    words: Sequence[str], mentions: list[Mention], domain: Domain, state: State | None
+) -> list[Mention]:
+    """ "Whatever you're holding" names the one thing the robot senses in its hand (a
+    one-argument predicate the domain's roles say the ``gripper`` senses), when it holds
+    exactly one."""
+    text = " ".join(words)
+    found = _HELD.search(text)
+    grip = {n for n, r in domain.roles.items() if r.mechanism == "gripper"}
+    if found is None or state is None or not grip:
+        return mentions
+    held = [a.args[0] for a in state.atoms if a.predicate in grip and len(a.args) == 1]
+    if len(held) != 1:
+        return mentions
+    start = text[: found.start()].count(" ")
+    end = start + found.group(0).count(" ") + 1
+    if any(m.start < end and start < m.end for m in mentions):
+        return mentions
+    m = Mention(start, end, found.group(0), held[0], 1.0, "held")
+    return sorted([*mentions, m], key=lambda x: x.start)
 
 
 def _speaker(objects: Sequence[TypedObject]) -> str | None:
@@ -727,6 +755,7 @@ def read_instruction(
     words = words[:MAX_WORDS]
     vocabulary = frozenset(w for p in domain.phrases for e in p.elements for w in e.words)
     mentions = _spot_mentions(words, objects, matcher, vocabulary) if words else []
+    mentions = _held(words, mentions, domain, state)
     at: dict[int, Mention] = {m.start: m for m in mentions}
     inside = {k for m in mentions for k in range(m.start + 1, m.end)}
     # the determiner belongs to its noun phrase ("the book": one token)
@@ -1180,6 +1209,15 @@ class _Space:
             return False
         return self._clobbers(a, b) and self._clobbers(b, a)
 
+    def may_end(self, a: Formula, b: Formula) -> bool:
+        """Some action that makes ``a`` true can make ``b`` false (an effect, conditional or
+        not)."""
+        for ga in self.sem.ground_actions:
+            effs = self.sem.info(ga).effects
+            if any(_makes(e, a) for e in effs) and any(_makes(e, _negate(b)) for e in effs):
+                return True
+        return False
+
     def _clobbers(self, a: Formula, b: Formula) -> bool:
         """Every action that makes ``a`` true makes ``b`` false (vacuous when none does and
         ``a`` is false now: then ``a`` can only come from elsewhere, which says nothing)."""
@@ -1327,6 +1365,11 @@ def choose_goal(
             if who is not None and who == patient and all(isinstance(x, Not) for x in _literals(f)):
                 rejected.append((str(f), f"the later {pick} says where {who} ends up"))
                 continue
+            if _moves_away(space, f, pick):
+                # "go to the coat stand, grab my jacket and come back to me": where the robot
+                # goes last is where it ends up
+                rejected.append((str(f), f"the later {pick} says where the robot ends up"))
+                continue
             kept.append((f, q, who, alts))
         chosen = [*kept, (pick, req.quality, patient, others)]
     if not chosen:
@@ -1348,6 +1391,20 @@ def choose_goal(
         reading=reading,
         unmet=tuple(failures),
     )
+
+
+def _moves_away(space: _Space, f: Formula, g: Formula) -> bool:
+    """Every literal of ``f`` is a positive atom of a one-argument predicate that ``g`` also
+    asks for about another object, and the actions that make ``g``'s atom true can end
+    ``f``'s: a place the robot leaves ("go to the coat stand, grab my jacket and come back to
+    me": where it goes last is where it ends up)."""
+    later = [x for x in _literals(g) if isinstance(x, Atom) and len(x.args) == 1]
+    for a in _literals(f):
+        if not isinstance(a, Atom) or len(a.args) != 1:
+            return False
+        if not any(b.predicate == a.predicate and b != a and space.may_end(b, a) for b in later):
+            return False
+    return True
 
 
 def _clash(space: _Space, f: Formula, g: Formula) -> bool:
