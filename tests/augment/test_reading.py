@@ -275,3 +275,34 @@ def test_what_someone_did_is_stated_not_asked():
 def test_places_held_things_and_punctuation(instruction, gold, add, remove):
     _, g = _goal(instruction, _state(add, remove))
     assert _same(g, gold), (g.text, g.error)
+
+
+@pytest.mark.parametrize(
+    ("instruction", "gold", "add", "remove"),
+    [
+        # kept as it is: the relation believed now
+        ("Leave the paper box where it is, but bring the book to me.",
+         "(and (on paper_box wooden_table) (holding book) (at user))", [], []),
+        ("Close the drawer, and leave the pill box where it is.",
+         "(and (not (opened drawer)) (in pill_box drawer))", ["(opened drawer)"], []),
+        ("Put the pill box on the wooden table without moving the paper box.",
+         "(and (on pill_box wooden_table) (on paper_box wooden_table))", [], []),
+        # "the box" after "the pill box" is the pill box
+        ("Take the pill box out, close the drawer, and carry the box over to the door.",
+         "(and (holding pill_box) (not (opened drawer)) (at door))", ["(opened drawer)"], []),
+        # chat spellings
+        ("grab the book n go stand by the door with it in ur hand",
+         "(and (holding book) (at door))", [], []),
+        # a closed door stays a request when the robot is then sent to the door
+        ("Someone left the door open. Close it and then wait by the door.",
+         "(and (not (opened door)) (at door))", ["(opened door)"], []),
+    ],
+)  # fmt: skip
+def test_keeping_things_and_referring_back(instruction, gold, add, remove):
+    _, g = _goal(instruction, _state(add, remove))
+    assert _same(g, gold), (g.text, g.error)
+
+
+def test_it_about_a_thing_the_world_lacks_is_an_alert_naming_it():
+    r, g = _goal("I left an umbrella somewhere in here. Find it and take it to the door.")
+    assert r.missing == ("umbrella",) and g.goal is None and "'umbrella'" in g.error

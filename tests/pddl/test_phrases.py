@@ -49,3 +49,11 @@ def test_mistakes_name_the_entry_and_what_is_accepted(entry, match):
 def test_phrase_must_be_an_array_of_tables():
     with pytest.raises(DomainError, match=r"\[\[phrase\]\]"):
         parse_phrases({"asks": []}, PREDS)
+
+
+def test_a_now_variable_needs_no_slot():
+    # "leave {x} where it is": ?now is whatever the robot believes it is on now
+    (p,) = parse_phrases(
+        [{"asks": ["leave {x} where"], "means": "(on ?x ?now)"}], PREDS, source="f"
+    )
+    assert p.instantiate({"x": "cup"}) == ("(on cup ?now)",)

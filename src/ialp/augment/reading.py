@@ -44,13 +44,13 @@ import re
 from collections.abc import Sequence
 from dataclasses import dataclass
 from functools import lru_cache
-from itertools import pairwise
+from itertools import pairwise, product
 from typing import Any
 
 from ialp.errors import IalpError
 from ialp.pddl.logic import And, Atom, Formula, Not, holds
 from ialp.pddl.model import Domain, State, TypedObject
-from ialp.pddl.phrases import PATIENT, Phrase, PhraseElement
+from ialp.pddl.phrases import NOW, PATIENT, Phrase, PhraseElement
 from ialp.pddl.text import parse_goal
 
 __all__ = [
@@ -141,6 +141,9 @@ _NP_END = frozenset(
         "there",
         "here",
         "now",
+        "somewhere",
+        "anywhere",
+        "everywhere",
         "please",
         "too",
         "also",
@@ -217,6 +220,15 @@ _PAST = frozenset(
 )
 #: Words of speech that carry nothing ("so, um, my jacket, could you, like, ...").
 _FILLERS = frozenset({"um", "uh", "er", "erm", "like", "so", "well", "oh", "ok", "okay"})
+#: Chat spellings ("grab it n go", "in ur hand").
+_TEXTISMS = {
+    "n": "and",
+    "u": "you",
+    "ur": "your",
+    "pls": "please",
+    "plz": "please",
+    "thx": "thanks",
+}
 _MARKUP = re.compile(r"\([^()]*\)|<[^<>]*>")
 
 
@@ -348,7 +360,8 @@ def _words(text: str) -> list[str]:
     between words ends a clause too)."""
     text = re.sub(r"\s[-\u2013\u2014]+\s|\u2014", " ; ", text)  # a dash between words
     text = text.replace("\u2019", "'").replace("\u2018", "'")  # curly apostrophes
-    return re.findall(r"[a-z0-9]+(?:'[a-z]+)?|[,;.?!:]", text.lower())
+    words = re.findall(r"[a-z0-9]+(?:'[a-z]+)?|[,;.?!:]", text.lower())
+    return [_TEXTISMS.get(w, w) for w in words]
 
 
 def _spot_mentions(
@@ -419,6 +432,14 @@ def _spot_mentions(
                 e = b  # an unknown thing: the whole phrase names it
             out.append(Mention(a, e, " ".join(words[a:e]), obj, score, "noun phrase"))
             taken.update(range(a, e))
+    # "take the pill box out ... carry the box to the door": a one-word phrase that is the
+    # last word of an earlier mention names the same thing
+    for k, m in enumerate(out):
+        if m.object is None or " " in m.text:
+            continue
+        earlier = [e for e in out[:k] if e.object and e.text.endswith(" " + m.text)]
+        if earlier and earlier[-1].object != m.object:
+            out[k] = Mention(m.start, m.end, m.text, earlier[-1].object, m.score, "noun phrase")
     # the speaker and near-exact names outside noun phrases ("bring me", "to user")
     free = [k for k in range(len(words)) if k not in taken]
     grams: list[tuple[int, int]] = []
@@ -666,6 +687,16 @@ def _relatives(clause: Sequence[_Token]) -> tuple[list[_Token], list[list[_Token
             k += 1
             continue
         nxt = clause[k + 1] if k + 1 < len(clause) else None
+        after = clause[k + 2] if k + 2 < len(clause) else None
+        if (
+            t.word == "where"
+            and nxt is not None
+            and (nxt.object == main[-1].object or nxt.word in ("it", "they"))
+            and (after is None or after.word in _COPULAS)
+        ):
+            main.append(t)  # "leave the box where it is": its own place, not a description
+            k += 1
+            continue
         copula = t.word in _RELATIVE_COPULAS or (
             nxt is not None and not nxt.is_mention and nxt.word in _COPULAS
         )
@@ -793,6 +824,8 @@ def read_instruction(
     statements: list[Statement] = []
     clauses: list[Clause] = []
     patient: str | None = None
+    # "I left an umbrella somewhere. Find it": "it" is a thing the world lacks
+    unknown_patient = ""
     previous: _Match | None = None
     previous_verb: _Token | None = None  # the verb of the last request
     extra: list[Mention] = []
@@ -839,6 +872,8 @@ def read_instruction(
             ):
                 resolved.append(_Token(t.word, patient))
                 extra.append(Mention(-1, -1, t.word, patient, 1.0, "it"))
+            elif not t.is_mention and t.word in _ANAPHORA and unknown_patient:
+                resolved.append(_Token(t.word, None, unknown_patient))
             else:
                 resolved.append(t)
         resolved, described = _relatives(resolved)
@@ -851,6 +886,9 @@ def read_instruction(
             # table": the book is on the white table), and nothing is asked
             told = _best(asks, resolved, (), admissible=None)
             clauses.append(Clause(tuple(t.word for t in clause), ("[report]", *notes)))
+            things = [t for t in resolved if t.is_mention and t.object != speaker]
+            if things and things[0].object is None:
+                patient, unknown_patient = None, things[0].unknown
             if told is not None and not any(t.unknown for t in told.binding.values()):
                 binding = {k: t.object or "" for k, t in told.binding.items()}
                 first = told.phrase.instantiate(binding)[0]
@@ -963,6 +1001,9 @@ def read_instruction(
             words_only = [t for t in resolved if not t.is_mention and t.word not in _FILLERS]
             if firsts and (patient is None or (len(firsts) == 1 and not words_only)):
                 patient = firsts[0]
+            things = [t for t in resolved if t.is_mention and t.object != speaker]
+            if things and things[0].object is None and patient is None:
+                unknown_patient = things[0].unknown
         for st in _statements(states, resolved, bound, best):
             statements.append(Statement(ci, st[0], st[1], st[2]))
     if not requests and statements:
@@ -1160,10 +1201,29 @@ class _Space:
         self._reached, self._deletable = self._relax()
 
     def parse(self, text: str) -> tuple[Formula | None, str]:
+        if "?" + NOW in text:
+            return self._as_now(text)
         try:
             return parse_goal(text, self.domain, self.objects), ""
         except IalpError as e:
             return None, getattr(e, "reason", None) or str(e)
+
+    def _as_now(self, text: str) -> tuple[Formula | None, str]:
+        """``text`` with its ``?now`` variables bound so that it holds in the believed state
+        (the first binding in the objects' order), or why none does."""
+        names = sorted(set(re.findall(r"\?(" + NOW + r"[a-z0-9_]*)", text)))
+        objs = [o.name for o in self.objects]
+        for combo in product(objs, repeat=len(names)):
+            ground = text
+            for var, obj in zip(names, combo, strict=True):
+                ground = re.sub(r"\?" + var + r"\b", obj, ground)
+            try:
+                f = parse_goal(ground, self.domain, self.objects)
+            except IalpError:
+                continue
+            if holds(f, self.state.atoms):
+                return f, ""
+        return None, f"nothing the robot believes makes {text} true now"
 
     def _relax(self) -> tuple[set[Atom], set[Atom]]:
         reached = set(self.state.atoms)
@@ -1208,6 +1268,19 @@ class _Space:
         if _lit_holds(a, self.state) and _lit_holds(b, self.state):
             return False
         return self._clobbers(a, b) and self._clobbers(b, a)
+
+    def settles(self, g: Formula, f: Formula) -> bool:
+        """Some action that makes a literal of ``g`` true also changes an atom of ``f``:
+        bringing ``g`` about decides ``f`` ("don't carry the box any more; set it on the
+        table": setting it down ends the carrying)."""
+        atoms = {x.arg if isinstance(x, Not) else x for x in _literals(f)}
+        for ga in self.sem.ground_actions:
+            effs = self.sem.info(ga).effects
+            if any(_makes(e, lit) for lit in _literals(g) for e in effs) and any(
+                e.literal.atom in atoms for e in effs
+            ):
+                return True
+        return False
 
     def may_end(self, a: Formula, b: Formula) -> bool:
         """Some action that makes ``a`` true can make ``b`` false (an effect, conditional or
@@ -1362,7 +1435,12 @@ def choose_goal(
                     continue
                 rejected.append((str(f), f"cannot hold together with the later {pick}"))
                 continue
-            if who is not None and who == patient and all(isinstance(x, Not) for x in _literals(f)):
+            if (
+                who is not None
+                and who == patient
+                and all(isinstance(x, Not) for x in _literals(f))
+                and (_relocates(f, pick, who) or space.settles(pick, f))
+            ):
                 rejected.append((str(f), f"the later {pick} says where {who} ends up"))
                 continue
             if _moves_away(space, f, pick):
@@ -1391,6 +1469,21 @@ def choose_goal(
         reading=reading,
         unmet=tuple(failures),
     )
+
+
+def _relocates(f: Formula, g: Formula, who: str) -> bool:
+    """``f`` only ends relations of ``who`` to other things ("off the stand") and ``g`` gives
+    ``who`` a new one ("on the table"): where it ends up says all."""
+    ends = _literals(f)
+    if not ends or not all(
+        isinstance(x, Not)
+        and isinstance(x.arg, Atom)
+        and x.arg.args[:1] == (who,)
+        and len(x.arg.args) == 2
+        for x in ends
+    ):
+        return False
+    return any(isinstance(x, Atom) and len(x.args) == 2 and x.args[0] == who for x in _literals(g))
 
 
 def _moves_away(space: _Space, f: Formula, g: Formula) -> bool:

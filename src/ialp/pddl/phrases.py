@@ -22,7 +22,9 @@ pattern is a sequence of elements separated by spaces: a word, alternatives join
 object the instruction mentions. ``means`` lists PDDL formulas over the slots (``?x``),
 most preferred first: the reader takes the first that is type-correct and reachable, so "take
 X to the table" reads as putting it there and "take X to the door" as carrying it to the door.
-The patient, the object a later "it" refers to, is the slot named ``x``.
+The patient, the object a later "it" refers to, is the slot named ``x``. A variable that no slot
+binds and whose name starts with ``now`` (``?now``) is filled with the object that makes the atom
+true in what the robot believes now ("leave {x} where it is" means ``(on ?x ?now)``: as it is).
 
 Nothing here is English grammar beyond the words a domain lists: a domain of your own
 declares its own verbs and prepositions (see docs/domain.md).
@@ -36,10 +38,14 @@ from typing import Any
 
 from ialp.errors import DomainError
 
-__all__ = ["PATIENT", "Phrase", "PhraseElement", "parse_phrases"]
+__all__ = ["NOW", "PATIENT", "Phrase", "PhraseElement", "parse_phrases"]
 
 #: The slot a later "it" refers to.
 PATIENT = "x"
+#: Variables of a meaning that no slot binds and whose name starts with this (``?now``,
+#: ``?now2``) stand for whatever makes the atom true in what the robot believes now: "leave
+#: the box where it is" means ``(on ?x ?now)``, kept as it is.
+NOW = "now"
 
 _SLOT = re.compile(r"\{([a-z][a-z0-9_]*)\}")
 _WORD = re.compile(r"[a-z][a-z'-]*")
@@ -155,7 +161,7 @@ def parse_phrases(
                 raise DomainError(f"{where}: an asks pattern needs a word, not only slots: {p!r}")
             slots = {e.slot for e in elements if e.slot}
             for m in means:
-                used = set(_VAR.findall(m))
+                used = {v for v in _VAR.findall(m) if not v.startswith(NOW)}
                 if used - slots:
                     raise DomainError(
                         f"{where}: means {m!r} uses ?{', ?'.join(sorted(used - slots))}, which "
