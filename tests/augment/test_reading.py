@@ -306,3 +306,20 @@ def test_keeping_things_and_referring_back(instruction, gold, add, remove):
 def test_it_about_a_thing_the_world_lacks_is_an_alert_naming_it():
     r, g = _goal("I left an umbrella somewhere in here. Find it and take it to the door.")
     assert r.missing == ("umbrella",) and g.goal is None and "'umbrella'" in g.error
+
+
+@pytest.mark.parametrize(
+    ("instruction", "gold", "add", "remove"),
+    [
+        # "them" after two things joined by "and": the request is about both
+        ("The drawer and the door are open; close them and come back to me.",
+         "(and (not (opened drawer)) (not (opened door)) (at user))",
+         ["(opened drawer)", "(opened door)"], []),
+        # "off" with no place: off what it is on now
+        ("The book is on the black table. Clear it off, then lift the blue bucket onto that "
+         "black table.", "(and (not (on book black_table)) (on blue_bucket black_table))", [], []),
+    ],
+)  # fmt: skip
+def test_plural_them_and_off_without_a_place(instruction, gold, add, remove):
+    _, g = _goal(instruction, _state(add, remove))
+    assert _same(g, gold), (g.text, g.error)

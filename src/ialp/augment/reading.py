@@ -832,10 +832,28 @@ def read_instruction(
     speaker = _speaker(objects)
     split = _split(tokens)
     seen: list[str] = []  # the objects of the clauses before, in order
+    # "both the drawer and the door are open ... close the two of them": the pair a later
+    # "them" means
+    pairs: dict[int, tuple[str, str]] = {}
+    for ci in range(1, len(split)):
+        (_, a), (j, b) = split[ci - 1], split[ci]
+        if (
+            j in _COORDINATORS
+            and a[-1].object
+            and b[0].object
+            and speaker
+            not in (
+                a[-1].object,
+                b[0].object,
+            )
+        ):
+            pairs[ci] = (a[-1].object, b[0].object)
     for ci, (_joint, clause) in enumerate(split):
         nxt_joint, nxt = split[ci + 1] if ci + 1 < len(split) else ("", [])
         if ci > 0:
             seen.extend(t.object for t in split[ci - 1][1] if t.object)
+        pair = next((pairs[k] for k in sorted(pairs, reverse=True) if k < ci), None)
+        also: str | None = None  # the other one of the pair "them" means
         if _is_reason(clause):  # why, or what the speaker sees: nothing in it is asked for
             clauses.append(Clause(tuple(t.word for t in clause), ("[reason]",)))
             named = [t.object for t in clause if t.object and t.object != speaker]
@@ -867,6 +885,10 @@ def read_instruction(
                 # last before
                 resolved.append(_Token(t.word, place[-1]))
                 extra.append(Mention(-1, -1, t.word, place[-1], 1.0, "there"))
+            elif not t.is_mention and t.word == "them" and pair is not None and also is None:
+                resolved.append(_Token(t.word, pair[0]))
+                extra.append(Mention(-1, -1, t.word, pair[0], 1.0, "them"))
+                also = pair[1]
             elif (
                 not t.is_mention and (t.word in _ANAPHORA or demonstrative) and patient is not None
             ):
@@ -989,6 +1011,26 @@ def read_instruction(
                     unknown,
                 )
             )
+            xs = one.binding.get(PATIENT)
+            if also is not None and pair is not None and xs is not None and xs.object == pair[0]:
+                # the same request of the other one of the pair
+                other = {**binding, PATIENT: also}
+                requests.append(
+                    Request(
+                        ci,
+                        ("not: " if negate else "") + one.phrase.text,
+                        tuple(sorted(other.items())),
+                        tuple(
+                            _negated(r)
+                            for r in one.phrase.instantiate(other)
+                            if not r.startswith("(and")
+                        )
+                        if negate
+                        else one.phrase.instantiate(other),
+                        one.quality,
+                        unknown,
+                    )
+                )
             bound |= {t.object for t in one.binding.values()}
             pat = one.binding.get(PATIENT)
             if pat is not None and pat.object is not None and pat.object != speaker:
@@ -1209,8 +1251,8 @@ class _Space:
             return None, getattr(e, "reason", None) or str(e)
 
     def _as_now(self, text: str) -> tuple[Formula | None, str]:
-        """``text`` with its ``?now`` variables bound so that it holds in the believed state
-        (the first binding in the objects' order), or why none does."""
+        """``text`` with its ``?now`` variables bound so that the atoms they are in hold in
+        the believed state ("(not (on ?x ?now))": off what it is on now), or why none does."""
         names = sorted(set(re.findall(r"\?(" + NOW + r"[a-z0-9_]*)", text)))
         objs = [o.name for o in self.objects]
         for combo in product(objs, repeat=len(names)):
@@ -1219,9 +1261,10 @@ class _Space:
                 ground = re.sub(r"\?" + var + r"\b", obj, ground)
             try:
                 f = parse_goal(ground, self.domain, self.objects)
+                now = [parse_goal(a, self.domain, self.objects) for a in _now_atoms(text, combo)]
             except IalpError:
                 continue
-            if holds(f, self.state.atoms):
+            if all(holds(a, self.state.atoms) for a in now):
                 return f, ""
         return None, f"nothing the robot believes makes {text} true now"
 
@@ -1469,6 +1512,18 @@ def choose_goal(
         reading=reading,
         unmet=tuple(failures),
     )
+
+
+def _now_atoms(text: str, combo: Sequence[str]) -> list[str]:
+    """The atoms of ``text`` that hold a ``?now`` variable, with the variables (in sorted
+    order) replaced by ``combo``."""
+    names = sorted(set(re.findall(r"\?(" + NOW + r"[a-z0-9_]*)", text)))
+    out = []
+    for atom in re.findall(r"\([^()]*\?" + NOW + r"[^()]*\)", text):
+        for var, obj in zip(names, combo, strict=True):
+            atom = re.sub(r"\?" + var + r"\b", obj, atom)
+        out.append(atom)
+    return out
 
 
 def _relocates(f: Formula, g: Formula, who: str) -> bool:
