@@ -323,3 +323,23 @@ def test_it_about_a_thing_the_world_lacks_is_an_alert_naming_it():
 def test_plural_them_and_off_without_a_place(instruction, gold, add, remove):
     _, g = _goal(instruction, _state(add, remove))
     assert _same(g, gold), (g.text, g.error)
+
+
+@pytest.mark.parametrize(
+    ("instruction", "gold", "add", "remove"),
+    [
+        # a new sentence does not repeat the last request; an aside between commas is tone
+        ("Pick up the book. The blue jacket, though, stays on the coat stand.",
+         "(and (holding book) (on blue_jacket coat_stand))", [], []),
+        ("Prop the door open, and afterwards move the book to the white table.",
+         "(and (opened door) (on book white_table))", [], []),
+    ],
+)  # fmt: skip
+def test_sentences_and_asides(instruction, gold, add, remove):
+    _, g = _goal(instruction, _state(add, remove))
+    assert _same(g, gold), (g.text, g.error)
+
+
+def test_it_after_a_request_about_a_missing_thing_is_that_thing():
+    r, g = _goal("My mug should be on the white table; hand it to me, will you?")
+    assert r.missing == ("mug",) and g.goal is None

@@ -143,6 +143,18 @@ _NP_END = frozenset(
         "now",
         "somewhere",
         "anywhere",
+        "should",
+        "must",
+        "could",
+        "would",
+        "will",
+        "shall",
+        "can",
+        "might",
+        "shouldn't",
+        "mustn't",
+        "won't",
+        "can't",
         "everywhere",
         "please",
         "too",
@@ -220,6 +232,8 @@ _PAST = frozenset(
 )
 #: Words of speech that carry nothing ("so, um, my jacket, could you, like, ...").
 _FILLERS = frozenset({"um", "uh", "er", "erm", "like", "so", "well", "oh", "ok", "okay"})
+#: Words of tone that stand between commas ("the jacket, though, ...").
+_ASIDES = frozenset({"though", "however", "anyway", "actually", "please"})
 #: Chat spellings ("grab it n go", "in ur hand").
 _TEXTISMS = {
     "n": "and",
@@ -658,11 +672,30 @@ def _split(tokens: list[_Token]) -> list[tuple[str, list[_Token]]]:
             else:
                 clauses[-1] = (joint if len(clauses) > 1 else "", [])
             continue
+        if not t.is_mention and t.word in _ASIDES:
+            continue  # "the jacket, though, stays ...": a word of tone, not a clause
         if not t.is_mention and t.word in _REASON_WORDS | _SUBORDINATORS and clauses[-1][1]:
             clauses.append(("", []))
         joint = ""
         clauses[-1][1].append(t)
-    return [(j, c) for j, c in clauses if c]
+    out = [(j, c) for j, c in clauses if c]
+    # "the jacket, though, stays on the stand": a thing named alone, then what is said of it
+    merged: list[tuple[str, list[_Token]]] = []
+    for j, c in out:
+        prev = merged[-1][1] if merged else None
+        if (
+            prev is not None
+            and j == ","
+            and len(prev) == 1
+            and prev[0].object
+            and not c[0].is_mention
+            and not any(t.word in _ANAPHORA | _DEMONSTRATIVES for t in c if not t.is_mention)
+            and not any(t.is_mention for t in c[:2])
+        ):
+            merged[-1] = (merged[-1][0], [*prev, *c])
+            continue
+        merged.append((j, c))
+    return merged
 
 
 def _relatives(clause: Sequence[_Token]) -> tuple[list[_Token], list[list[_Token]]]:
@@ -848,7 +881,7 @@ def read_instruction(
             )
         ):
             pairs[ci] = (a[-1].object, b[0].object)
-    for ci, (_joint, clause) in enumerate(split):
+    for ci, (joint, clause) in enumerate(split):
         nxt_joint, nxt = split[ci + 1] if ci + 1 < len(split) else ("", [])
         if ci > 0:
             seen.extend(t.object for t in split[ci - 1][1] if t.object)
@@ -878,7 +911,7 @@ def read_instruction(
             if (
                 t.word == "there"
                 and k > 0
-                and clause[k - 1].word in ("over", "to", "out")
+                and clause[k - 1].word in ("over", "to", "out", "of", "from", "in")
                 and place
             ):
                 # "I'll be at the bookshelf ... bring my pills over there": the place named
@@ -938,13 +971,20 @@ def read_instruction(
             if shared is not None and any(k >= len(resolved) for k in shared.positions):
                 best = shared
                 borrowed = (*borrowed, "[shares: " + " ".join(t.word for t in nxt[1:]) + "]")
-        if best is None and previous is not None:
+        if best is None and previous is not None and joint not in (".", "?", "!"):
             # "... and the door", "... and the box onto the black table": a clause that is
-            # only noun phrases repeats the request before it with its own objects
+            # only noun phrases repeats the request before it with its own objects (in the
+            # same sentence: "Pick up the book. The jacket, though, ..." is not "pick up")
             best = _gapped(previous, resolved, admissible)
             if best is not None:
                 borrowed = (*borrowed, f"[as: {previous.phrase.text}]")
-        if best is None and previous_verb is not None and resolved and resolved[0].is_mention:
+        if (
+            best is None
+            and previous_verb is not None
+            and resolved
+            and resolved[0].is_mention
+            and joint not in (".", "?", "!")
+        ):
             # "I want the bucket on the table and the door open": the verb before, with
             # this clause's words
             lent = _best(asks, [previous_verb, *resolved], states, admissible)
@@ -1035,6 +1075,9 @@ def read_instruction(
             pat = one.binding.get(PATIENT)
             if pat is not None and pat.object is not None and pat.object != speaker:
                 patient = pat.object
+            elif pat is not None and pat.unknown:
+                # "my mug should be on the table; hand it to me": "it" is the mug
+                patient, unknown_patient = None, pat.unknown
         if not matched:
             # "it" is a thing, never the person speaking; a clause that only names a thing
             # ("and the jacket, put that on ...", "so, my jacket, could you ...") makes it the
