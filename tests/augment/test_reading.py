@@ -205,6 +205,28 @@ def test_a_users_domain_reads_with_its_own_phrases(tmp_path):
     assert [s.readings[0] for s in r.statements] == ["(sits cup counter)"]
 
 
+def test_what_someone_did_is_stated_not_asked():
+    state = _state(["(on book white_table)"], ["(on book black_table)"])
+    r, g = _goal(
+        "Someone moved the book to the white table. Put it back on the black table.", state
+    )
+    assert _same(g, "(on book black_table)"), (g.text, g.error)
+    assert [s.readings[0] for s in r.statements] == ["(on book white_table)"]
+    assert r.clauses[0].borrowed[0] == "[report]"
+
+
+def test_it_about_a_thing_the_world_lacks_is_an_alert_naming_it():
+    r, g = _goal("I left an umbrella somewhere in here. Find it and take it to the door.")
+    assert r.missing == ("umbrella",) and g.goal is None and "'umbrella'" in g.error
+
+
+def test_it_after_a_request_about_a_missing_thing_is_that_thing():
+    r, g = _goal("My mug should be on the white table; hand it to me, will you?")
+    assert r.missing == ("mug",) and g.goal is None
+
+
+# sentence structure beyond one clause and one request, places, held things, keeping things as
+# they are, references back, punctuation and asides
 @pytest.mark.parametrize(
     ("instruction", "gold", "add", "remove"),
     [
@@ -240,26 +262,6 @@ def test_a_users_domain_reads_with_its_own_phrases(tmp_path):
         ("Grab the blue buckt and carry it to the white tabel, but dont put it down.",
          "(and (holding blue_bucket) (at white_table))", [], []),
         ("Have a look at the door.", "(detected door)", [], []),
-    ],
-)  # fmt: skip
-def test_sentence_structure_beyond_one_clause_one_request(instruction, gold, add, remove):
-    _, g = _goal(instruction, _state(add, remove))
-    assert _same(g, gold), (g.text, g.error)
-
-
-def test_what_someone_did_is_stated_not_asked():
-    state = _state(["(on book white_table)"], ["(on book black_table)"])
-    r, g = _goal(
-        "Someone moved the book to the white table. Put it back on the black table.", state
-    )
-    assert _same(g, "(on book black_table)"), (g.text, g.error)
-    assert [s.readings[0] for s in r.statements] == ["(on book white_table)"]
-    assert r.clauses[0].borrowed[0] == "[report]"
-
-
-@pytest.mark.parametrize(
-    ("instruction", "gold", "add", "remove"),
-    [
         # where the robot goes last is where it ends up
         ("Go over to the coat stand and grab the blue jacket, then come back to me with it.",
          "(and (holding blue_jacket) (at user))", [], []),
@@ -270,16 +272,6 @@ def test_what_someone_did_is_stated_not_asked():
         ("The blue jacket is on the coat stand - take it to the door.",
          "(and (holding blue_jacket) (at door))", [], []),
         ("Don\u2019t leave the door open.", "(not (opened door))", ["(opened door)"], []),
-    ],
-)  # fmt: skip
-def test_places_held_things_and_punctuation(instruction, gold, add, remove):
-    _, g = _goal(instruction, _state(add, remove))
-    assert _same(g, gold), (g.text, g.error)
-
-
-@pytest.mark.parametrize(
-    ("instruction", "gold", "add", "remove"),
-    [
         # kept as it is: the relation believed now
         ("Leave the paper box where it is, but bring the book to me.",
          "(and (on paper_box wooden_table) (holding book) (at user))", [], []),
@@ -296,21 +288,6 @@ def test_places_held_things_and_punctuation(instruction, gold, add, remove):
         # a closed door stays a request when the robot is then sent to the door
         ("Someone left the door open. Close it and then wait by the door.",
          "(and (not (opened door)) (at door))", ["(opened door)"], []),
-    ],
-)  # fmt: skip
-def test_keeping_things_and_referring_back(instruction, gold, add, remove):
-    _, g = _goal(instruction, _state(add, remove))
-    assert _same(g, gold), (g.text, g.error)
-
-
-def test_it_about_a_thing_the_world_lacks_is_an_alert_naming_it():
-    r, g = _goal("I left an umbrella somewhere in here. Find it and take it to the door.")
-    assert r.missing == ("umbrella",) and g.goal is None and "'umbrella'" in g.error
-
-
-@pytest.mark.parametrize(
-    ("instruction", "gold", "add", "remove"),
-    [
         # "them" after two things joined by "and": the request is about both
         ("The drawer and the door are open; close them and come back to me.",
          "(and (not (opened drawer)) (not (opened door)) (at user))",
@@ -318,16 +295,6 @@ def test_it_about_a_thing_the_world_lacks_is_an_alert_naming_it():
         # "off" with no place: off what it is on now
         ("The book is on the black table. Clear it off, then lift the blue bucket onto that "
          "black table.", "(and (not (on book black_table)) (on blue_bucket black_table))", [], []),
-    ],
-)  # fmt: skip
-def test_plural_them_and_off_without_a_place(instruction, gold, add, remove):
-    _, g = _goal(instruction, _state(add, remove))
-    assert _same(g, gold), (g.text, g.error)
-
-
-@pytest.mark.parametrize(
-    ("instruction", "gold", "add", "remove"),
-    [
         # a new sentence does not repeat the last request; an aside between commas is tone
         ("Pick up the book. The blue jacket, though, stays on the coat stand.",
          "(and (holding book) (on blue_jacket coat_stand))", [], []),
@@ -335,11 +302,6 @@ def test_plural_them_and_off_without_a_place(instruction, gold, add, remove):
          "(and (opened door) (on book white_table))", [], []),
     ],
 )  # fmt: skip
-def test_sentences_and_asides(instruction, gold, add, remove):
+def test_sentence_structure_and_references(instruction, gold, add, remove):
     _, g = _goal(instruction, _state(add, remove))
     assert _same(g, gold), (g.text, g.error)
-
-
-def test_it_after_a_request_about_a_missing_thing_is_that_thing():
-    r, g = _goal("My mug should be on the white table; hand it to me, will you?")
-    assert r.missing == ("mug",) and g.goal is None
