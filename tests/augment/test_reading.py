@@ -300,6 +300,39 @@ def test_it_after_a_request_about_a_missing_thing_is_that_thing():
          "(and (holding book) (on blue_jacket coat_stand))", [], []),
         ("Prop the door open, and afterwards move the book to the white table.",
          "(and (opened door) (on book white_table))", [], []),
+        # a name written as two words
+        ("Set the paper box on the book shelf.", "(on paper_box bookshelf)", [], []),
+        # a list of three things shares what is said of the last
+        ("The pill box, the paper box and the book go onto the white table.",
+         "(and (on pill_box white_table) (on paper_box white_table) (on book white_table))",
+         [], []),
+        ("Move the book, the blue jacket and the paper box onto the black table.",
+         "(and (on book black_table) (on blue_jacket black_table) (on paper_box black_table))",
+         [], []),
+        # "take it out": no longer in it (not "hold it"); "get it out" still fetches it
+        ("Open the drawer and take the pill box out.",
+         "(and (opened drawer) (not (in pill_box drawer)))", [], []),
+        ("Get the pill box out of the drawer.", "(holding pill_box)", ["(opened drawer)"], []),
+        # "keep X on Y" is where X stays, not holding it
+        ("Keep the paper box on the wooden table and bring me the book.",
+         "(and (on paper_box wooden_table) (holding book) (at user))", [], []),
+        # "leave it there", "that's where it stays": the relation believed now
+        ("The blue jacket is on the coat stand; leave it there and take the book to the door.",
+         "(and (on blue_jacket coat_stand) (holding book) (at door))", [], []),
+        ("The book is on the black table and that's where it stays. Open the door.",
+         "(and (on book black_table) (opened door))", [], []),
+        # a condition to bring about first
+        ("Once the paper box is on the white table, go and wait by the door.",
+         "(and (on paper_box white_table) (at door))", [], []),
+        # what need not be done is not asked; what need not go on any longer stops
+        ("You don't need to close the door. Just put the book on the white table.",
+         "(on book white_table)", ["(opened door)"], []),
+        ("No need to carry the book around any more; set it down.", "(not (holding book))",
+         ["(holding book)"], ["(on book black_table)"]),
+        # the speaker's own doings ask nothing
+        ("Hold the blue jacket by the door, I'm coming over to take it.",
+         "(and (holding blue_jacket) (at door))", [], []),
+        ("Run the book over to me, quick.", "(and (holding book) (at user))", [], []),
     ],
 )  # fmt: skip
 def test_sentence_structure_and_references(instruction, gold, add, remove):

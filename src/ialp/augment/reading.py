@@ -206,6 +206,8 @@ _CLAUSE_WORDS = frozenset({"and", "then"})
 _SUBORDINATORS = frozenset({"while", "whilst", "when", "until", "till", "once", "but"})
 #: Words that open a clause giving the reason or purpose of a request ("..., so I can find
 #: them"; "because I need the space"): what it names is not asked for.
+_NEED = frozenset({"need", "needs", "have", "has", "got"})  # "don't need to": not asked
+_CONDITIONS = frozenset({"once", "after", "when"})  # "once X is on Y, ...": first make it so
 _REASON_WORDS = frozenset({"so", "because", "since", "cause", "cos"})
 #: Words that turn a request round ("don't leave the jacket on the stand"), unless the phrase
 #: itself has them ("don't keep holding it").
@@ -423,7 +425,9 @@ def _spot_mentions(
     prefixes = [(a, e) for a, b in spans for e in range(a + 1, b + 1)]
     known = _name_words(objects)
     spelled = [w if w in vocabulary else _spelled(w, known) for w in words]
-    readings = [(p, " ".join(t)) for p in prefixes for t in _one(spelled, *p, spans)]
+    readings = [
+        (p, " ".join(_joined(t, known))) for p in prefixes for t in _one(spelled, *p, spans)
+    ]
     if readings and objects:
         found: dict[tuple[int, int], Any] = {}
         scored = matcher.match([t for _, t in readings], objects)
@@ -532,6 +536,18 @@ def _one(words: Sequence[str], a: int, e: int, spans: Sequence[tuple[int, int]])
         return [phrase]
     heads = {words[b - 1] for _, b in spans if b <= a and words[b - 1] not in ("one", "ones")}
     return [[*phrase[:-1], h] for h in sorted(heads)] or [phrase[:-1]]
+
+
+def _joined(phrase: list[str], known: frozenset[str]) -> list[str]:
+    """``phrase`` with two neighbouring words written as one where together they are a name
+    word ("book shelf": bookshelf, "coat stand" stays)."""
+    out: list[str] = []
+    for w in phrase:
+        if out and out[-1] + w in known:
+            out[-1] += w
+        else:
+            out.append(w)
+    return out
 
 
 _HELD = re.compile(r"(?:whatever|what) (?:you're|you are) (?:holding|carrying)(?: now)?")
@@ -780,6 +796,14 @@ def _is_reason(clause: Sequence[_Token]) -> bool:
     if words[:1] == ["i'll"] and words[1:2] != ["need"] and "you" not in words[1:3]:
         return True  # "I'll be at the bookshelf", "I'll take them from you": the speaker's act
     if (
+        words[:1] in (["i'm"], ["we're"])
+        and len(words) > 1
+        and words[1].endswith("ing")
+        and words[1] not in ("needing", "wanting")
+        and "you" not in words[1:4]
+    ):
+        return True  # "I'm coming over to put it on": what the speaker is doing
+    if (
         len(words) > 3
         and words[0] in ("i", "i'd")
         and words[1] in _INTENT_VERBS
@@ -861,6 +885,7 @@ def read_instruction(
     unknown_patient = ""
     previous: _Match | None = None
     previous_verb: _Token | None = None  # the verb of the last request
+    listed: tuple[_Match, str] | None = None  # a request shared along a list, and its slot
     extra: list[Mention] = []
     speaker = _speaker(objects)
     split = _split(tokens)
@@ -957,9 +982,43 @@ def read_instruction(
             continue
         best = _best(asks, resolved, states, admissible)
         borrowed: tuple[str, ...] = tuple(notes)
+        # "the book, the paper box and the pill box all go on the shelf": the clause that
+        # ends the list of things
+        last = ci + 1
+        while (
+            last + 1 < len(split)
+            and split[last][0] == ","
+            and len(split[last][1]) == 1
+            and split[last][1][0].is_mention
+        ):
+            last += 1
+        nxt_joint, nxt = split[last] if last < len(split) else ("", [])
+        if last > ci + 1 and nxt_joint not in _COORDINATORS:
+            nxt_joint, nxt = split[ci + 1]
         if (
             best is None
-            and nxt_joint in _COORDINATORS
+            and listed is not None
+            and joint == ","
+            and len(resolved) == 1
+            and resolved[0].is_mention
+        ):
+            # a thing in the middle of the list: what the list's first thing shares
+            shared, slot = listed
+            best = _Match(
+                shared.phrase,
+                {**shared.binding, slot: resolved[0]},
+                shared.positions,
+                shared.elements,
+                shared.skipped,
+            )
+            best = best if admissible(best) else None
+            if best is not None:
+                borrowed = (*borrowed, f"[listed with: {shared.phrase.text}]")
+        elif joint != "," or len(resolved) != 1:
+            listed = None
+        if (
+            best is None
+            and (nxt_joint in _COORDINATORS or last > ci + 1)
             and resolved
             and resolved[-1].is_mention
             and nxt
@@ -971,6 +1030,8 @@ def read_instruction(
             if shared is not None and any(k >= len(resolved) for k in shared.positions):
                 best = shared
                 borrowed = (*borrowed, "[shares: " + " ".join(t.word for t in nxt[1:]) + "]")
+                slot = next((s for s, t in shared.binding.items() if t is resolved[-1]), None)
+                listed = (shared, slot) if slot is not None and last > ci + 1 else None
         if best is None and previous is not None and joint not in (".", "?", "!"):
             # "... and the door", "... and the box onto the black table": a clause that is
             # only noun phrases repeats the request before it with its own objects (in the
@@ -1039,6 +1100,17 @@ def read_instruction(
                 for k, t in enumerate(resolved)
                 if lo <= k < hi
             )
+            if _unneeded(resolved[lo:hi]):
+                if _ongoing(readings, space, state):
+                    negate = True  # "you don't need to carry the box any more": let it go
+                else:
+                    # "you don't need to open the drawer": neither asked for nor forbidden
+                    note = (*clauses[-1].borrowed, "[not needed]")
+                    clauses[-1] = Clause(clauses[-1].words, note)
+                    pat = one.binding.get(PATIENT)
+                    if pat is not None and pat.object is not None and pat.object != speaker:
+                        patient = pat.object
+                    continue
             if negate:
                 readings = tuple(_negated(r) for r in readings if not r.startswith("(and"))
             requests.append(
@@ -1089,7 +1161,16 @@ def read_instruction(
             things = [t for t in resolved if t.is_mention and t.object != speaker]
             if things and things[0].object is None and patient is None:
                 unknown_patient = things[0].unknown
+        opener = resolved[0] if resolved else None
+        condition = opener is not None and not opener.is_mention and opener.word in _CONDITIONS
         for st in _statements(states, resolved, bound, best):
+            if condition and best is None:
+                # "once the book is back on the shelf, take my jacket": the condition is a
+                # state to bring about first, not a description of the room now
+                requests.append(Request(ci, "[condition] " + st[0], (), st[1], 1.0))
+                if st[2] and st[2] != speaker:
+                    patient = st[2]
+                continue
             statements.append(Statement(ci, st[0], st[1], st[2]))
     if not requests and statements:
         # no verb at all ("book on the bookcase please"): what it describes is what it asks for
@@ -1103,6 +1184,32 @@ def read_instruction(
         tuple(statements),
         truncated,
     )
+
+
+def _ongoing(readings: Sequence[str], space: _Space | None, state: State | None) -> bool:
+    """Whether a reading of a request already holds in the believed ``state`` ("carry the
+    box" while the robot holds it)."""
+    if space is None or state is None:
+        return False
+    for text in readings:
+        f, _ = space.parse(text)
+        if f is not None and holds(f, state.atoms):
+            return True
+    return False
+
+
+def _unneeded(tokens: Sequence[_Token]) -> bool:
+    """Words that say a thing need not be done: "don't need to", "don't have to", "no need
+    to", "needn't"."""
+    words = [t.word for t in tokens if not t.is_mention]
+    padded = [*words, "", ""]
+    for k, a in enumerate(words):
+        b, c = padded[k + 1], padded[k + 2]
+        if a in ("needn't", "neednt"):
+            return True
+        if (a in _NEGATIONS or a == "no") and b in _NEED and c == "to":
+            return True
+    return False
 
 
 def _negated(reading: str) -> str:
