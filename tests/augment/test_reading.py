@@ -333,8 +333,71 @@ def test_it_after_a_request_about_a_missing_thing_is_that_thing():
         ("Hold the blue jacket by the door, I'm coming over to take it.",
          "(and (holding blue_jacket) (at door))", [], []),
         ("Run the book over to me, quick.", "(and (holding book) (at user))", [], []),
+        # "stay there": at the place named before; "it shouldn't stay there" is said of it
+        ("Grab the book from the white table and wait there with it.",
+         "(and (holding book) (at white_table))", ["(on book white_table)"],
+         ["(on book black_table)"]),
+        ("Put the blue bucket on the black table. Take the book off it, it shouldn't stay "
+         "there.", "(and (on blue_bucket black_table) (not (on book black_table)))", [], []),
+        # a slip of a name written as one word
+        ("Carry the book over to the pilbox.", "(and (holding book) (at pill_box))", [], []),
+        # a self-correction takes the request back
+        ("Put the book on the black table, no, I mean the white table.",
+         "(on book white_table)", [], []),
+        ("Carry the book to the door; sorry, I meant to me.",
+         "(and (holding book) (at user))", [], []),
+        # "as well" repeats the request across a sentence end
+        ("Put the book on the white table. The pill box as well.",
+         "(and (on book white_table) (on pill_box white_table))", ["(opened drawer)"], []),
+        # the subjects of two statements are what "both of them" means
+        ("The book is on the black table and the paper box is on the wooden table; don't "
+         "move either of them. Open the door.",
+         "(and (on book black_table) (on paper_box wooden_table) (opened door))", [], []),
+        # what the speaker cannot do asks nothing
+        ("I can't reach the top of the bookshelf, so bring me the book.",
+         "(and (holding book) (at user))", [], []),
     ],
 )  # fmt: skip
 def test_sentence_structure_and_references(instruction, gold, add, remove):
     _, g = _goal(instruction, _state(add, remove))
     assert _same(g, gold), (g.text, g.error)
+
+
+# alternatives: "or" between requests, a thing not yet chosen ("a table"), exclusions
+@pytest.mark.parametrize(
+    ("instruction", "gold", "add", "remove"),
+    [
+        ("Set the book on the white table or on the bookshelf.",
+         "(or (on book white_table) (on book bookshelf))", [], []),
+        ("Fetch me the book or the blue jacket, either is fine.",
+         "(or (and (holding book) (at user)) (and (holding blue_jacket) (at user)))", [], []),
+        # "it" after "X or Y" is whichever was taken
+        ("Grab the book or the paper box and hold on to it.",
+         "(or (holding book) (holding paper_box))", [], []),
+        # a fallback is an alternative
+        ("Close the door, or if that's too hard, bring me the book.",
+         "(or (not (opened door)) (and (holding book) (at user)))", ["(opened door)"], []),
+        # "don't ... or ..." forbids both
+        ("Don't open the drawer or the door.",
+         "(and (not (opened drawer)) (not (opened door)))", [], []),
+        ("Put the paper box on a table.",
+         "(or (on paper_box wooden_table) (on paper_box black_table) (on paper_box white_table))",
+         [], []),
+        ("Put the pill box on one of the tables, but not the wooden one.",
+         "(or (on pill_box black_table) (on pill_box white_table))", ["(opened drawer)"], []),
+        ("Lift the blue bucket onto any table except the black one.",
+         "(or (on blue_bucket wooden_table) (on blue_bucket white_table))", [], []),
+        # the verb and the thing before, for "and onto ..."
+        ("Take the blue jacket off the coat stand and onto a table.",
+         "(or (on blue_jacket wooden_table) (on blue_jacket black_table) "
+         "(on blue_jacket white_table))", [], []),
+    ],
+)  # fmt: skip
+def test_alternatives(instruction, gold, add, remove):
+    _, g = _goal(instruction, _state(add, remove))
+    assert _same(g, gold), (g.text, g.error)
+
+
+def test_a_phrase_named_by_its_last_word_is_unknown_when_that_word_names_nothing():
+    r, g = _goal("Bring me my reading glasses.", _state([], []))
+    assert r.missing == ("reading glasses",) and g.goal is None

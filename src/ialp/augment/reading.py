@@ -48,7 +48,7 @@ from itertools import pairwise, product
 from typing import Any
 
 from ialp.errors import IalpError
-from ialp.pddl.logic import And, Atom, Formula, Not, holds
+from ialp.pddl.logic import And, Atom, Formula, Not, Or, holds
 from ialp.pddl.model import Domain, State, TypedObject
 from ialp.pddl.phrases import NOW, PATIENT, Phrase, PhraseElement
 from ialp.pddl.text import parse_goal
@@ -87,8 +87,14 @@ _DETERMINERS = frozenset(
         "these",
         "those",
         "some",
+        "any",
+        "either",
     ]
 )
+#: Words that may follow a noun in its phrase without being its head ("the book *both*")
+_AFTER_NOUN = frozenset({"both", "all", "together", "each", "first", "again", "anymore", "too"})
+#: Determiners of a thing not yet chosen ("a table", "any table", "one of the tables")
+_ANY = frozenset({"a", "an", "any", "either"})
 #: Words that end a noun phrase: prepositions, particles, conjunctions, relative pronouns.
 _NP_END = frozenset(
     [
@@ -159,6 +165,9 @@ _NP_END = frozenset(
         "please",
         "too",
         "also",
+        "except",
+        "besides",
+        "across",
     ]
 )
 _SPEAKER = frozenset({"me", "myself", "us", "here"})  # "come back here": where the speaker is
@@ -206,6 +215,7 @@ _CLAUSE_WORDS = frozenset({"and", "then"})
 _SUBORDINATORS = frozenset({"while", "whilst", "when", "until", "till", "once", "but"})
 #: Words that open a clause giving the reason or purpose of a request ("..., so I can find
 #: them"; "because I need the space"): what it names is not asked for.
+_STAY = ("stay", "wait", "remain", "stand")  # "stay there": at the place named before
 _NEED = frozenset({"need", "needs", "have", "has", "got"})  # "don't need to": not asked
 _CONDITIONS = frozenset({"once", "after", "when"})  # "once X is on Y, ...": first make it so
 _REASON_WORDS = frozenset({"so", "because", "since", "cause", "cos"})
@@ -259,6 +269,8 @@ class Mention:
     object: str | None
     score: float
     how: str  # "noun phrase", "name", "speaker", "it"
+    # "a table", "one of the tables": each of these will do (``object`` is the first)
+    options: tuple[str, ...] = ()
 
     def to_dict(self) -> dict[str, Any]:
         return {
@@ -267,6 +279,7 @@ class Mention:
             "score": round(self.score, 3),
             "how": self.how,
             "words": [self.start, self.end],
+            "options": list(self.options),
         }
 
 
@@ -281,6 +294,12 @@ class Request:
     readings: tuple[str, ...]
     quality: float
     unknown: tuple[str, ...] = ()  # slots that fell on something the world lacks
+    # "put it on the white table *or* on the shelf": the request is an alternative to the one
+    # before, not one more part of the goal
+    alternative: bool = False
+    # "pick up the pill box or the book and hold on to it": the same request about the other
+    # alternative's thing (readings); each alternative then carries its own
+    each: tuple[str, ...] = ()
 
     def to_dict(self) -> dict[str, Any]:
         return {
@@ -290,6 +309,8 @@ class Request:
             "readings": list(self.readings),
             "quality": self.quality,
             "unknown": list(self.unknown),
+            "alternative": self.alternative,
+            "each": list(self.each),
         }
 
 
@@ -424,7 +445,9 @@ def _spot_mentions(
     # prefix is the mention, the longest among those within 0.02 of the best
     prefixes = [(a, e) for a, b in spans for e in range(a + 1, b + 1)]
     known = _name_words(objects)
-    spelled = [w if w in vocabulary else _spelled(w, known) for w in words]
+    # "pilbox": a slip of a name written as one word ("pillbox") counts too
+    closed = known | {o.name.replace("_", "") for o in objects}
+    spelled = [w if w in vocabulary else _spelled(w, closed) for w in words]
     readings = [
         (p, " ".join(_joined(t, known))) for p in prefixes for t in _one(spelled, *p, spans)
     ]
@@ -442,13 +465,25 @@ def _spot_mentions(
             )
             score = float(m.score)
             obj = m.object.name if m.object is not None and score >= NP_THRESHOLD else None
+            whole = found[(a, b)]
+            # the phrase's last word is its noun unless it says how or where
+            trailing = [
+                w
+                for w in words[b - 1 : b]
+                if b > e
+                if w not in vocabulary | _ADVERBS | _ASIDES | _FILLERS | _POSTURES | known
+                and w not in _AFTER_NOUN
+            ]
+            if obj is not None and trailing and float(whole.score) < NP_THRESHOLD:
+                obj = None  # "my reading glasses": "reading" is not what the phrase names
             if words[a] in vocabulary and words[a] not in known and e == a + 1:
                 obj = None  # "have a look": a word of the phrases, not a name
             if obj is None:
                 if words[a] in vocabulary:
                     continue
                 e = b  # an unknown thing: the whole phrase names it
-            out.append(Mention(a, e, " ".join(words[a:e]), obj, score, "noun phrase"))
+            options = _options(words, a, e, objects) if obj is not None else ()
+            out.append(Mention(a, e, " ".join(words[a:e]), obj, score, "noun phrase", options))
             taken.update(range(a, e))
     # "take the pill box out ... carry the box to the door": a one-word phrase that is the
     # last word of an earlier mention names the same thing
@@ -496,6 +531,50 @@ def _spot_mentions(
             out.append(Mention(a, b, " ".join(words[a:b]), m.object.name, float(m.score), "name"))
             taken.update(range(a, b))
     return sorted(out, key=lambda m: m.start)
+
+
+def _excepted(clause: list[_Token]) -> list[_Token]:
+    """ "any table except the white one": the options without the excepted thing (and
+    without the words that except it)."""
+    out: list[_Token] = []
+    k = 0
+    while k < len(clause):
+        t = clause[k]
+        nxt = clause[k + 1] if k + 1 < len(clause) else None
+        choice = next((u for u in reversed(out) if u.options), None)
+        if (
+            choice is not None
+            and not t.is_mention
+            and t.word in ("except", "besides", "but")
+            and nxt is not None
+            and nxt.object in choice.options
+        ):
+            i = out.index(choice)
+            left = tuple(o for o in choice.options if o != nxt.object)
+            out[i] = _Token(choice.word, left[0], choice.unknown, left if len(left) > 1 else ())
+            k += 2
+            continue
+        out.append(t)
+        k += 1
+    return out
+
+
+def _options(
+    words: Sequence[str], a: int, e: int, objects: Sequence[TypedObject]
+) -> tuple[str, ...]:
+    """The objects a phrase of a thing not yet chosen can be ("a table", "any table", "one
+    of the tables": every object whose name ends in "table"), or ``()``."""
+    before = list(words[max(0, a - 3) : a])
+    if not (before[-1:] and before[-1] in _ANY) and not (
+        before[-3:-1] in (["one", "of"], ["any", "of"], ["either", "of"]) and before[-1] == "the"
+    ):
+        return ()
+    if e - a != 1:
+        return ()
+    head = words[a]
+    heads = {head, head[:-1] if head.endswith("s") else head}
+    found = tuple(o.name for o in objects if o.name.split("_")[-1] in heads and "_" in o.name)
+    return found if len(found) > 1 else ()
 
 
 def _name_words(objects: Sequence[TypedObject]) -> frozenset[str]:
@@ -592,6 +671,7 @@ class _Token:
     word: str = ""
     object: str | None = None  # a mention: the object, or None with ``unknown`` set
     unknown: str = ""
+    options: tuple[str, ...] = ()  # "a table": any of these
 
     @property
     def is_mention(self) -> bool:
@@ -707,6 +787,7 @@ def _split(tokens: list[_Token]) -> list[tuple[str, list[_Token]]]:
             and not c[0].is_mention
             and not any(t.word in _ANAPHORA | _DEMONSTRATIVES for t in c if not t.is_mention)
             and not any(t.is_mention for t in c[:2])
+            and c[0].word not in _ANY | {"whichever", "whatever"}  # "..., either is fine"
         ):
             merged[-1] = (merged[-1][0], [*prev, *c])
             continue
@@ -786,6 +867,15 @@ def _is_report(clause: Sequence[_Token]) -> bool:
     return (w.endswith("ed") and len(w) > 4) or w in _PAST
 
 
+def _is_correction(clause: Sequence[_Token]) -> bool:
+    """A clause that takes back what was just asked: "no", "sorry", "I mean ...", "scratch
+    that", "wait, no"."""
+    words = [t.word for t in clause if not t.is_mention and t.word not in _FILLERS]
+    if words in (["no"], ["sorry"], ["wait", "no"], ["no", "wait"], ["no", "sorry"]):
+        return len(words) == len(clause)
+    return words[:2] in (["i", "mean"], ["i", "meant"], ["scratch", "that"])
+
+
 def _is_reason(clause: Sequence[_Token]) -> bool:
     """A clause that says why ("because I need it", "so I can find them", "so that it
     stays dry"), not what to do. "So" followed by a verb ("..., so carry the book to the
@@ -793,6 +883,14 @@ def _is_reason(clause: Sequence[_Token]) -> bool:
     if len(clause) > 1 and clause[0].word == "i" and clause[1].word in _VIEW_VERBS:
         return True  # "I see you've still got the book": what the speaker sees
     words = [t.word if not t.is_mention else "" for t in clause if t.word not in _FILLERS]
+    if words[:1] == ["i"] and words[1:2] in (
+        ["can"],
+        ["can't"],
+        ["cannot"],
+        ["could"],
+        ["couldn't"],
+    ):
+        return True  # "I can never find my pills in that drawer": what the speaker can do
     if words[:1] == ["i'll"] and words[1:2] != ["need"] and "you" not in words[1:3]:
         return True  # "I'll be at the bookshelf", "I'll take them from you": the speaker's act
     if (
@@ -855,7 +953,7 @@ def read_instruction(
             continue
         m = at.get(k)
         if m is not None:
-            tokens.append(_Token(m.text, m.object, "" if m.object else m.text))
+            tokens.append(_Token(m.text, m.object, "" if m.object else m.text, m.options))
         else:
             tokens.append(_Token(w))
         spans.append(k)
@@ -895,23 +993,63 @@ def read_instruction(
     pairs: dict[int, tuple[str, str]] = {}
     for ci in range(1, len(split)):
         (_, a), (j, b) = split[ci - 1], split[ci]
+        # "the jacket is on the stand and the book is on the table": the two subjects
+        said = a[0].object and any(t.word in _COPULAS for t in a if not t.is_mention)
+        first = a[0] if said else a[-1]
         if (
             j in _COORDINATORS
-            and a[-1].object
+            and first.object
             and b[0].object
             and speaker
             not in (
-                a[-1].object,
+                first.object,
                 b[0].object,
             )
         ):
-            pairs[ci] = (a[-1].object, b[0].object)
+            pairs[ci] = (first.object, b[0].object)
+    types = {o.name: o.type for o in objects}
+
+    def kin(a: str, b: str) -> bool:
+        """Things of one kind: the same type, or types with the same parent below the
+        root ("the white table or the bookshelf": furniture)."""
+        ta, tb = types.get(a), types.get(b)
+        if ta is None or tb is None:
+            return False
+        if ta == tb:
+            return True
+        pa, pb = domain.types.get(ta), domain.types.get(tb)
+        return pa is not None and pa == pb and domain.types.get(pa) is not None
+
+    sentence = 0  # sentences so far: an alternative ("or") joins a request of the same one
+    asked_in = -1  # the sentence of the last request
+    either = False  # an "or" is waiting for its request ("or, if you can't, bring me ...")
+    alts: tuple[str, str] | None = None  # the things of the last "X or Y"
+    was_negated = False  # the last request was a "don't"
+    withdrawn = False  # a correction took the last request back
     for ci, (joint, clause) in enumerate(split):
         nxt_joint, nxt = split[ci + 1] if ci + 1 < len(split) else ("", [])
+        if joint in (".", "?", "!"):
+            sentence += 1
+            either, alts = False, None
+        either = either or joint == "or"
         if ci > 0:
             seen.extend(t.object for t in split[ci - 1][1] if t.object)
         pair = next((pairs[k] for k in sorted(pairs, reverse=True) if k < ci), None)
         also: str | None = None  # the other one of the pair "them" means
+        if _is_correction(clause):
+            # "take the box to the door - no, sorry, I mean ...": the request just made is
+            # taken back
+            if requests and requests[-1].clause >= ci - 2 and not withdrawn:
+                last_clause = requests[-1].clause
+                requests = [r for r in requests if r.clause != last_clause]
+                withdrawn = True
+            rest = clause[2:] if clause[0].word == "i" else []
+            if not rest:
+                clauses.append(Clause(tuple(t.word for t in clause), ("[correction]",)))
+                continue
+            clause = rest  # "I mean the white table": what is meant instead
+        else:
+            withdrawn = False
         if _is_reason(clause):  # why, or what the speaker sees: nothing in it is asked for
             clauses.append(Clause(tuple(t.word for t in clause), ("[reason]",)))
             named = [t.object for t in clause if t.object and t.object != speaker]
@@ -933,11 +1071,23 @@ def read_instruction(
             if any(not u.is_mention and u.word in _ANAPHORA for u in clause):
                 here.add(patient)
             place = [o for o in seen if o != speaker and o not in here]
-            if (
+            stay = (
+                k > 0
+                and any(clause[k - 1].word in _forms(w) for w in _STAY)
+                # "it shouldn't stay there" is said of a thing, not the robot
+                and not any(u.is_mention or u.word in _ANAPHORA for u in clause[: k - 1])
+            )
+            if t.word == "there" and stay and place and not clause[k - 1].is_mention:
+                # "stay there": at the place named last
+                resolved.append(_Token("at"))
+                resolved.append(_Token(t.word, place[-1]))
+                extra.append(Mention(-1, -1, t.word, place[-1], 1.0, "there"))
+            elif (
                 t.word == "there"
                 and k > 0
                 and clause[k - 1].word in ("over", "to", "out", "of", "from", "in")
                 and place
+                and not _has_destination(clause[k + 1 :])
             ):
                 # "I'll be at the bookshelf ... bring my pills over there": the place named
                 # last before
@@ -957,6 +1107,7 @@ def read_instruction(
             else:
                 resolved.append(t)
         resolved, described = _relatives(resolved)
+        resolved = _excepted(resolved)
         notes: list[str] = [f"[describes: {' '.join(t.word for t in d)}]" for d in described]
         for d in described:
             for st in _statements(states, d, set(), None):
@@ -1032,13 +1183,19 @@ def read_instruction(
                 borrowed = (*borrowed, "[shares: " + " ".join(t.word for t in nxt[1:]) + "]")
                 slot = next((s for s, t in shared.binding.items() if t is resolved[-1]), None)
                 listed = (shared, slot) if slot is not None and last > ci + 1 else None
-        if best is None and previous is not None and joint not in (".", "?", "!"):
+        gapped = False  # the request repeats the one before ("don't drop the book or the jacket")
+        again = any(t.word in ("too", "also") for t in resolved if not t.is_mention) or any(
+            a.word == "as" and b.word == "well" for a, b in pairwise(resolved)
+        )
+        if best is None and previous is not None and (joint not in (".", "?", "!") or again):
             # "... and the door", "... and the box onto the black table": a clause that is
             # only noun phrases repeats the request before it with its own objects (in the
-            # same sentence: "Pick up the book. The jacket, though, ..." is not "pick up")
-            best = _gapped(previous, resolved, admissible)
+            # same sentence: "Pick up the book. The jacket, though, ..." is not "pick up";
+            # "... The jacket as well." is)
+            best = _gapped(previous, resolved, admissible, kin)
             if best is not None:
                 borrowed = (*borrowed, f"[as: {previous.phrase.text}]")
+                gapped = True
         if (
             best is None
             and previous_verb is not None
@@ -1059,6 +1216,29 @@ def read_instruction(
                     lent.between,
                 )
                 borrowed = (*borrowed, f"[verb: {previous_verb.word}]")
+        thing = previous.binding.get(PATIENT) if previous is not None else None
+        if (
+            best is None
+            and previous_verb is not None
+            and thing is not None
+            and len(resolved) > 1
+            and not resolved[0].is_mention
+            and resolved[0].word in _NP_END
+            and resolved[1].is_mention
+            and joint in (*_COORDINATORS, ",")
+        ):
+            # "get the bucket off the floor and onto a table": the verb and the thing before
+            lent = _best(asks, [previous_verb, thing, *resolved], states, admissible)
+            if lent is not None and {0, 1} <= set(lent.positions):
+                best = _Match(
+                    lent.phrase,
+                    lent.binding,
+                    [k - 2 for k in lent.positions if k > 1],
+                    lent.elements,
+                    lent.skipped,
+                    lent.between,
+                )
+                borrowed = (*borrowed, f"[verb and thing: {previous_verb.word} {thing.word}]")
         if best is not None:
             previous = best
             first = best.positions[0] if best.positions else None
@@ -1111,8 +1291,31 @@ def read_instruction(
                     if pat is not None and pat.object is not None and pat.object != speaker:
                         patient = pat.object
                     continue
+            negate = negate or (gapped and was_negated)
             if negate:
                 readings = tuple(_negated(r) for r in readings if not r.startswith("(and"))
+            was_negated = negate
+            # "put it on the white table or on the shelf": the second is the first's
+            # alternative ("don't drop it or break it" asks for both)
+            alternative = either and not negate and asked_in == sentence and bool(requests)
+            pat = one.binding.get(PATIENT)
+            each: tuple[str, ...] = ()
+            if (
+                not alternative
+                and alts is not None
+                and pat is not None
+                and pat.word in _ANAPHORA
+                and pat.object == alts[1]
+            ):
+                # "... or the book, and hold on to it": "it" is whichever of the two
+                each = one.phrase.instantiate({**binding, PATIENT: alts[0]})
+                each = tuple(_negated(r) for r in each) if negate else each
+            if alternative:
+                before = dict(requests[-1].binding).get(PATIENT)
+                mine = binding.get(PATIENT)
+                alts = (before, mine) if before and mine and before != mine else None
+            either = False
+            asked_in = sentence
             requests.append(
                 Request(
                     ci,
@@ -1121,8 +1324,28 @@ def read_instruction(
                     readings,
                     one.quality,
                     unknown,
+                    alternative,
+                    each,
                 )
             )
+            open_slot = next((k for k, t in one.binding.items() if t.options), None)
+            if open_slot is not None and not negate:
+                # "onto a table": each table is an alternative
+                for option in one.binding[open_slot].options:
+                    if option == binding[open_slot]:
+                        continue
+                    other = {**binding, open_slot: option}
+                    requests.append(
+                        Request(
+                            ci,
+                            one.phrase.text,
+                            tuple(sorted(other.items())),
+                            one.phrase.instantiate(other),
+                            one.quality,
+                            unknown,
+                            True,
+                        )
+                    )
             xs = one.binding.get(PATIENT)
             if also is not None and pair is not None and xs is not None and xs.object == pair[0]:
                 # the same request of the other one of the pair
@@ -1198,6 +1421,17 @@ def _ongoing(readings: Sequence[str], space: _Space | None, state: State | None)
     return False
 
 
+def _has_destination(tokens: Sequence[_Token]) -> bool:
+    """A "to"/"towards" and a thing after it ("over there *to it*"): the words name where
+    to go themselves."""
+    return any(
+        a.word in ("to", "towards", "toward")
+        and not a.is_mention
+        and (b.is_mention or b.word in _ANAPHORA)
+        for a, b in pairwise(tokens)
+    )
+
+
 def _unneeded(tokens: Sequence[_Token]) -> bool:
     """Words that say a thing need not be done: "don't need to", "don't have to", "no need
     to", "needn't"."""
@@ -1219,9 +1453,38 @@ def _negated(reading: str) -> str:
     return f"(not {reading})"
 
 
-def _gapped(previous: _Match, tokens: Sequence[_Token], admissible: Any) -> _Match | None:
+def _gapped(
+    previous: _Match,
+    tokens: Sequence[_Token],
+    admissible: Any,
+    kin: Any = None,
+) -> _Match | None:
     """The previous request's phrase over a clause of noun phrases only (no verb, no "is"),
-    its slots taken by the clause's mentions in order."""
+    its slots taken by the clause's mentions in order; one mention takes the one slot whose
+    thing is of its kind (``kin``: "put it on the white table or the black one"). A
+    preposition of the phrase may lead ("... or *on* the shelf")."""
+    lead = 0
+    words = {w for e in previous.phrase.elements[1:] if not e.slot for w in e.words}
+    words |= _ADVERBS | _NEGATIONS | {"only", "but", "maybe", "perhaps"}
+    while lead < len(tokens) and not tokens[lead].is_mention and tokens[lead].word in words:
+        lead += 1
+    if lead and kin is not None:
+        els = previous.phrase.elements
+        after = [
+            els[i + 1].slot
+            for i in range(len(els) - 1)
+            if not els[i].slot and tokens[lead - 1].word in els[i].words and els[i + 1].slot
+        ]
+        rest = tokens[lead:]
+        if after and len(rest) == 1 and rest[0].is_mention and after[0] in previous.binding:
+            # "... or *to* the pill box": the slot after "to"
+            binding = {**previous.binding, after[0]: rest[0]}
+            m = _Match(previous.phrase, binding, [lead], previous.elements, previous.skipped)
+            return m if admissible is None or admissible(m) else None
+        m = _gapped(previous, rest, admissible, kin)
+        if m is not None:
+            m.positions = [k + lead for k in m.positions]
+        return m
     if not tokens or not tokens[0].is_mention:
         return None
     if any(t.word in _COPULAS for t in tokens if not t.is_mention):
@@ -1233,6 +1496,22 @@ def _gapped(previous: _Match, tokens: Sequence[_Token], admissible: Any) -> _Mat
         if t.is_mention and not (k > 0 and tokens[k - 1].word == "for" and t.word in _SPEAKER)
     ]
     slots = previous.phrase.slots
+    if len(positions) == 1 and len(slots) > 1 and kin is not None:
+        new = tokens[positions[0]]
+        like = [
+            s
+            for s in slots
+            if s in previous.binding
+            and new.object is not None
+            and previous.binding[s].object is not None
+            and (previous.binding[s].object != new.object or previous.binding[s].options)
+            and kin(previous.binding[s].object, new.object)
+        ]
+        if len(like) != 1:
+            return None
+        binding = {**previous.binding, like[0]: new}
+        m = _Match(previous.phrase, binding, positions, previous.elements, previous.skipped)
+        return m if admissible is None or admissible(m) else None
     if len(positions) != len(slots):
         return None
     binding = {s: tokens[k] for s, k in zip(slots, positions, strict=True)}
@@ -1441,6 +1720,10 @@ class _Space:
 
     def reachable(self, f: Formula) -> bool:
         for lit in _literals(f):
+            if isinstance(lit, Or):  # one way to make it true is enough
+                if not any(self.reachable(x) for x in lit.args):
+                    return False
+                continue
             if isinstance(lit, Not):
                 if lit.arg in self.state.atoms and lit.arg not in self._deletable:
                     return False
@@ -1535,8 +1818,6 @@ def _makes(eff: Any, lit: Formula) -> bool:
 def _relaxed_holds(f: Formula, reached: set[Atom], state: State) -> bool:
     """``f`` in the delete relaxation: atoms once reached stay; a negative literal is taken
     as reachable (the relaxation ignores deletes)."""
-    from ialp.pddl.logic import Or
-
     if isinstance(f, Atom):
         return f in reached
     if isinstance(f, Not):
@@ -1613,6 +1894,39 @@ def choose_goal(
             failures.append(f"{req.phrase!r} ({', '.join(req.readings)})")
             continue
         patient = dict(req.binding).get(PATIENT)
+        if (
+            chosen
+            and isinstance(chosen[-1][0], Or)
+            and isinstance(pick, Not)
+            and pick.arg in chosen[-1][0].args
+        ):
+            # "on one of the tables, just not the black one": that one is not an option
+            f, q, who, _ = chosen[-1]
+            left = tuple(x for x in f.args if x != pick.arg)
+            chosen[-1] = (left[0] if len(left) == 1 else Or(left), q, who, [])
+            continue
+        if req.alternative and chosen:
+            # "on the white table or on the shelf": either will do
+            f, q, _, _ = chosen[-1]
+            options = (*f.args, pick) if isinstance(f, Or) else (f, pick)
+            chosen[-1] = (Or(tuple(options)), max(q, req.quality), None, [])
+            continue
+        if req.each and chosen and isinstance(chosen[-1][0], Or) and len(chosen[-1][0].args) == 2:
+            # "pick up the pill box or the book and hold on to it": each alternative with its
+            # own thing
+            other = next(
+                (
+                    g
+                    for g, _ in (space.parse(t) for t in req.each)
+                    if g is not None and space.reachable(g)
+                ),
+                None,
+            )
+            if other is not None:
+                f, q, _, _ = chosen[-1]
+                first, second = f.args
+                chosen[-1] = (Or((_conj([first, other]), _conj([second, pick]))), q, None, [])
+                continue
         # a later request replaces earlier ones it cannot hold together with, and an earlier
         # "off"/"out of" about the same object: "take the jacket off the stand and put it on
         # the table" asks where the jacket ends up
