@@ -3,6 +3,7 @@ facts of source ``instruction``, alerts that say what is missing, odd instructio
 
 from __future__ import annotations
 
+import math
 from dataclasses import replace
 
 import pytest
@@ -133,3 +134,49 @@ def test_a_goal_that_already_holds_ends_with_stop_at_once():
     p.augmenter._matcher = ObjectMatcher(default_embedder("lexical"))
     res = run_episode(SymbolicWorld(), p, t, max_steps=5, seed=0)
     assert res.ended_by == "stop" and res.steps == 1
+
+
+def test_an_object_joined_for_the_goal_has_its_relations_carried_forward():
+    t = get_task("take_pillbox")
+    d, objs = t.domain, t.objects
+    atoms = (set(t.init.atoms) - {parse_goal("(in pill_box drawer)", d, objs)}) | {
+        parse_goal("(holding pill_box)", d, objs)
+    }
+    from ialp.observation import SkillResult
+    from ialp.pddl.model import GroundAction, State
+
+    t = replace(t, instruction="Stop holding the pill box.", init=State.of(atoms))
+    obs = SymbolicWorld().reset(t)
+    be = ScriptedBackend(lambda prompt, n: [EXTRACTION] * n)
+    aug = Augmenter(be, d, AugmentConfig(matcher="lexical"),
+                    matcher=ObjectMatcher(default_embedder("lexical")))  # fmt: skip
+    aug.reset(t.instruction, obs)
+    built = aug.build(obs)
+    (added,) = built.record["objects_added_for_goal"]
+    relation = f"(on pill_box {added})"
+    assert relation in {str(a) for a in aug.ep.checks}
+    # putting the pill box down there is remembered: the next step believes it
+    action = GroundAction("place", ("pill_box", added))
+    aug.update(action, SkillResult(action, True), built.context.state)
+    after = {str(f.atom): f for f in aug.build(obs).facts}
+    assert after[relation].value and after[relation].source == "belief"
+
+
+def test_a_relation_is_kept_only_where_it_was_the_pairs_answer():
+    from ialp.augment.augmenter import _exclusive_support
+    from ialp.facts import Fact
+    from ialp.pddl.logic import Atom
+
+    p = {"on": 0.88, "in": 0.10, "none": 0.02}
+    lps = {k: math.log(v) for k, v in p.items()}
+    ev = {"pair": ["book", "wooden_table"], "p": p, "logprobs": lps}
+    # the "on" atom was set aside (the instruction asks for it); "in" must not take its place
+    (only,) = _exclusive_support([Fact(Atom("in", ("book", "wooden_table")), False, "llm", ev)])
+    assert not only.value
+    both = _exclusive_support(
+        [
+            Fact(Atom("on", ("book", "wooden_table")), True, "llm", ev),
+            Fact(Atom("in", ("book", "wooden_table")), False, "llm", ev),
+        ]
+    )
+    assert [f.value for f in both] == [True, False]

@@ -483,7 +483,8 @@ class Augmenter:
                     chosen.goal is None
                 ):
                     ep.objects = (*ep.objects, extra)
-                    ep.checks = tuple(dict.fromkeys((*ep.checks, *checks)))
+                    # its relations too, so that what the actions do to them is tracked
+                    ep.checks = self._complete_checks((*ep.checks, *checks), ep.objects)
                     state_facts.extend(facts)
                     record["objects_added_for_goal"] = [extra.name]
                     chosen = trial
@@ -695,7 +696,9 @@ class Augmenter:
             if a.predicate in grounding and (a not in state_before.atoms or a in ep.predicted)
         }
         new: dict[Atom, Fact] = {}
-        for atom in ep.belief:
+        promptable = set(self.domain.with_role("promptable"))
+        tracked = [*ep.belief, *(a for a in ep.checks if a.predicate in promptable)]
+        for atom in dict.fromkeys(tracked):
             value = atom in after.atoms
             new[atom] = Fact(atom, value, "belief", {"after": str(action)})
         ep.belief = new
@@ -703,9 +706,10 @@ class Augmenter:
 
 def _exclusive_support(facts: Sequence[Fact]) -> list[Fact]:
     """An item rests on or in one thing at most. Per item, keep the single relation whose
-    answer the LLM scored highest across all partners (if it beat "none" for that pair) and
-    make the others false. This compares the model's answers with each other rather than
-    trusting each in isolation, which a small model's near-constant "on" needs."""
+    answer the LLM scored highest across all partners (if it was that pair's most probable
+    answer, "none" included) and make the others false. This compares the model's answers
+    with each other rather than trusting each in isolation, which a small model's
+    near-constant "on" needs."""
     by_subject: dict[str, list[Fact]] = {}
     out: list[Fact] = []
     for f in facts:
@@ -719,7 +723,11 @@ def _exclusive_support(facts: Sequence[Fact]) -> list[Fact]:
         for f in group:
             lp = f.evidence.get("logprobs", {}).get(f.atom.predicate)
             p = f.evidence.get("p", {})
-            beats_none = p.get(f.atom.predicate, 0.0) > p.get("none", 0.0)
+            mine = p.get(f.atom.predicate, 0.0)
+            # the pair's answer must be this relation: "in" never stands in for an "on" the
+            # instruction says is not so yet ("put the book on the table")
+            others = [v for k, v in p.items() if k != f.atom.predicate]
+            beats_none = mine > p.get("none", 0.0) and all(mine >= v for v in others)
             if lp is not None and beats_none and lp > best_lp:
                 best, best_lp = f, lp
         if best is None:  # no scores (e.g. a generated answer): keep the answers as given
