@@ -88,20 +88,27 @@ def test_the_agent_alerts_with_the_reason():
     assert d.action.name == "alert" and "'red umbrella'" in d.reason
 
 
-def test_a_goal_needing_an_unnamed_object_gets_one_from_the_world():
+def _holding_the_pill_box():
+    """An augmenter for "stop holding the pill box" with the pill box in the gripper: the
+    goal needs a place the instruction does not name."""
+    from ialp.pddl.model import State
+
     t = get_task("take_pillbox")
     d, objs = t.domain, t.objects
     atoms = (set(t.init.atoms) - {parse_goal("(in pill_box drawer)", d, objs)}) | {
         parse_goal("(holding pill_box)", d, objs)
     }
-    from ialp.pddl.model import State
-
     t = replace(t, instruction="Stop holding the pill box.", init=State.of(atoms))
     obs = SymbolicWorld().reset(t)
     be = ScriptedBackend(lambda prompt, n: [EXTRACTION] * n)
     aug = Augmenter(be, d, AugmentConfig(matcher="lexical"),
                     matcher=ObjectMatcher(default_embedder("lexical")))  # fmt: skip
     aug.reset(t.instruction, obs)
+    return aug, obs
+
+
+def test_a_goal_needing_an_unnamed_object_gets_one_from_the_world():
+    aug, obs = _holding_the_pill_box()
     built = aug.build(obs)
     assert str(built.context.goal) == "(not (holding pill_box))"
     assert built.record.get("objects_added_for_goal")
@@ -137,20 +144,10 @@ def test_a_goal_that_already_holds_ends_with_stop_at_once():
 
 
 def test_an_object_joined_for_the_goal_has_its_relations_carried_forward():
-    t = get_task("take_pillbox")
-    d, objs = t.domain, t.objects
-    atoms = (set(t.init.atoms) - {parse_goal("(in pill_box drawer)", d, objs)}) | {
-        parse_goal("(holding pill_box)", d, objs)
-    }
     from ialp.observation import SkillResult
-    from ialp.pddl.model import GroundAction, State
+    from ialp.pddl.model import GroundAction
 
-    t = replace(t, instruction="Stop holding the pill box.", init=State.of(atoms))
-    obs = SymbolicWorld().reset(t)
-    be = ScriptedBackend(lambda prompt, n: [EXTRACTION] * n)
-    aug = Augmenter(be, d, AugmentConfig(matcher="lexical"),
-                    matcher=ObjectMatcher(default_embedder("lexical")))  # fmt: skip
-    aug.reset(t.instruction, obs)
+    aug, obs = _holding_the_pill_box()
     built = aug.build(obs)
     (added,) = built.record["objects_added_for_goal"]
     relation = f"(on pill_box {added})"

@@ -1205,16 +1205,8 @@ def read_instruction(
         ):
             # "I want the bucket on the table and the door open": the verb before, with
             # this clause's words
-            lent = _best(asks, [previous_verb, *resolved], states, admissible)
-            if lent is not None and 0 in lent.positions:
-                best = _Match(
-                    lent.phrase,
-                    lent.binding,
-                    [k - 1 for k in lent.positions if k > 0],
-                    lent.elements,
-                    lent.skipped,
-                    lent.between,
-                )
+            best = _lent(asks, [previous_verb], resolved, states, admissible)
+            if best is not None:
                 borrowed = (*borrowed, f"[verb: {previous_verb.word}]")
         thing = previous.binding.get(PATIENT) if previous is not None else None
         if (
@@ -1228,16 +1220,8 @@ def read_instruction(
             and joint in (*_COORDINATORS, ",")
         ):
             # "get the bucket off the floor and onto a table": the verb and the thing before
-            lent = _best(asks, [previous_verb, thing, *resolved], states, admissible)
-            if lent is not None and {0, 1} <= set(lent.positions):
-                best = _Match(
-                    lent.phrase,
-                    lent.binding,
-                    [k - 2 for k in lent.positions if k > 1],
-                    lent.elements,
-                    lent.skipped,
-                    lent.between,
-                )
+            best = _lent(asks, [previous_verb, thing], resolved, states, admissible)
+            if best is not None:
                 borrowed = (*borrowed, f"[verb and thing: {previous_verb.word} {thing.word}]")
         if best is not None:
             previous = best
@@ -1451,6 +1435,23 @@ def _negated(reading: str) -> str:
     if reading.startswith("(not ") and reading.endswith(")"):
         return reading[len("(not ") : -1]
     return f"(not {reading})"
+
+
+def _lent(
+    asks: Sequence[Phrase],
+    lead: Sequence[_Token],
+    tokens: Sequence[_Token],
+    states: Sequence[Phrase],
+    admissible: Any,
+) -> _Match | None:
+    """The best request over ``lead`` + ``tokens`` that uses every lead token (words lent by
+    the request before), with its positions in ``tokens``."""
+    n = len(lead)
+    m = _best(asks, [*lead, *tokens], states, admissible)
+    if m is None or not set(range(n)) <= set(m.positions):
+        return None
+    positions = [k - n for k in m.positions if k >= n]
+    return _Match(m.phrase, m.binding, positions, m.elements, m.skipped, m.between)
 
 
 def _gapped(
