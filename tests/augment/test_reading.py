@@ -356,6 +356,23 @@ def test_it_after_a_request_about_a_missing_thing_is_that_thing():
         # what the speaker cannot do asks nothing
         ("I can't reach the top of the bookshelf, so bring me the book.",
          "(and (holding book) (at user))", [], []),
+        # notes without verbs: what goes where, how a thing should be
+        ("book + blue jacket -> white table",
+         "(and (on book white_table) (on blue_jacket white_table))",
+         [], []),
+        ("Paper box to the white table; book to the wooden table.",
+         "(and (on paper_box white_table) (on book wooden_table))", [], []),
+        ("blue jacket on the black table. door open.",
+         "(and (on blue_jacket black_table) (opened door))", [], []),
+        # "clear X": nothing on it; "somewhere else": not where it is now
+        ("Clear the wooden table, please.", "(not (on paper_box wooden_table))", [], []),
+        ("The book needs to be somewhere else.", "(not (on book black_table))", [], []),
+        # the one thing a clause is about is what "it" means next
+        ("Open the door. Don't worry about the jacket, leave it on the coat stand.",
+         "(and (opened door) (on blue_jacket coat_stand))", [], []),
+        # the speaker's habits ask nothing
+        ("Take the bucket off the floor, I keep tripping over it.",
+         "(not (on blue_bucket floor))", [], []),
     ],
 )  # fmt: skip
 def test_sentence_structure_and_references(instruction, gold, add, remove):
@@ -385,6 +402,8 @@ def test_sentence_structure_and_references(instruction, gold, add, remove):
          [], []),
         ("Put the pill box on one of the tables, but not the wooden one.",
          "(or (on pill_box black_table) (on pill_box white_table))", ["(opened drawer)"], []),
+        ("Put the book on one of the tables. Not the white one, though.",
+         "(or (on book wooden_table) (on book black_table))", [], []),
         ("Lift the blue bucket onto any table except the black one.",
          "(or (on blue_bucket wooden_table) (on blue_bucket white_table))", [], []),
         # the verb and the thing before, for "and onto ..."

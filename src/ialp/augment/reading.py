@@ -215,6 +215,9 @@ _CLAUSE_WORDS = frozenset({"and", "then"})
 _SUBORDINATORS = frozenset({"while", "whilst", "when", "until", "till", "once", "but"})
 #: Words that open a clause giving the reason or purpose of a request ("..., so I can find
 #: them"; "because I need the space"): what it names is not asked for.
+_PLACES = frozenset(
+    {"on", "onto", "in", "into", "inside", "from", "off", "at", "by", "near", "under", "to", "of"}
+)  # words before a place, not the thing spoken of
 _STAY = ("stay", "wait", "remain", "stand")  # "stay there": at the place named before
 _NEED = frozenset({"need", "needs", "have", "has", "got"})  # "don't need to": not asked
 _CONDITIONS = frozenset({"once", "after", "when"})  # "once X is on Y, ...": first make it so
@@ -254,6 +257,8 @@ _TEXTISMS = {
     "pls": "please",
     "plz": "please",
     "thx": "thanks",
+    "teh": "the",
+    "hte": "the",
 }
 _MARKUP = re.compile(r"\([^()]*\)|<[^<>]*>")
 
@@ -397,6 +402,9 @@ def _words(text: str) -> list[str]:
     between words ends a clause too)."""
     text = re.sub(r"\s[-\u2013\u2014]+\s|\u2014", " ; ", text)  # a dash between words
     text = text.replace("\u2019", "'").replace("\u2018", "'")  # curly apostrophes
+    # "pill box + jacket -> black table": the symbols of a note
+    text = re.sub(r"\s*(?:->|=>|\u2192)\s*", " to ", text)
+    text = re.sub(r"\s+[+&]\s+", " and ", text)
     words = re.findall(r"[a-z0-9]+(?:'[a-z]+)?|[,;.?!:]", text.lower())
     return [_TEXTISMS.get(w, w) for w in words]
 
@@ -889,8 +897,13 @@ def _is_reason(clause: Sequence[_Token]) -> bool:
         ["cannot"],
         ["could"],
         ["couldn't"],
+        ["keep"],
+        ["always"],
+        ["never"],
+        ["usually"],
+        ["often"],
     ):
-        return True  # "I can never find my pills in that drawer": what the speaker can do
+        return True  # "I can never find my pills", "I keep tripping over it": the speaker's ways
     if words[:1] == ["i'll"] and words[1:2] != ["need"] and "you" not in words[1:3]:
         return True  # "I'll be at the bookshelf", "I'll take them from you": the speaker's act
     if (
@@ -1178,14 +1191,24 @@ def read_instruction(
             # "I want the pill box and the book both on the table": the pill box shares what
             # is said of the book
             shared = _best(asks, [*resolved, *nxt[1:]], states, admissible)
+            if (
+                shared is None
+                and all(t.is_mention for t in resolved)
+                and any(t.word == "to" for t in nxt[1:])
+            ):
+                # "pill box + jacket -> black table": a note of what goes where
+                shared = _lent(asks, [_Token("take")], [*resolved, *nxt[1:]], states, admissible)
             if shared is not None and any(k >= len(resolved) for k in shared.positions):
                 best = shared
                 borrowed = (*borrowed, "[shares: " + " ".join(t.word for t in nxt[1:]) + "]")
                 slot = next((s for s, t in shared.binding.items() if t is resolved[-1]), None)
                 listed = (shared, slot) if slot is not None and last > ci + 1 else None
         gapped = False  # the request repeats the one before ("don't drop the book or the jacket")
-        again = any(t.word in ("too", "also") for t in resolved if not t.is_mention) or any(
-            a.word == "as" and b.word == "well" for a, b in pairwise(resolved)
+        again = (
+            any(t.word in ("too", "also") for t in resolved if not t.is_mention)
+            or any(a.word == "as" and b.word == "well" for a, b in pairwise(resolved))
+            # "... on one of the tables. Not the white one, though."
+            or (bool(resolved) and resolved[0].word in ("not", "except") and len(resolved) <= 3)
         )
         if best is None and previous is not None and (joint not in (".", "?", "!") or again):
             # "... and the door", "... and the box onto the black table": a clause that is
@@ -1223,6 +1246,32 @@ def read_instruction(
             best = _lent(asks, [previous_verb, thing], resolved, states, admissible)
             if best is not None:
                 borrowed = (*borrowed, f"[verb and thing: {previous_verb.word} {thing.word}]")
+        # "jacket on the wooden table. drawer open.": a clause of things and prepositions only,
+        # in an instruction that asks something, is a note of what to do
+        fragment = (
+            bool(resolved)
+            and all(
+                t.is_mention or t.word in _NP_END or t.word in _FILLERS or t.word in _ASIDES
+                for t in resolved
+            )
+            # "the jacket's on the stand" says where it is
+            and not any(t.word in _COPULAS or t.word.endswith("'s") for t in resolved)
+        )
+        if (
+            best is None
+            and len(resolved) == 2
+            and resolved[0].is_mention
+            and resolved[1].word in ("open", "closed", "shut")
+        ):
+            # "drawer open.": a note of how it should be
+            best = _lent(asks, [_Token("have")], resolved, states, admissible)
+            if best is not None:
+                borrowed = (*borrowed, "[note: have]")
+        if best is None and fragment and any(t.word == "to" for t in resolved):
+            # "paper box to the black table": a note; "to" says where it goes
+            best = _lent(asks, [_Token("take")], resolved, states, admissible)
+            if best is not None:
+                borrowed = (*borrowed, "[note: take]")
         if best is not None:
             previous = best
             first = best.positions[0] if best.positions else None
@@ -1363,13 +1412,27 @@ def read_instruction(
             # thing spoken of
             firsts = [t.object for t in resolved if t.object and t.object != speaker]
             words_only = [t for t in resolved if not t.is_mention and t.word not in _FILLERS]
-            if firsts and (patient is None or (len(firsts) == 1 and not words_only)):
+            # "don't bother with the bucket, leave it on the floor": the one thing a clause
+            # is about (not a place: "the one on the table")
+            about = [
+                t.object
+                for k, t in enumerate(resolved)
+                if t.object
+                and t.object != speaker
+                and not (k > 0 and resolved[k - 1].word in _PLACES)
+            ]
+            if firsts and (
+                patient is None
+                or (len(firsts) == 1 and not words_only)
+                or (len(firsts) == 1 and about == firsts)
+            ):
                 patient = firsts[0]
             things = [t for t in resolved if t.is_mention and t.object != speaker]
             if things and things[0].object is None and patient is None:
                 unknown_patient = things[0].unknown
         opener = resolved[0] if resolved else None
         condition = opener is not None and not opener.is_mention and opener.word in _CONDITIONS
+        condition = condition or (fragment and sum(t.is_mention for t in resolved) > 1)
         for st in _statements(states, resolved, bound, best):
             if condition and best is None:
                 # "once the book is back on the shelf, take my jacket": the condition is a
@@ -1466,7 +1529,7 @@ def _gapped(
     preposition of the phrase may lead ("... or *on* the shelf")."""
     lead = 0
     words = {w for e in previous.phrase.elements[1:] if not e.slot for w in e.words}
-    words |= _ADVERBS | _NEGATIONS | {"only", "but", "maybe", "perhaps"}
+    words |= _ADVERBS | _NEGATIONS | {"only", "but", "maybe", "perhaps", "else", "except"}
     while lead < len(tokens) and not tokens[lead].is_mention and tokens[lead].word in words:
         lead += 1
     if lead and kin is not None:
