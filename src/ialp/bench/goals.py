@@ -58,7 +58,8 @@ KINDS = ("paraphrase", "new-shape", "two-part", "missing", "steering")
 #: dev since. goals_blind7.toml was held out until its first run on 2026-12-15 and is dev
 #: since. goals_blind8.toml was held out until its first run on 2026-12-15 and is dev since.
 #: goals_blind9.toml was held out until its first run on 2026-12-15 and is dev since.
-#: The held-out set is goals_blind10.toml (written blind).
+#: goals_blind10.toml was held out until its first run on 2026-12-15 and is dev since.
+#: The held-out set is goals_blind11.toml (written blind).
 FILES = (
     ("goals.toml", None),
     ("goals_heldout.toml", "dev"),
@@ -71,7 +72,8 @@ FILES = (
     ("goals_blind7.toml", "dev"),
     ("goals_blind8.toml", "dev"),
     ("goals_blind9.toml", "dev"),
-    ("goals_blind10.toml", "held-out"),
+    ("goals_blind10.toml", "dev"),
+    ("goals_blind11.toml", "held-out"),
 )
 _FIELDS = {
     "split",
