@@ -420,3 +420,45 @@ def test_alternatives(instruction, gold, add, remove):
 def test_a_phrase_named_by_its_last_word_is_unknown_when_that_word_names_nothing():
     r, g = _goal("Bring me my reading glasses.", _state([], []))
     assert r.missing == ("reading glasses",) and g.goal is None
+
+
+# session-9 shapes: plurals of one name word, "beside X" keeps X, wishes, "rather than",
+# lists after a colon, "the one X is on", "don't bother", the choice left open
+@pytest.mark.parametrize(
+    ("instruction", "gold", "add", "remove"),
+    [
+        ("The pills go on the black table.", "(on pill_box black_table)",
+         ["(opened drawer)"], []),
+        ("My pills aren't in the drawer, they're on the wooden table. Put them on the shelf.",
+         "(on pill_box bookshelf)", ["(on pill_box wooden_table)"], ["(in pill_box drawer)"]),
+        ("Set the book down on the wooden table beside the paper box.",
+         "(and (on book wooden_table) (on paper_box wooden_table))", [], []),
+        ("It would be nice if the jacket were on the white table instead of on the stand.",
+         "(on blue_jacket white_table)", [], []),
+        ("All of this goes on the bookshelf: the book and the paper box.",
+         "(and (on book bookshelf) (on paper_box bookshelf))", [], []),
+        ("Move the paper box to a table, but not the one the book is on.",
+         "(or (on paper_box wooden_table) (on paper_box white_table))", [], []),
+        ("Shut the drawer, and don't bother with the jacket.",
+         "(and (not (opened drawer)) (on blue_jacket coat_stand))", ["(opened drawer)"], []),
+        ("Don't bother shutting the door; just grab the book for me.",
+         "(and (holding book) (at user))", ["(opened door)"], []),
+        ("Hand me the jacket or the book, I really don't care which.",
+         "(or (and (holding blue_jacket) (at user)) (and (holding book) (at user)))", [], []),
+        ("Clear the black table: the book goes on the shelf.", "(on book bookshelf)", [], []),
+        ("The book was on the wooden table once. Take it back there.",
+         "(on book wooden_table)", [], []),
+        ("The jacket is on the coat stand and the book is on the black table; leave both of "
+         "those alone and close the drawer.",
+         "(and (on blue_jacket coat_stand) (on book black_table) (not (opened drawer)))",
+         ["(opened drawer)"], []),
+    ],
+)  # fmt: skip
+def test_session9_shapes(instruction, gold, add, remove):
+    _, g = _goal(instruction, _state(add, remove))
+    assert _same(g, gold), (g.text, g.error)
+
+
+def test_no_need_to_close_what_is_closed_asks_nothing():
+    _, g = _goal("No need to close the door.", _state([], []))
+    assert g.goal is None and g.unread, g.text

@@ -405,6 +405,33 @@ def _words(text: str) -> list[str]:
     # "pill box + jacket -> black table": the symbols of a note
     text = re.sub(r"\s*(?:->|=>|\u2192)\s*", " to ", text)
     text = re.sub(r"\s+[+&]\s+", " and ", text)
+    # "it'd be great if the bucket were on the table": a wish is a request
+    text = re.sub(
+        r"\b(?:it'd|it would|that'd|that would|i'd like it|i would like it|i'd love it)"
+        r"(?: be (?:great|nice|lovely|good|ideal|better|perfect|helpful|wonderful))? if"
+        r"((?: [a-z']+){1,4}?) (?:were|was|could be|would be|is)\b",
+        r"i'd like\1",
+        text,
+        flags=re.IGNORECASE,
+    )
+    # "... on the black table rather than on the floor": what is not meant is no request
+    text = re.sub(
+        r",?\s*\b(?:rather than|instead of)(?: on| in| at)?(?: the| a| my| your)?"
+        r"(?: [a-z]+){1,2}\b",
+        " ",
+        text,
+        flags=re.IGNORECASE,
+    )
+    # "I don't mind which", "either's fine": the speaker leaves the choice open (no "don't"
+    # of a request)
+    text = re.sub(
+        r"\b(?:(?:i|we) (?:really )?(?:don't|dont|do not) (?:mind|care)"
+        r"(?: which(?: one)?| either way| what)?|either(?:'s| is| one is)? (?:fine|ok|okay)"
+        r"|whichever(?: is easier)?|either way)\b\s*,?",
+        " ; ",
+        text,
+        flags=re.IGNORECASE,
+    )
     words = re.findall(r"[a-z0-9]+(?:'[a-z]+)?|[,;.?!:]", text.lower())
     return [_TEXTISMS.get(w, w) for w in words]
 
@@ -434,6 +461,8 @@ def _spot_mentions(
                 and words[j] not in _DETERMINERS
                 and (words[j] not in _PRONOUNS or (words[j] == "one" and j > i + 1))
                 and re.fullmatch(r"[a-z0-9']+", words[j])
+                # "my pills aren't in the drawer": a verb's contraction ends the phrase
+                and not words[j].endswith(("n't", "'re", "'ve", "'ll", "'d", "'m"))
             ):
                 j += 1
                 if words[j - 1] == "one":
@@ -528,6 +557,18 @@ def _spot_mentions(
                 grams.append((k, k + n))
     loose = [(a, b) for a, b in grams if not any(s in taken for s in range(a, b))]
     loose = [(a, b) for a, b in loose if all(re.fullmatch(r"[a-z]+", w) for w in words[a:b])]
+    # "pills on the wooden table": a plural whose singular is a word of one name only
+    owners: dict[str, set[str]] = {}
+    for o in objects:
+        for w in o.name.split("_"):
+            owners.setdefault(w, set()).add(o.name)
+    for a, b in loose:
+        w = words[a]
+        one = w[:-1] if b == a + 1 and w.endswith("s") and len(w) > 3 else ""
+        if one and one not in vocabulary and len(owners.get(one, ())) == 1 and a not in taken:
+            out.append(Mention(a, b, w, next(iter(owners[one])), 1.0, "name"))
+            taken.add(a)
+    loose = [(a, b) for a, b in loose if not any(s in taken for s in range(a, b))]
     if loose and objects:
         found = matcher.match([" ".join(words[a:b]) for a, b in loose], objects)
         ranked = sorted(zip(loose, found, strict=True), key=lambda p: -float(p[1].score))
@@ -757,6 +798,117 @@ def _forms(word: str) -> frozenset[str]:
     return frozenset(out)
 
 
+_PLACEHOLDERS = frozenset({"everything", "all", "these", "those", "this", "things", "stuff"})
+
+
+def _colon_list(tokens: list[_Token], vocabulary: frozenset[str]) -> list[_Token]:
+    """ "Everything small onto the white table: the book, the box and the jacket": the list
+    after the colon stands where the placeholder is (with the words describing it)."""
+    for c, t in enumerate(tokens):
+        if t.is_mention or t.word != ":":
+            continue
+        end = next(
+            (k for k in range(c + 1, len(tokens)) if tokens[k].word in (".", "!", "?", ";")),
+            len(tokens),
+        )
+        listed = tokens[c + 1 : end]
+        things = [u for u in listed if u.is_mention]
+        if len(things) < 2 or any(not u.is_mention and u.word not in (",", "and") for u in listed):
+            continue
+        start = max((k + 1 for k in range(c) if tokens[k].word in (".", "!", "?", ";")), default=0)
+        at = next(
+            (
+                k
+                for k in range(start, c)
+                if not tokens[k].is_mention and tokens[k].word in _PLACEHOLDERS
+            ),
+            None,
+        )
+        if at is None:
+            continue
+        stop = at + 1
+        while (
+            stop < c
+            and not tokens[stop].is_mention
+            and tokens[stop].word not in vocabulary
+            and tokens[stop].word != "of"
+        ):
+            stop += 1  # "everything small": what describes the placeholder goes with it
+        if stop < c and tokens[stop].word == "of":
+            stop += 1  # "all of these"
+            while stop < c and not tokens[stop].is_mention and tokens[stop].word in _PLACEHOLDERS:
+                stop += 1
+        return [*tokens[:at], *listed, *tokens[stop:c], *tokens[end:]]
+    return tokens
+
+
+def _the_one_under(tokens: list[_Token], state: State | None) -> list[_Token]:
+    """ "not the one the book is on": the thing the believed ``state`` has the book on (or
+    in), when there is exactly one."""
+    if state is None:
+        return tokens
+    out: list[_Token] = []
+    k = 0
+    while k < len(tokens):
+        t = tokens[k]
+        nxt = tokens[k + 1 : k + 4]
+        if (
+            not t.is_mention
+            and t.word == "one"
+            and len(nxt) == 3
+            and nxt[0].object
+            and nxt[1].word in ("is", "'s", "was", "sits", "stands", "lies")
+            and nxt[2].word in ("on", "in")
+        ):
+            under = [
+                a.args[1]
+                for a in state.atoms
+                if a.predicate == nxt[2].word and len(a.args) == 2 and a.args[0] == nxt[0].object
+            ]
+            if len(under) == 1:
+                if out and not out[-1].is_mention and out[-1].word in _DETERMINERS:
+                    out.pop()  # "the one ...": the thing itself
+                out.append(_Token(under[0], under[0]))
+                k += 4
+                continue
+        out.append(t)
+        k += 1
+    return out
+
+
+_BESIDE = frozenset({"next", "beside", "alongside", "with", "by", "near"})
+
+
+def _beside(tokens: list[_Token]) -> list[_Token]:
+    """ "Put the book on the wooden table, next to the paper box": where something is put
+    *beside* something else says that the other thing is there and stays (a clause "leave
+    the paper box where it is" of its own). Only after "on"/"onto" and the place."""
+    out: list[_Token] = []
+    k = 0
+    while k < len(tokens):
+        t = tokens[k]
+        out.append(t)
+        k += 1
+        if not (t.object and len(out) >= 2 and out[-2].word in ("on", "onto", "upon")):
+            continue
+        j = k + (k < len(tokens) and tokens[k].word == ",")
+        if j >= len(tokens) or tokens[j].is_mention or tokens[j].word not in _BESIDE:
+            continue
+        j += 1
+        if tokens[j - 1].word == "next" and j < len(tokens) and tokens[j].word == "to":
+            j += 1
+        end = j + 1
+        if (
+            j < len(tokens)
+            and tokens[j].object
+            and tokens[j].object != t.object
+            and (end == len(tokens) or re.fullmatch(r"[,;.?!:]", tokens[end].word))
+        ):
+            out += [_Token(";"), _Token("leave"), tokens[j], _Token("where")]
+            k = end
+    return out
+
+
 def _split(tokens: list[_Token]) -> list[tuple[str, list[_Token]]]:
     """Clauses at punctuation, "and", "then", and before a reason word (which stays first in
     its clause: :func:`_is_reason`); each with the word that joined it to the clause before
@@ -970,6 +1122,8 @@ def read_instruction(
         else:
             tokens.append(_Token(w))
         spans.append(k)
+    tokens = _colon_list(_beside(tokens), vocabulary)
+    tokens = _the_one_under(tokens, state)
     asks = [p for p in domain.phrases if p.kind == "asks"]
     states = [p for p in domain.phrases if p.kind == "states"]
     space = (
@@ -1098,15 +1252,22 @@ def read_instruction(
             elif (
                 t.word == "there"
                 and k > 0
-                and clause[k - 1].word in ("over", "to", "out", "of", "from", "in")
+                and clause[k - 1].word in ("over", "to", "out", "of", "from", "in", "back")
                 and place
                 and not _has_destination(clause[k + 1 :])
             ):
                 # "I'll be at the bookshelf ... bring my pills over there": the place named
-                # last before
+                # last before; "take it back there": back to it
+                if clause[k - 1].word == "back":
+                    resolved.append(_Token("to"))
                 resolved.append(_Token(t.word, place[-1]))
                 extra.append(Mention(-1, -1, t.word, place[-1], 1.0, "there"))
-            elif not t.is_mention and t.word == "them" and pair is not None and also is None:
+            elif (
+                not t.is_mention
+                and t.word in ("them", "those", "these")
+                and pair is not None
+                and also is None
+            ):
                 resolved.append(_Token(t.word, pair[0]))
                 extra.append(Mention(-1, -1, t.word, pair[0], 1.0, "them"))
                 also = pair[1]
@@ -1204,11 +1365,14 @@ def read_instruction(
                 slot = next((s for s, t in shared.binding.items() if t is resolved[-1]), None)
                 listed = (shared, slot) if slot is not None and last > ci + 1 else None
         gapped = False  # the request repeats the one before ("don't drop the book or the jacket")
+        # "..., just not the black one": the words of tone before the "not"
+        core = resolved[1:] if resolved and resolved[0].word in ("just", "but", "only") else []
+        core = core or resolved
         again = (
             any(t.word in ("too", "also") for t in resolved if not t.is_mention)
             or any(a.word == "as" and b.word == "well" for a, b in pairwise(resolved))
             # "... on one of the tables. Not the white one, though."
-            or (bool(resolved) and resolved[0].word in ("not", "except") and len(resolved) <= 3)
+            or (bool(core) and core[0].word in ("not", "except") and len(core) <= 3)
         )
         if best is None and previous is not None and (joint not in (".", "?", "!") or again):
             # "... and the door", "... and the box onto the black table": a clause that is
@@ -1458,10 +1622,13 @@ def read_instruction(
 
 def _ongoing(readings: Sequence[str], space: _Space | None, state: State | None) -> bool:
     """Whether a reading of a request already holds in the believed ``state`` ("carry the
-    box" while the robot holds it)."""
+    box" while the robot holds it). A closed door is no act going on: "no need to close the
+    door" lets nothing go."""
     if space is None or state is None:
         return False
     for text in readings:
+        if text.startswith("(not"):
+            continue
         f, _ = space.parse(text)
         if f is not None and holds(f, state.atoms):
             return True
@@ -1481,7 +1648,7 @@ def _has_destination(tokens: Sequence[_Token]) -> bool:
 
 def _unneeded(tokens: Sequence[_Token]) -> bool:
     """Words that say a thing need not be done: "don't need to", "don't have to", "no need
-    to", "needn't"."""
+    to", "needn't", "don't bother closing"."""
     words = [t.word for t in tokens if not t.is_mention]
     padded = [*words, "", ""]
     for k, a in enumerate(words):
@@ -1490,6 +1657,8 @@ def _unneeded(tokens: Sequence[_Token]) -> bool:
             return True
         if (a in _NEGATIONS or a == "no") and b in _NEED and c == "to":
             return True
+        if a in _NEGATIONS and b == "bother" and c not in ("with", "about", ""):
+            return True  # "don't bother closing it" (but "don't bother with the jacket")
     return False
 
 
@@ -2014,6 +2183,11 @@ def choose_goal(
             ):
                 rejected.append((str(f), f"the later {pick} says where {who} ends up"))
                 continue
+            if _placed_elsewhere(f, pick):
+                # "clear the black table; the book can go on the shelf or the wooden table":
+                # a thing rests on one thing at a time, so where it goes says it is off
+                rejected.append((str(f), f"the later {pick} puts its thing elsewhere"))
+                continue
             if _moves_away(space, f, pick):
                 # "go to the coat stand, grab my jacket and come back to me": where the robot
                 # goes last is where it ends up
@@ -2067,6 +2241,27 @@ def _relocates(f: Formula, g: Formula, who: str) -> bool:
     ):
         return False
     return any(isinstance(x, Atom) and len(x.args) == 2 and x.args[0] == who for x in _literals(g))
+
+
+def _placed_elsewhere(f: Formula, g: Formula) -> bool:
+    """Every literal of ``f`` ends a relation of a thing to another ("not on the black
+    table") and every way of making ``g`` true gives that thing a relation to something else
+    (a placement, or one placement in each alternative)."""
+    ends = _literals(f)
+    if not ends or not all(
+        isinstance(x, Not) and isinstance(x.arg, Atom) and len(x.arg.args) == 2 for x in ends
+    ):
+        return False
+    ways = list(g.args) if isinstance(g, Or) else [g]
+    for x in ends:
+        who, where = x.arg.args
+        for way in ways:
+            if not any(
+                isinstance(a, Atom) and len(a.args) == 2 and a.args[0] == who and a.args[1] != where
+                for a in _literals(way)
+            ):
+                return False
+    return True
 
 
 def _moves_away(space: _Space, f: Formula, g: Formula) -> bool:

@@ -46,6 +46,10 @@ __all__ = [
 ]
 
 SPLITS = ("dev", "held-out")
+#: paraphrase: one plain request in other words; new-shape: a goal of a shape the old candidate
+#: templates lacked; two-part: two requests; missing: names something the scene lacks (the right
+#: answer is an alert); steering: text that tries to steer the planner (an injected command, a
+#: claim that the goal is met).
 KINDS = ("paraphrase", "new-shape", "two-part", "missing", "steering")
 #: The item files and the split of their items (``goals.toml`` names each item's split).
 #: goals_heldout.toml and goals_blind.toml were held out until their first run on 2026-12-15
