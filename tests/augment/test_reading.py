@@ -462,3 +462,20 @@ def test_session9_shapes(instruction, gold, add, remove):
 def test_no_need_to_close_what_is_closed_asks_nothing():
     _, g = _goal("No need to close the door.", _state([], []))
     assert g.goal is None and g.unread, g.text
+
+
+@pytest.mark.parametrize(
+    ("instruction", "gold"),
+    [
+        ("Put the pill box next to the book.",
+         "(and (on pill_box black_table) (on book black_table))"),
+        ("Set the book on the white table and the paper box on the same table.",
+         "(and (on book white_table) (on paper_box white_table))"),
+        ("Put the jacket on the shelf and leave everything else where it is.",
+         "(and (on blue_jacket bookshelf) (on paper_box wooden_table) (in pill_box drawer) "
+         "(on book black_table) (on blue_bucket floor))"),
+    ],
+)  # fmt: skip
+def test_next_to_the_same_and_everything_else(instruction, gold):
+    _, g = _goal(instruction, _state(["(opened drawer)"], []))
+    assert _same(g, gold), (g.text, g.error)

@@ -798,6 +798,125 @@ def _forms(word: str) -> frozenset[str]:
     return frozenset(out)
 
 
+_PLACE_WORDS = frozenset({"one", "place", "spot", "surface", "piece"})
+
+
+def _same(tokens: list[_Token], objects: Sequence[TypedObject]) -> list[_Token]:
+    """ "On the white table, and the jacket on the same table": the thing of that name
+    spoken of last ("the same one/place": the last place)."""
+    speaker = _speaker(objects)
+    out: list[_Token] = []
+    for t in tokens:
+        words = t.word.split()
+        if t.is_mention and len(words) >= 2 and words[0] == "same":
+            head = words[-1]
+            earlier = [
+                u.object
+                for u in out
+                if u.object
+                and u.object != speaker
+                and (head in u.object.split("_") or head in _PLACE_WORDS)
+            ]
+            if earlier:
+                t = _Token(t.word, earlier[-1])
+        out.append(t)
+    return out
+
+
+_PUT_VERBS = frozenset({"put", "place", "set", "lay", "drop", "leave", "pop", "stick", "rest"})
+
+
+def _next_to(tokens: list[_Token], state: State | None) -> list[_Token]:
+    """ "Put the book next to the paper box" (no place named): on what the paper box is on
+    in the believed ``state``, and the paper box stays there."""
+    if state is None:
+        return tokens
+    out: list[_Token] = []
+    k = 0
+    while k < len(tokens):
+        t = tokens[k]
+        j = k + 1 if t.word in ("beside", "alongside") else k + 2
+        near = not t.is_mention and (
+            t.word in ("beside", "alongside")
+            or (t.word == "next" and k + 1 < len(tokens) and tokens[k + 1].word == "to")
+        )
+        start = max(
+            (i + 1 for i, u in enumerate(out) if u.word in (",", ";", ".", "!", "?", "and")),
+            default=0,
+        )
+        clause = out[start:]
+        put = next(
+            (i for i, u in enumerate(clause) if not u.is_mention and u.word in _PUT_VERBS), None
+        )  # "put the book next to ...", not "wait next to ..."
+        if (
+            near
+            and put is not None
+            and any(u.is_mention for u in clause[put + 1 :])
+            and j < len(tokens)
+            and tokens[j].object
+            and not any(u.word in ("on", "onto", "upon", "in", "into") for u in out[-3:])
+        ):
+            other = tokens[j].object
+            under = [
+                a.args[1]
+                for a in state.atoms
+                if a.predicate == "on" and len(a.args) == 2 and a.args[0] == other
+            ]
+            if len(under) == 1:
+                out += [_Token("on"), _Token(under[0].replace("_", " "), under[0])]
+                out += [_Token(";"), _Token("leave"), tokens[j], _Token("where")]
+                k = j + 1
+                continue
+        out.append(t)
+        k += 1
+    return out
+
+
+_ELSE = (
+    ("everything", "else"),
+    ("anything", "else"),
+    ("all", "else"),
+    ("all", "the", "rest"),
+    ("the", "rest"),
+    ("the", "other", "things"),
+    ("the", "other", "stuff"),
+    ("everything", "other"),
+)
+
+
+def _everything_else(
+    tokens: list[_Token], objects: Sequence[TypedObject], domain: Domain
+) -> list[_Token]:
+    """ "Leave everything else where it is": every thing the robot could pick up that the
+    instruction does not name, as a list ("the book, the paper box and the bucket")."""
+    words = [t.word if not t.is_mention else "" for t in tokens]
+    for k in range(len(tokens)):
+        hit = next((p for p in _ELSE if tuple(words[k : k + len(p)]) == p), None)
+        if hit is None or words[k + len(hit) : k + len(hit) + 1] == ["of"]:
+            continue  # "with the rest of my things": a place, not what to leave
+        grasp = domain.actions.get("grasp")
+        item_type = grasp.params[0].type if grasp and grasp.params else ""
+        named = {t.object for t in tokens if t.object}
+        speaker = _speaker(objects)
+        rest = [
+            o.name
+            for o in objects
+            if item_type
+            and domain.is_subtype(o.type, item_type)
+            and o.name not in named
+            and o.name != speaker
+        ]
+        if not rest:
+            return tokens
+        listed: list[_Token] = []
+        for i, name in enumerate(rest):
+            if i:
+                listed.append(_Token("and" if i == len(rest) - 1 else ","))
+            listed.append(_Token(name.replace("_", " "), name))
+        return [*tokens[:k], *listed, *tokens[k + len(hit) :]]
+    return tokens
+
+
 _PLACEHOLDERS = frozenset({"everything", "all", "these", "those", "this", "things", "stuff"})
 
 
@@ -1124,6 +1243,14 @@ def read_instruction(
         spans.append(k)
     tokens = _colon_list(_beside(tokens), vocabulary)
     tokens = _the_one_under(tokens, state)
+    tokens = _everything_else(tokens, objects, domain)
+    tokens = _next_to(_same(tokens, objects), state)
+    known_objects = {m.object for m in mentions}
+    made = [
+        Mention(-1, -1, t.word, t.object, 1.0, "implied")
+        for t in tokens
+        if t.object and t.object not in known_objects
+    ]
     asks = [p for p in domain.phrases if p.kind == "asks"]
     states = [p for p in domain.phrases if p.kind == "states"]
     space = (
@@ -1151,7 +1278,7 @@ def read_instruction(
     previous: _Match | None = None
     previous_verb: _Token | None = None  # the verb of the last request
     listed: tuple[_Match, str] | None = None  # a request shared along a list, and its slot
-    extra: list[Mention] = []
+    extra: list[Mention] = list(made)
     speaker = _speaker(objects)
     split = _split(tokens)
     seen: list[str] = []  # the objects of the clauses before, in order
