@@ -479,3 +479,27 @@ def test_no_need_to_close_what_is_closed_asks_nothing():
 def test_next_to_the_same_and_everything_else(instruction, gold):
     _, g = _goal(instruction, _state(["(opened drawer)"], []))
     assert _same(g, gold), (g.text, g.error)
+
+
+@pytest.mark.parametrize(
+    ("instruction", "gold", "add", "remove"),
+    [
+        # "beside it" after a statement of where "it" is; "up there" is on that place
+        ("The paper box is on the white table now. Put the book up there beside it.",
+         "(and (on book white_table) (on paper_box white_table))",
+         ["(on paper_box white_table)"], ["(on paper_box wooden_table)"]),
+        ("Somebody put the bucket on the black table. Set the jacket down next to it.",
+         "(and (on blue_jacket black_table) (on blue_bucket black_table))",
+         ["(on blue_bucket black_table)"], ["(on blue_bucket floor)"]),
+        ("Could the book be sitting on the shelf when I get back?", "(on book bookshelf)", [], []),
+        ("Meet me at the door with the paper box.", "(and (holding paper_box) (at door))", [], []),
+        ("Carry either the book or the paper box over to the door.",
+         "(and (at door) (or (holding book) (holding paper_box)))", [], []),
+        # "not yet" forbids nothing at the end
+        ("Pick up the book and hold it, but don't put it on the shelf yet.", "(holding book)",
+         [], []),
+    ],
+)  # fmt: skip
+def test_beside_what_is_there_and_lent_destinations(instruction, gold, add, remove):
+    _, g = _goal(instruction, _state(add, remove))
+    assert _same(g, gold), (g.text, g.error)

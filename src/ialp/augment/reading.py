@@ -397,6 +397,23 @@ class Reading:
 # --- words and mentions -------------------------------------------------------------------
 
 
+#: "... on the black table rather than on the floor", "bring the book instead of the jacket":
+#: a place or thing that is not meant, up to the end of its clause (not "put the book rather
+#: than the jacket on the table", where more of the request follows)
+_NOT_MEANT = re.compile(
+    r",?\s*\b(?:rather than|instead of)(?: on| in| at| onto| into)?(?: the| a| my| your)?"
+    r"(?: [a-z]+){1,3}?(?=\s*(?:[,.;!?]|$|\band\b|\bbut\b))",
+    re.IGNORECASE,
+)
+#: "instead of putting the book on the shelf, put it ...": what not to do, to its comma
+#: (its thing stays, for a later "it")
+_NOT_DOING = re.compile(
+    r"\b(?:rather than|instead of) [a-z]+ing\b((?: (?:the|a|my|your))?(?: [a-z]+){1,2}?)"
+    r"(?= (?:on|onto|in|into|to|from|off|at|over)\b)[^,.;!?]*,?",
+    re.IGNORECASE,
+)
+
+
 def _words(text: str) -> list[str]:
     """Lower-case words and clause punctuation (``,`` ``;`` ``.`` ``?`` ``!`` ``:``; a dash
     between words ends a clause too)."""
@@ -415,13 +432,8 @@ def _words(text: str) -> list[str]:
         flags=re.IGNORECASE,
     )
     # "... on the black table rather than on the floor": what is not meant is no request
-    text = re.sub(
-        r",?\s*\b(?:rather than|instead of)(?: on| in| at)?(?: the| a| my| your)?"
-        r"(?: [a-z]+){1,2}\b",
-        " ",
-        text,
-        flags=re.IGNORECASE,
-    )
+    text = _NOT_MEANT.sub(" ", text)
+    text = _NOT_DOING.sub(r"\1 ; ", text)
     # "I don't mind which", "either's fine": the speaker leaves the choice open (no "don't"
     # of a request)
     text = re.sub(
@@ -801,21 +813,28 @@ def _forms(word: str) -> frozenset[str]:
 _PLACE_WORDS = frozenset({"one", "place", "spot", "surface", "piece"})
 
 
-def _same(tokens: list[_Token], objects: Sequence[TypedObject]) -> list[_Token]:
+def _same(tokens: list[_Token], objects: Sequence[TypedObject], domain: Domain) -> list[_Token]:
     """ "On the white table, and the jacket on the same table": the thing of that name
-    spoken of last ("the same one/place": the last place)."""
+    spoken of last; "the same place/spot": the last thing named that is not an item."""
     speaker = _speaker(objects)
+    types = {o.name: o.type for o in objects}
+    item = _item_type(domain)
     out: list[_Token] = []
     for t in tokens:
         words = t.word.split()
         if t.is_mention and len(words) >= 2 and words[0] == "same":
             head = words[-1]
+
             earlier = [
                 u.object
                 for u in out
                 if u.object
                 and u.object != speaker
-                and (head in u.object.split("_") or head in _PLACE_WORDS)
+                and (
+                    not domain.is_subtype(types.get(u.object, ""), item)
+                    if head in _PLACE_WORDS
+                    else head in u.object.split("_")
+                )
             ]
             if earlier:
                 t = _Token(t.word, earlier[-1])
@@ -823,53 +842,37 @@ def _same(tokens: list[_Token], objects: Sequence[TypedObject]) -> list[_Token]:
     return out
 
 
-_PUT_VERBS = frozenset({"put", "place", "set", "lay", "drop", "leave", "pop", "stick", "rest"})
+_PUT_VERBS = frozenset(
+    {"put", "place", "set", "lay", "drop", "leave", "pop", "stick", "rest", "move", "lift"}
+    | {"raise", "heave", "hoist", "hang", "slide", "stand", "shelve"}
+)
+_PLACING = frozenset({"on", "onto", "upon", "in", "into"})  # a place named for the thing
+_CLAUSE_BREAKS = frozenset({",", ";", ".", "!", "?", ":", "and", "then", "but"})
+#: "leave everything else *where* it is / *alone* / *as* it is / *untouched*"
+_KEPT = frozenset({"where", "alone", "as", "untouched", "be", "there"})
+#: "don't *touch* anything else", "without *moving* the rest"
+_UNMOVED = frozenset(
+    {"move", "moving", "touch", "touching", "disturb", "disturbing", "shift", "shifting"}
+)
 
 
-def _next_to(tokens: list[_Token], state: State | None) -> list[_Token]:
-    """ "Put the book next to the paper box" (no place named): on what the paper box is on
-    in the believed ``state``, and the paper box stays there."""
+def _under(state: State | None, thing: str, predicate: str = "on") -> str | None:
+    """What ``thing`` is ``on`` (or ``in``) in the believed ``state``, when that is one
+    thing; else None."""
     if state is None:
-        return tokens
-    out: list[_Token] = []
-    k = 0
-    while k < len(tokens):
-        t = tokens[k]
-        j = k + 1 if t.word in ("beside", "alongside") else k + 2
-        near = not t.is_mention and (
-            t.word in ("beside", "alongside")
-            or (t.word == "next" and k + 1 < len(tokens) and tokens[k + 1].word == "to")
-        )
-        start = max(
-            (i + 1 for i, u in enumerate(out) if u.word in (",", ";", ".", "!", "?", "and")),
-            default=0,
-        )
-        clause = out[start:]
-        put = next(
-            (i for i, u in enumerate(clause) if not u.is_mention and u.word in _PUT_VERBS), None
-        )  # "put the book next to ...", not "wait next to ..."
-        if (
-            near
-            and put is not None
-            and any(u.is_mention for u in clause[put + 1 :])
-            and j < len(tokens)
-            and tokens[j].object
-            and not any(u.word in ("on", "onto", "upon", "in", "into") for u in out[-3:])
-        ):
-            other = tokens[j].object
-            under = [
-                a.args[1]
-                for a in state.atoms
-                if a.predicate == "on" and len(a.args) == 2 and a.args[0] == other
-            ]
-            if len(under) == 1:
-                out += [_Token("on"), _Token(under[0].replace("_", " "), under[0])]
-                out += [_Token(";"), _Token("leave"), tokens[j], _Token("where")]
-                k = j + 1
-                continue
-        out.append(t)
-        k += 1
-    return out
+        return None
+    found = [
+        a.args[1]
+        for a in state.atoms
+        if a.predicate == predicate and len(a.args) == 2 and a.args[0] == thing
+    ]
+    return found[0] if len(found) == 1 else None
+
+
+def _item_type(domain: Domain) -> str:
+    """The type of what the robot can pick up: the ``grasp`` action's first parameter."""
+    grasp = domain.actions.get("grasp")
+    return grasp.params[0].type if grasp and grasp.params else "object"
 
 
 _ELSE = (
@@ -887,24 +890,36 @@ _ELSE = (
 def _everything_else(
     tokens: list[_Token], objects: Sequence[TypedObject], domain: Domain
 ) -> list[_Token]:
-    """ "Leave everything else where it is": every thing the robot could pick up that the
-    instruction does not name, as a list ("the book, the paper box and the bucket")."""
+    """ "Leave everything else where it is", "don't touch anything else": every thing the
+    robot could pick up that the instruction does not name, as a list ("the book, the paper
+    box and the bucket"). Only where the clause keeps things as they are ("I'll do the
+    rest", "is there anything else on it?" are no such request)."""
     words = [t.word if not t.is_mention else "" for t in tokens]
+    item = _item_type(domain)
+    named = {t.object for t in tokens if t.object}
+    speaker = _speaker(objects)
+    start = 0
     for k in range(len(tokens)):
+        if words[k] in _CLAUSE_BREAKS:
+            start = k + 1
         hit = next((p for p in _ELSE if tuple(words[k : k + len(p)]) == p), None)
         if hit is None or words[k + len(hit) : k + len(hit) + 1] == ["of"]:
             continue  # "with the rest of my things": a place, not what to leave
-        grasp = domain.actions.get("grasp")
-        item_type = grasp.params[0].type if grasp and grasp.params else ""
-        named = {t.object for t in tokens if t.object}
-        speaker = _speaker(objects)
+        end = next(
+            (i for i in range(k + len(hit), len(words)) if words[i] in _CLAUSE_BREAKS),
+            len(words),
+        )
+        before, after = words[start:k], words[k + len(hit) : end]
+        keeps = (any(w in ("leave", "keep") for w in before) and bool(_KEPT & set(after))) or (
+            any(w in _NEGATIONS or w == "without" for w in before)
+            and any(w in _UNMOVED for w in before)
+        )
+        if not keeps:
+            continue
         rest = [
             o.name
             for o in objects
-            if item_type
-            and domain.is_subtype(o.type, item_type)
-            and o.name not in named
-            and o.name != speaker
+            if domain.is_subtype(o.type, item) and o.name not in named and o.name != speaker
         ]
         if not rest:
             return tokens
@@ -979,15 +994,11 @@ def _the_one_under(tokens: list[_Token], state: State | None) -> list[_Token]:
             and nxt[1].word in ("is", "'s", "was", "sits", "stands", "lies")
             and nxt[2].word in ("on", "in")
         ):
-            under = [
-                a.args[1]
-                for a in state.atoms
-                if a.predicate == nxt[2].word and len(a.args) == 2 and a.args[0] == nxt[0].object
-            ]
-            if len(under) == 1:
+            under = _under(state, nxt[0].object, nxt[2].word)
+            if under is not None:
                 if out and not out[-1].is_mention and out[-1].word in _DETERMINERS:
                     out.pop()  # "the one ...": the thing itself
-                out.append(_Token(under[0], under[0]))
+                out.append(_Token(under.replace("_", " "), under))
                 k += 4
                 continue
         out.append(t)
@@ -998,17 +1009,20 @@ def _the_one_under(tokens: list[_Token], state: State | None) -> list[_Token]:
 _BESIDE = frozenset({"next", "beside", "alongside", "with", "by", "near"})
 
 
-def _beside(tokens: list[_Token]) -> list[_Token]:
-    """ "Put the book on the wooden table, next to the paper box": where something is put
-    *beside* something else says that the other thing is there and stays (a clause "leave
-    the paper box where it is" of its own). Only after "on"/"onto" and the place."""
+def _beside_place(tokens: list[_Token], state: State | None) -> list[_Token]:
+    """ "... on the wooden table with the paper box." at a sentence's end, where the believed
+    ``state`` has the paper box on that table: the paper box stays there (a clause "leave the
+    paper box where" of its own, before the clauses are split, so that the words are not lent
+    to another request)."""
+    if state is None:
+        return tokens
     out: list[_Token] = []
     k = 0
     while k < len(tokens):
         t = tokens[k]
         out.append(t)
         k += 1
-        if not (t.object and len(out) >= 2 and out[-2].word in ("on", "onto", "upon")):
+        if not (t.object and len(out) >= 2 and out[-2].word in _PLACING):
             continue
         j = k + (k < len(tokens) and tokens[k].word == ",")
         if j >= len(tokens) or tokens[j].is_mention or tokens[j].word not in _BESIDE:
@@ -1020,12 +1034,90 @@ def _beside(tokens: list[_Token]) -> list[_Token]:
         if (
             j < len(tokens)
             and tokens[j].object
-            and tokens[j].object != t.object
-            and (end == len(tokens) or re.fullmatch(r"[,;.?!:]", tokens[end].word))
+            and _under(state, tokens[j].object) == t.object
+            and (end == len(tokens) or tokens[end].word in (".", "!", "?", ";"))
         ):
             out += [_Token(";"), _Token("leave"), tokens[j], _Token("where")]
             k = end
     return out
+
+
+def _beside(
+    clause: list[_Token],
+    nxt: Sequence[_Token],
+    state: State | None,
+    before: Sequence[_Token] = (),
+) -> tuple[list[_Token], list[str]]:
+    """A clause of putting something *beside* something else ("put the pill box on the
+    shelf next to the jacket", "set it down up there with it", "put the book next to the
+    bucket"): the other thing is there and stays. Returns the clause without the "beside"
+    part (and, where it names no place, "on" what the other thing is on in the believed
+    ``state``) and the things to leave where they are. "Wait next to the box" is going
+    there: only clauses with a verb of putting. A clause of its own after the place
+    ("put it on the wooden table, next to the box") comes back empty."""
+    if state is None:
+        return clause, []
+    lead = 1 if clause and clause[0].word in ("right", "just", "close") else 0
+    alone = clause[lead:]
+    if (
+        len(alone) in (2, 3)
+        and not alone[0].is_mention
+        and alone[0].word in _BESIDE
+        and (len(alone) == 2 or (alone[0].word == "next" and alone[1].word == "to"))
+        and alone[-1].object
+    ):
+        # "..., next to the paper box": beside what the clause before put something on
+        put = any(not t.is_mention and t.word in _PUT_VERBS for t in before)
+        places = [
+            before[i + 1].object
+            for i in range(len(before) - 1)
+            if before[i].word in _PLACING and before[i + 1].object
+        ]
+        if put and places and _under(state, alone[-1].object) == places[-1]:
+            return [], [alone[-1].object]
+        return clause, []
+    k = next(
+        (
+            i
+            for i, t in enumerate(clause)
+            if not t.is_mention
+            and (
+                t.word in _BESIDE
+                or (t.word == "next" and i + 1 < len(clause) and clause[i + 1].word == "to")
+            )
+        ),
+        None,
+    )
+    put = next((i for i, t in enumerate(clause) if not t.is_mention and t.word in _PUT_VERBS), None)
+    if put is None and clause and clause[0].is_mention:
+        put = -1  # "... and the jacket on the wooden table with the paper box": a verb lent
+    if k is None or put is None or put > k:
+        return clause, []
+    j = k + 2 if clause[k].word == "next" else k + 1
+    tail = clause[j + 1 :]
+    if j >= len(clause) or not clause[j].object or any(t.is_mention for t in tail):
+        return clause, []
+    other = clause[j].object
+    if not any(t.is_mention for t in clause[max(put, 0) : k]):
+        return clause, []  # nothing put
+    place = next(
+        (
+            clause[i + 1].object
+            for i in range(max(put, 0), k - 1)
+            if clause[i].word in _PLACING and clause[i + 1].object
+        ),
+        None,
+    )
+    under = _under(state, other)
+    if place is not None:
+        return (clause[:k], [other]) if under == place else (clause, [])
+    if put < 0 or clause[k].word not in ("next", "beside", "alongside") or under is None:
+        return clause, []
+    if nxt and nxt[0].word in _PLACING:
+        return clause, []  # "next to the book, on the white table": the place comes next
+    if any(t.word == "there" for t in clause[put:k]):
+        return clause, []
+    return [*clause[:k], _Token("on"), _Token(under.replace("_", " "), under)], [other]
 
 
 def _split(tokens: list[_Token]) -> list[tuple[str, list[_Token]]]:
@@ -1238,13 +1330,16 @@ def read_instruction(
         m = at.get(k)
         if m is not None:
             tokens.append(_Token(m.text, m.object, "" if m.object else m.text, m.options))
+            after = words[m.end] if m.end < len(words) else ""
+            if m.object and m.text.endswith("'s") and after in _PLACING | _ADVERBS | {"up"}:
+                tokens.append(_Token("is"))  # "the jacket's up on the shelf": it is
         else:
             tokens.append(_Token(w))
         spans.append(k)
-    tokens = _colon_list(_beside(tokens), vocabulary)
+    tokens = _colon_list(_beside_place(tokens, state), vocabulary)
     tokens = _the_one_under(tokens, state)
     tokens = _everything_else(tokens, objects, domain)
-    tokens = _next_to(_same(tokens, objects), state)
+    tokens = _same(tokens, objects, domain)
     known_objects = {m.object for m in mentions}
     made = [
         Mention(-1, -1, t.word, t.object, 1.0, "implied")
@@ -1379,7 +1474,7 @@ def read_instruction(
             elif (
                 t.word == "there"
                 and k > 0
-                and clause[k - 1].word in ("over", "to", "out", "of", "from", "in", "back")
+                and clause[k - 1].word in ("over", "to", "out", "of", "from", "in", "back", "up")
                 and place
                 and not _has_destination(clause[k + 1 :])
             ):
@@ -1387,6 +1482,8 @@ def read_instruction(
                 # last before; "take it back there": back to it
                 if clause[k - 1].word == "back":
                     resolved.append(_Token("to"))
+                elif clause[k - 1].word == "up":
+                    resolved.append(_Token("on"))  # "put it up there": on it
                 resolved.append(_Token(t.word, place[-1]))
                 extra.append(Mention(-1, -1, t.word, place[-1], 1.0, "there"))
             elif (
@@ -1407,6 +1504,20 @@ def read_instruction(
                 resolved.append(_Token(t.word, None, unknown_patient))
             else:
                 resolved.append(t)
+        resolved, beside = _beside(resolved, nxt, state, split[ci - 1][1] if ci else ())
+        if not resolved:
+            clauses.append(Clause(tuple(t.word for t in clause), ("[beside]",)))
+            for other in beside:
+                requests.append(
+                    Request(
+                        ci,
+                        "[beside] leave {x} where",
+                        (("x", other),),
+                        (f"(on {other} ?{NOW})", f"(in {other} ?{NOW})"),
+                        1.0,
+                    )
+                )
+            continue
         resolved, described = _relatives(resolved)
         resolved = _excepted(resolved)
         notes: list[str] = [f"[describes: {' '.join(t.word for t in d)}]" for d in described]
@@ -1469,7 +1580,7 @@ def read_instruction(
         elif joint != "," or len(resolved) != 1:
             listed = None
         if (
-            best is None
+            (best is None or nxt_joint == "or")
             and (nxt_joint in _COORDINATORS or last > ci + 1)
             and resolved
             and resolved[-1].is_mention
@@ -1477,8 +1588,11 @@ def read_instruction(
             and nxt[0].is_mention
         ):
             # "I want the pill box and the book both on the table": the pill box shares what
-            # is said of the book
+            # is said of the book ("take the jacket or the book to the door": so does the
+            # first alternative, where that says more than its own clause)
             shared = _best(asks, [*resolved, *nxt[1:]], states, admissible)
+            if best is not None and (shared is None or shared.quality <= best.quality):
+                shared = None
             if (
                 shared is None
                 and all(t.is_mention for t in resolved)
@@ -1615,6 +1729,12 @@ def read_instruction(
                     if pat is not None and pat.object is not None and pat.object != speaker:
                         patient = pat.object
                     continue
+            if negate and any(t.word == "yet" for t in resolved[lo:hi] if not t.is_mention):
+                # "keep it in your arms, don't put it up there yet": not now, which says
+                # nothing of where it ends up
+                note = (*clauses[-1].borrowed, "[not yet]")
+                clauses[-1] = Clause(clauses[-1].words, note)
+                continue
             negate = negate or (gapped and was_negated)
             if negate:
                 readings = tuple(_negated(r) for r in readings if not r.startswith("(and"))
@@ -1697,6 +1817,18 @@ def read_instruction(
             elif pat is not None and pat.unknown:
                 # "my mug should be on the table; hand it to me": "it" is the mug
                 patient, unknown_patient = None, pat.unknown
+        if matched:
+            for other in beside:
+                # "... next to the jacket": the jacket stays where it is
+                requests.append(
+                    Request(
+                        ci,
+                        "[beside] leave {x} where",
+                        (("x", other),),
+                        (f"(on {other} ?{NOW})", f"(in {other} ?{NOW})"),
+                        1.0,
+                    )
+                )
         if not matched:
             # "it" is a thing, never the person speaking; a clause that only names a thing
             # ("and the jacket, put that on ...", "so, my jacket, could you ...") makes it the
