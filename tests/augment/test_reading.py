@@ -503,3 +503,60 @@ def test_next_to_the_same_and_everything_else(instruction, gold):
 def test_beside_what_is_there_and_lent_destinations(instruction, gold, add, remove):
     _, g = _goal(instruction, _state(add, remove))
     assert _same(g, gold), (g.text, g.error)
+
+
+@pytest.mark.parametrize(
+    ("instruction", "gold", "add", "remove"),
+    [
+        ("At the moment the book is on the black table and the paper box is on the wooden "
+         "table. Swap them over.",
+         "(and (on book wooden_table) (on paper_box black_table))", [], []),
+        ("The pill box and the book on the white table, please.",
+         "(and (on pill_box white_table) (on book white_table))", ["(opened drawer)"], []),
+        ("the jacket + the book, both on the shelf",
+         "(and (on blue_jacket bookshelf) (on book bookshelf))",
+         [], []),
+        ("Hand me the paper box. Scratch that, I want the book.",
+         "(and (holding book) (at user))", [], []),
+    ],
+)  # fmt: skip
+def test_swaps_shared_notes_and_what_is_meant_instead(instruction, gold, add, remove):
+    _, g = _goal(instruction, _state(add, remove))
+    assert _same(g, gold), (g.text, g.error)
+
+
+@pytest.mark.parametrize(
+    ("instruction", "gold", "add", "remove"),
+    [
+        ("Move the paper box off the wooden table, just not onto the black one, it's full.",
+         "(and (not (on paper_box wooden_table)) (not (on paper_box black_table)))", [], []),
+        ("Take the jacket off the stand. Anywhere except the floor is fine.",
+         "(and (not (on blue_jacket coat_stand)) (not (on blue_jacket floor)))", [], []),
+        ("Bring whatever is in the drawer to me.", "(and (holding pill_box) (at user))",
+         ["(opened drawer)"], []),
+    ],
+)  # fmt: skip
+def test_places_to_avoid_and_what_a_container_holds(instruction, gold, add, remove):
+    _, g = _goal(instruction, _state(add, remove))
+    assert _same(g, gold), (g.text, g.error)
+
+
+class _NightstandLikeTheDrawer:
+    """A matcher that finds "nightstand" weakly like the drawer (as MiniLM does, 0.51)."""
+
+    def match(self, texts, objects):
+        out = MATCHER.match(texts, objects)
+        drawer = next(o for o in objects if o.name == "drawer")
+        return [
+            ObjectMatch(t, drawer, 0.51) if t == "nightstand" else m
+            for t, m in zip(texts, out, strict=True)
+        ]
+
+
+def test_a_weak_match_that_makes_the_request_impossible_is_named():
+    text = "Leave the book on my nightstand."
+    r = read_instruction(
+        text, SCENE.domain, SCENE.objects, _NightstandLikeTheDrawer(), state=SCENE.init
+    )
+    g = choose_goal(r, SCENE.domain, SCENE.objects, SCENE.init)
+    assert g.goal is None and "'nightstand' is only weakly like drawer" in g.error

@@ -71,6 +71,9 @@ MAX_WORDS = 200
 MAX_CHARS = 2000
 NP_THRESHOLD = 0.5
 NAME_THRESHOLD = 0.8
+#: a noun phrase matched below this may be something the world lacks (said in the error of
+#: a request no reading of which can be reached)
+WEAK_MATCH = 0.6
 _DETERMINERS = frozenset(
     [
         "the",
@@ -434,6 +437,10 @@ def _words(text: str) -> list[str]:
     # "... on the black table rather than on the floor": what is not meant is no request
     text = _NOT_MEANT.sub(" ", text)
     text = _NOT_DOING.sub(r"\1 ; ", text)
+    # "anywhere but the shelf": one exception, not a clause of its own
+    text = re.sub(r"\b(any ?where|any place) (?:but|other than)\b", r"\1 except", text, flags=re.I)
+    # "paper box + bucket, both on the white table": "both" only gathers the list
+    text = re.sub(r",\s*(?:both|all)(?= (?:on|onto|in|into|to|over)\b)", " ", text)
     # "I don't mind which", "either's fine": the speaker leaves the choice open (no "don't"
     # of a request)
     text = re.sub(
@@ -976,6 +983,41 @@ def _colon_list(tokens: list[_Token], vocabulary: frozenset[str]) -> list[_Token
     return tokens
 
 
+def _whatever_is_in(tokens: list[_Token], state: State | None) -> list[_Token]:
+    """ "Take whatever is in the drawer to the door": the one thing the believed ``state``
+    has in (or on) it."""
+    if state is None:
+        return tokens
+    out: list[_Token] = []
+    k = 0
+    while k < len(tokens):
+        t = tokens[k]
+        nxt = tokens[k + 1 : k + 4]
+        if not t.is_mention and t.word in ("whatever", "whatever's", "what's") and len(nxt) >= 2:
+            skip = 1 if nxt[0].word in ("is", "'s", "was") else 0
+            if t.word.endswith("'s"):
+                skip = 0
+            if (
+                len(nxt) > skip + 1
+                and nxt[skip].word in ("in", "on", "inside")
+                and nxt[skip + 1].object
+            ):
+                pred = "on" if nxt[skip].word == "on" else "in"
+                holder = nxt[skip + 1].object
+                inside = [
+                    a.args[0]
+                    for a in state.atoms
+                    if a.predicate == pred and len(a.args) == 2 and a.args[1] == holder
+                ]
+                if len(inside) == 1:
+                    out.append(_Token(inside[0].replace("_", " "), inside[0]))
+                    k += skip + 3
+                    continue
+        out.append(t)
+        k += 1
+    return out
+
+
 def _the_one_under(tokens: list[_Token], state: State | None) -> list[_Token]:
     """ "not the one the book is on": the thing the believed ``state`` has the book on (or
     in), when there is exactly one."""
@@ -1007,6 +1049,38 @@ def _the_one_under(tokens: list[_Token], state: State | None) -> list[_Token]:
 
 
 _BESIDE = frozenset({"next", "beside", "alongside", "with", "by", "near"})
+
+
+_FINE = frozenset({"is", "fine", "ok", "okay", "good", "would", "will", "be", "works", "do"})
+_SWAP_VERBS = frozenset({"switch", "swap", "exchange", "trade", "swop"})
+
+
+def _swapped(
+    clause: Sequence[_Token],
+    pair: tuple[str, str] | None,
+    statements: Sequence[Statement],
+    state: State | None,
+) -> tuple[tuple[tuple[str, str], ...], str] | None:
+    """ "Switch them round" about the pair named before: the binding and the reading in
+    which each is on what the other is on (as stated, else as believed), or None."""
+    words = {t.word for t in clause if not t.is_mention}
+    if pair is None or not words & _SWAP_VERBS:
+        return None
+    if any(t.object and t.object not in pair for t in clause):
+        return None  # "swap the book for the jacket" is about other things
+
+    def place(thing: str) -> str | None:
+        for st in reversed(statements):
+            m = re.fullmatch(r"\(on " + re.escape(thing) + r" ([a-z0-9_]+)\)", st.readings[0])
+            if st.subject == thing and m:
+                return m.group(1)
+        return _under(state, thing)
+
+    a, b = pair
+    pa, pb = place(a), place(b)
+    if pa is None or pb is None or pa == pb:
+        return None
+    return (("x", a), ("y", b)), f"(and (on {a} {pb}) (on {b} {pa}))"
 
 
 def _beside_place(tokens: list[_Token], state: State | None) -> list[_Token]:
@@ -1337,7 +1411,7 @@ def read_instruction(
             tokens.append(_Token(w))
         spans.append(k)
     tokens = _colon_list(_beside_place(tokens, state), vocabulary)
-    tokens = _the_one_under(tokens, state)
+    tokens = _whatever_is_in(_the_one_under(tokens, state), state)
     tokens = _everything_else(tokens, objects, domain)
     tokens = _same(tokens, objects, domain)
     known_objects = {m.object for m in mentions}
@@ -1383,8 +1457,11 @@ def read_instruction(
     for ci in range(1, len(split)):
         (_, a), (j, b) = split[ci - 1], split[ci]
         # "the jacket is on the stand and the book is on the table": the two subjects
-        said = a[0].object and any(t.word in _COPULAS for t in a if not t.is_mention)
-        first = a[0] if said else a[-1]
+        # ("right now my jacket is on ...", "at the moment the book is ...": the words of
+        # time before the subject)
+        lead = next((t for t in a if t.object), a[0])
+        said = lead.object and any(t.word in _COPULAS for t in a if not t.is_mention)
+        first = lead if said else a[-1]
         if (
             j in _COORDINATORS
             and first.object
@@ -1438,6 +1515,16 @@ def read_instruction(
                 continue
             clause = rest  # "I mean the white table": what is meant instead
         else:
+            lead = [t.word for t in clause[:2] if not t.is_mention]
+            if (
+                withdrawn
+                and lead in (["i", "want"], ["i", "need"], ["i'd", "like"])
+                and clause[2:]
+                and all(t.is_mention for t in clause[2:])
+            ):
+                # "scratch that, I want the book": the thing meant instead, for the request
+                # taken back
+                clause = clause[2:]
             withdrawn = False
         if _is_reason(clause):  # why, or what the speaker sees: nothing in it is asked for
             clauses.append(Clause(tuple(t.word for t in clause), ("[reason]",)))
@@ -1504,6 +1591,49 @@ def read_instruction(
                 resolved.append(_Token(t.word, None, unknown_patient))
             else:
                 resolved.append(t)
+        bare = [t for t in resolved if t.is_mention or t.word not in ("just", "but", "and")]
+        if bare and bare[0].word in ("anywhere", "nowhere"):
+            while bare and not bare[-1].is_mention and bare[-1].word in _FINE:
+                bare = bare[:-1]  # "anywhere except the shelf is fine"
+        if (
+            patient is not None
+            and len(bare) == 3
+            and bare[0].word in ("not", "anywhere", "nowhere")
+            and bare[1].word in ("on", "onto", "in", "into", "but", "except", "near")
+            and bare[2].object
+            and bare[2].object != patient
+        ):
+            # "get the book off the table, just not onto the white one", "anywhere but the
+            # shelf is fine": the thing spoken of is not to end up there
+            y = bare[2].object
+            into = bare[1].word in ("in", "into")
+            readings = (f"(not (in {patient} {y}))",) if into else ()
+            readings += (f"(not (on {patient} {y}))",)
+            clauses.append(Clause(tuple(t.word for t in clause), ("[not there]",)))
+            requests.append(
+                Request(ci, "[not there] {x} not on {y}", (("x", patient), ("y", y)), readings, 2.0)
+            )
+            continue
+        said_of = resolved[2:] if resolved[1:2] and resolved[1].word == "one" else resolved[1:]
+        if (
+            len(resolved) >= 2
+            and not resolved[0].is_mention
+            and resolved[0].word in ("that", "this", "it", "which")
+            and said_of
+            and not any(t.is_mention for t in said_of)
+            and said_of[-1].word != "there"
+            and all(t.word not in vocabulary for t in said_of)
+        ):
+            # "..., that one wobbles": said of a thing, with no word of a request
+            clauses.append(Clause(tuple(t.word for t in clause), ("[reason]",)))
+            continue
+        swap = _swapped(resolved, pair, statements, state)
+        if swap is not None:
+            # "my jacket is on the white table and the box on the wooden one; switch them
+            # round": each goes where the other is
+            clauses.append(Clause(tuple(t.word for t in clause), ("[swap]",)))
+            requests.append(Request(ci, "[swap] switch {x} and {y}", swap[0], (swap[1],), 2.0))
+            continue
         resolved, beside = _beside(resolved, nxt, state, split[ci - 1][1] if ci else ())
         if not resolved:
             clauses.append(Clause(tuple(t.word for t in clause), ("[beside]",)))
@@ -1861,6 +1991,28 @@ def read_instruction(
                 # "once the book is back on the shelf, take my jacket": the condition is a
                 # state to bring about first, not a description of the room now
                 requests.append(Request(ci, "[condition] " + st[0], (), st[1], 1.0))
+                if fragment and st[2]:
+                    # "paper box and bucket on the white table": the things named alone
+                    # before share the note
+                    asked = {r.clause for r in requests}
+                    back = ci
+                    while (
+                        back > 0
+                        and split[back][0] in ("and", ",")
+                        and split[back - 1][1]
+                        and all(t.object for t in split[back - 1][1])
+                        and back - 1 not in asked
+                    ):
+                        back -= 1
+                        for t in split[back][1]:
+                            if t.object in (st[2], speaker):
+                                continue
+                            readings = tuple(
+                                re.sub(r"\b" + re.escape(st[2]) + r"\b", t.object, r) for r in st[1]
+                            )
+                            requests.append(
+                                Request(back, "[condition] " + st[0], (), readings, 1.0)
+                            )
                 if st[2] and st[2] != speaker:
                     patient = st[2]
                 continue
@@ -2383,7 +2535,18 @@ def choose_goal(
                 others.append(f)
         pick = pick if pick is not None else done
         if pick is None:
-            failures.append(f"{req.phrase!r} ({', '.join(req.readings)})")
+            # a name matched only weakly may be something the room lacks ("my nightstand"
+            # is not the drawer): say so
+            bound = {o for _, o in req.binding}
+            weak = [
+                f"{m.text!r} is only weakly like {m.object} ({m.score:.2f})"
+                for m in reading.mentions
+                if m.object in bound and m.how == "noun phrase" and m.score < WEAK_MATCH
+            ]
+            failures.append(
+                f"{req.phrase!r} ({', '.join(req.readings)})"
+                + (f": {'; '.join(dict.fromkeys(weak))}" if weak else "")
+            )
             continue
         patient = dict(req.binding).get(PATIENT)
         if (
@@ -2438,6 +2601,11 @@ def choose_goal(
                 who is not None
                 and who == patient
                 and all(isinstance(x, Not) for x in _literals(f))
+                # ("off the black table, just not onto the white one" keeps both)
+                and (
+                    any(not isinstance(x, Not) for x in _literals(pick))
+                    or all(_lit_holds(x, space.state) for x in _literals(f))
+                )
                 and (_relocates(f, pick, who) or space.settles(pick, f))
             ):
                 rejected.append((str(f), f"the later {pick} says where {who} ends up"))
