@@ -1051,6 +1051,12 @@ def _the_one_under(tokens: list[_Token], state: State | None) -> list[_Token]:
 _BESIDE = frozenset({"next", "beside", "alongside", "with", "by", "near"})
 
 
+def _left_where_it_is(clause: int, thing: str) -> Request:
+    """The request that ``thing`` keeps the relation it has now (for "beside it")."""
+    readings = (f"(on {thing} ?{NOW})", f"(in {thing} ?{NOW})")
+    return Request(clause, "[beside] leave {x} where", (("x", thing),), readings, 1.0)
+
+
 _FINE = frozenset({"is", "fine", "ok", "okay", "good", "would", "will", "be", "works", "do"})
 _SWAP_VERBS = frozenset({"switch", "swap", "exchange", "trade", "swop"})
 
@@ -1637,16 +1643,7 @@ def read_instruction(
         resolved, beside = _beside(resolved, nxt, state, split[ci - 1][1] if ci else ())
         if not resolved:
             clauses.append(Clause(tuple(t.word for t in clause), ("[beside]",)))
-            for other in beside:
-                requests.append(
-                    Request(
-                        ci,
-                        "[beside] leave {x} where",
-                        (("x", other),),
-                        (f"(on {other} ?{NOW})", f"(in {other} ?{NOW})"),
-                        1.0,
-                    )
-                )
+            requests += [_left_where_it_is(ci, other) for other in beside]
             continue
         resolved, described = _relatives(resolved)
         resolved = _excepted(resolved)
@@ -1947,18 +1944,8 @@ def read_instruction(
             elif pat is not None and pat.unknown:
                 # "my mug should be on the table; hand it to me": "it" is the mug
                 patient, unknown_patient = None, pat.unknown
-        if matched:
-            for other in beside:
-                # "... next to the jacket": the jacket stays where it is
-                requests.append(
-                    Request(
-                        ci,
-                        "[beside] leave {x} where",
-                        (("x", other),),
-                        (f"(on {other} ?{NOW})", f"(in {other} ?{NOW})"),
-                        1.0,
-                    )
-                )
+        if matched:  # "... next to the jacket": the jacket stays where it is
+            requests += [_left_where_it_is(ci, other) for other in beside]
         if not matched:
             # "it" is a thing, never the person speaking; a clause that only names a thing
             # ("and the jacket, put that on ...", "so, my jacket, could you ...") makes it the
