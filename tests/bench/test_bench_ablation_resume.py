@@ -115,3 +115,19 @@ def test_config_hash_sees_every_field():
     assert config_hash(base, "all") == config_hash(replace(base), "all")
     assert config_hash(base, "all") != config_hash(replace(base, k=5), "all")
     assert config_hash(base, "all") != config_hash(base, "relevant")
+
+
+def test_a_decision_appended_twice_counts_once(tmp_path):
+    # two runs resumed on one folder at once append the same decisions twice
+    from ialp.bench.ablation import read_outcomes
+
+    log = OutcomeLog(tmp_path / "outcomes.jsonl", model="m", seed=0, space="relevant")
+    log.start([])
+    run_ablation(
+        _alerting(), configs=["ialp"], tasks=["take_jacket"], n_obs=2,
+        on_outcome=log.append, space="relevant",
+    )  # fmt: skip
+    lines = log.path.read_text().splitlines()
+    log.path.write_text("\n".join([*lines, lines[1]]) + "\n")
+    assert [(o.config, o.index) for o in log.load(5)] == [("ialp", 0), ("ialp", 1)]
+    assert len(read_outcomes(log.path)) == 2

@@ -36,6 +36,7 @@ import csv
 import hashlib
 import io
 import json
+import logging
 import math
 import random
 import statistics
@@ -82,6 +83,8 @@ __all__ = [
 SPACES = ("instruction", "all", "relevant")
 #: The baselines decided beside every LLM configuration.
 NULL_CONFIGS = ("uniform", "heuristic", "classical")
+
+logger = logging.getLogger(__name__)
 
 
 def _configs() -> dict[str, PlannerConfig]:
@@ -400,7 +403,7 @@ class OutcomeLog:
                 )
             if outcome.index < n_obs:
                 out.append(outcome)
-        return out
+        return _first_per_set(out)
 
     def start(self, keep: Sequence[Outcome]) -> None:
         """Rewrite the file with ``keep`` only; later :meth:`append` calls add to it."""
@@ -445,8 +448,24 @@ def _records(path: Path) -> list[tuple[int, dict[str, Any], Outcome]]:
 
 def read_outcomes(path: Path) -> list[Outcome]:
     """Every outcome of an ``outcomes.jsonl`` file, whatever made it (for reporting only:
-    nothing is merged or resumed, so no setting is checked)."""
-    return [o for _, _, o in _records(path)]
+    nothing is merged or resumed, so no setting is checked), one per configuration, task and
+    observation set."""
+    return _first_per_set([o for _, _, o in _records(path)])
+
+
+def _first_per_set(outcomes: Sequence[Outcome]) -> list[Outcome]:
+    """The first outcome of each (configuration, task, set): two runs resumed on one folder at
+    once append the same decisions twice, which must count once."""
+    seen: set[tuple[str, str, int]] = set()
+    out = []
+    for o in outcomes:
+        key = (o.config, o.task, o.index)
+        if key not in seen:
+            seen.add(key)
+            out.append(o)
+    if len(out) < len(outcomes):
+        logger.warning("%d repeated decisions ignored", len(outcomes) - len(out))
+    return out
 
 
 def summarize(outcomes: Sequence[Outcome]) -> list[AblationRow]:
