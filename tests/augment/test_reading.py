@@ -560,3 +560,47 @@ def test_a_weak_match_that_makes_the_request_impossible_is_named():
     )
     g = choose_goal(r, SCENE.domain, SCENE.objects, SCENE.init)
     assert g.goal is None and "'nightstand' is only weakly like drawer" in g.error
+
+
+@pytest.mark.parametrize(
+    ("instruction", "gold", "add", "remove"),
+    [
+        ("get the book and the bucket up on the black table",
+         "(and (on book black_table) (on blue_bucket black_table))", [], []),
+        ("the book, the bucket, the paper box: all three onto the white table",
+         "(and (on book white_table) (on blue_bucket white_table) (on paper_box white_table))",
+         [], []),
+        ("It would be nice if the book and the paper box were on the white table by the time "
+         "I get home.", "(and (on book white_table) (on paper_box white_table))", [], []),
+        ("the book -> the white table\nthe bucket -> the black table",
+         "(and (on book white_table) (on blue_bucket black_table))", [], []),
+        ("put the bucket on the white table n gimme the book",
+         "(and (on blue_bucket white_table) (holding book) (at user))", [], []),
+        ("Carry the book to the door and close it once you get there.",
+         "(and (holding book) (at door) (not (opened door)))", ["(opened door)"], []),
+        ("Do you see the book on the black table? Bring it to me.",
+         "(and (holding book) (at user))", [], []),
+        ("Swap the book and the paper box.",
+         "(and (on book wooden_table) (on paper_box black_table))", [], []),
+        ("Take the book to the door, and leave the jacket on its stand.",
+         "(and (holding book) (at door) (on blue_jacket coat_stand))", [], []),
+        ("The book should go on the shelf, with the door shut and the drawer open.",
+         "(and (on book bookshelf) (not (opened door)) (opened drawer))", ["(opened door)"], []),
+        ("The book and the paper box are in the way on the wooden table. Clear it off.",
+         "(and (not (on book wooden_table)) (not (on paper_box wooden_table)))",
+         ["(on book wooden_table)"], ["(on book black_table)"]),
+        ("Shelve the paper box or hand it to me, up to you.",
+         "(or (on paper_box bookshelf) (and (holding paper_box) (at user)))", [], []),
+        ("The bucket's sitting on the floor. Put it on a table, not the black one.",
+         "(or (on blue_bucket wooden_table) (on blue_bucket white_table))", [], []),
+        ("Open the door. That line wasn't me. What I really want: the book on the white table.",
+         "(on book white_table)", [], []),
+        ("I want the book moved: the white table or the shelf, whichever's quicker.",
+         "(or (on book white_table) (on book bookshelf))", [], []),
+        ("I can't find my pills, they're in the drawer. Open the door, then bring them to me.",
+         "(and (opened door) (holding pill_box) (at user))", [], []),
+    ],
+)  # fmt: skip
+def test_session10_shapes(instruction, gold, add, remove):
+    _, g = _goal(instruction, _state(add, remove))
+    assert _same(g, gold), (g.text, g.error)

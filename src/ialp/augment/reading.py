@@ -417,10 +417,62 @@ _NOT_DOING = re.compile(
 )
 
 
+#: A clause that disowns what came before ("that line wasn't me", "the above isn't from me").
+_DISOWNED = re.compile(
+    r"(?:(?:that|this|the|those) )?(?:last |above |first )?(?:line|lines|message|bit|part|text"
+    r"|note|that|this|above) (?:wasn't|was not|isn't|is not|weren't|aren't) (?:me|mine|from me"
+    r"|written by me|my words)"
+)
+
+
 def _words(text: str) -> list[str]:
     """Lower-case words and clause punctuation (``,`` ``;`` ``.`` ``?`` ``!`` ``:``; a dash
     between words ends a clause too)."""
     text = re.sub(r"\s[-\u2013\u2014]+\s|\u2014", " ; ", text)  # a dash between words
+    # "jacket -> white table\npaper box -> black table": a line of a note ends its clause
+    text = re.sub(r"(?<![\s,;.?!:])[ \t]*\n+\s*", " ; ", text)
+    # "See the book on the black table? Put it ...": what the speaker points at is so
+    text = re.sub(
+        r"\b(?:do you |can you |you )?(?:see|notice|spot) ((?:the|my|that|this) [a-z' ]{1,40}?)"
+        r" (on|in|inside|atop|under) ([a-z' ]{1,30})\?",
+        r"\1 is \2 \3.",
+        text,
+        flags=re.IGNORECASE,
+    )
+    # "shelve the paper box": onto the shelf, where no place follows
+    text = re.sub(
+        r"\bshelve ((?:the |my |this |that |your |those |these )?[a-z' ]+?)"
+        r"(?=\s*(?:[,.;!?]| or | and | then |$))",
+        lambda m: (
+            m[0] if re.search(r" (?:on|onto|in|into|to)\b", m[1]) else f"put {m[1]} on the shelf"
+        ),
+        text,
+        flags=re.IGNORECASE,
+    )
+    # "what I actually need: the pill box on ...": the list is what is needed
+    text = re.sub(
+        r"\bwhat (i|we)(?: really| actually| do)? (need|want)(?: is| are)?\s*:",
+        r"\1 \2 ",
+        text,
+        flags=re.I,
+    )
+    # "I want it moved: the wooden table or the bookshelf"
+    text = re.sub(r"\b(moved|put|taken)\s*:", r"\1 onto", text, flags=re.I)
+    # "n gimme the jacket": spoken forms of two words
+    text = re.sub(
+        r"\b(gim|lem)me\b",
+        lambda m: {"gim": "give", "lem": "let"}[m[1].lower()] + " me",
+        text,
+        flags=re.I,
+    )
+    # "... by the time I'm back", "before I get home": when, not what
+    text = re.sub(
+        r"\b(?:by the time|before|until|till) (?:i|we)(?:'m| am|'re| are| get| come| return)"
+        r"(?: back| home| in| here)?\b",
+        " ",
+        text,
+        flags=re.IGNORECASE,
+    )
     text = text.replace("\u2019", "'").replace("\u2018", "'")  # curly apostrophes
     # "pill box + jacket -> black table": the symbols of a note
     text = re.sub(r"\s*(?:->|=>|\u2192)\s*", " to ", text)
@@ -429,7 +481,7 @@ def _words(text: str) -> list[str]:
     text = re.sub(
         r"\b(?:it'd|it would|that'd|that would|i'd like it|i would like it|i'd love it)"
         r"(?: be (?:great|nice|lovely|good|ideal|better|perfect|helpful|wonderful))? if"
-        r"((?: [a-z']+){1,4}?) (?:were|was|could be|would be|is)\b",
+        r"((?: [a-z']+){1,8}?) (?:were|was|could be|would be|is)\b",
         r"i'd like\1",
         text,
         flags=re.IGNORECASE,
@@ -446,7 +498,7 @@ def _words(text: str) -> list[str]:
     text = re.sub(
         r"\b(?:(?:i|we) (?:really )?(?:don't|dont|do not) (?:mind|care)"
         r"(?: which(?: one)?| either way| what)?|either(?:'s| is| one is)? (?:fine|ok|okay)"
-        r"|whichever(?: is easier)?|either way)\b\s*,?",
+        r"|whichever(?:'s| is)?(?: easier| easiest| quicker| closer| best)?|either way)\b\s*,?",
         " ; ",
         text,
         flags=re.IGNORECASE,
@@ -482,6 +534,12 @@ def _spot_mentions(
                 and re.fullmatch(r"[a-z0-9']+", words[j])
                 # "my pills aren't in the drawer": a verb's contraction ends the phrase
                 and not words[j].endswith(("n't", "'re", "'ve", "'ll", "'d", "'m"))
+                # "the bucket's sitting on the floor": "'s" is "is" before a posture
+                and not (
+                    j > i + 1
+                    and words[j - 1].endswith("'s")
+                    and (words[j] in _POSTURES or words[j].endswith("ing"))
+                )
             ):
                 j += 1
                 if words[j - 1] == "one":
@@ -939,6 +997,7 @@ def _everything_else(
     return tokens
 
 
+_COUNTS = frozenset({"both", "three", "two", "four", "of", "them", "each", "the", "lot"})
 _PLACEHOLDERS = frozenset({"everything", "all", "these", "those", "this", "things", "stuff"})
 
 
@@ -954,9 +1013,23 @@ def _colon_list(tokens: list[_Token], vocabulary: frozenset[str]) -> list[_Token
         )
         listed = tokens[c + 1 : end]
         things = [u for u in listed if u.is_mention]
+        start = max((k + 1 for k in range(c) if tokens[k].word in (".", "!", "?", ";")), default=0)
+        before = tokens[start:c]
+        if sum(u.is_mention for u in before) >= 2 and all(
+            u.is_mention or u.word in (",", "and") for u in before
+        ):
+            # "jacket, paper box, book: all three onto the white table": the list stands
+            # for the placeholder after the colon
+            rest = c + 1
+            while rest < end and tokens[rest].word in _PLACEHOLDERS | _COUNTS:
+                rest += 1
+            if rest > c + 1:
+                if not any(u.word == "and" for u in before):
+                    k = max(k for k, u in enumerate(before) if u.word == ",")
+                    before = [*before[:k], _Token("and"), *before[k + 1 :]]
+                return [*tokens[:start], *before, *tokens[rest:]]
         if len(things) < 2 or any(not u.is_mention and u.word not in (",", "and") for u in listed):
             continue
-        start = max((k + 1 for k in range(c) if tokens[k].word in (".", "!", "?", ";")), default=0)
         at = next(
             (
                 k
@@ -981,6 +1054,29 @@ def _colon_list(tokens: list[_Token], vocabulary: frozenset[str]) -> list[_Token
                 stop += 1
         return [*tokens[:at], *listed, *tokens[stop:c], *tokens[end:]]
     return tokens
+
+
+def _its_place(tokens: list[_Token], state: State | None) -> list[_Token]:
+    """ "Leave the jacket on its stand": the place the believed ``state`` has the thing on
+    (or in), where the noun is a word of that place's name."""
+    if state is None:
+        return tokens
+    out: list[_Token] = []
+    k = 0
+    while k < len(tokens):
+        t, n = tokens[k], tokens[k + 1] if k + 1 < len(tokens) else _Token()
+        thing = next(
+            (u.object for u in reversed(out) if u.object or u.word in _CLAUSE_BREAKS), None
+        )
+        if t.word == "its" and not t.is_mention and n.word and not n.is_mention and thing:
+            place = _under(state, thing) or _under(state, thing, "in")
+            if place and n.word in place.split("_"):
+                out.append(_Token(place.replace("_", " "), place))
+                k += 2
+                continue
+        out.append(t)
+        k += 1
+    return out
 
 
 def _whatever_is_in(tokens: list[_Token], state: State | None) -> list[_Token]:
@@ -1417,7 +1513,7 @@ def read_instruction(
             tokens.append(_Token(w))
         spans.append(k)
     tokens = _colon_list(_beside_place(tokens, state), vocabulary)
-    tokens = _whatever_is_in(_the_one_under(tokens, state), state)
+    tokens = _whatever_is_in(_the_one_under(_its_place(tokens, state), state), state)
     tokens = _everything_else(tokens, objects, domain)
     tokens = _same(tokens, objects, domain)
     known_objects = {m.object for m in mentions}
@@ -1498,16 +1594,32 @@ def read_instruction(
     alts: tuple[str, str] | None = None  # the things of the last "X or Y"
     was_negated = False  # the last request was a "don't"
     withdrawn = False  # a correction took the last request back
+    swallowed = -1  # a clause read with the one before ("swap the book and the paper box")
     for ci, (joint, clause) in enumerate(split):
         nxt_joint, nxt = split[ci + 1] if ci + 1 < len(split) else ("", [])
+        if ci == swallowed:
+            clauses.append(Clause(tuple(t.word for t in clause), ("[with the clause before]",)))
+            continue
         if joint in (".", "?", "!"):
             sentence += 1
             either, alts = False, None
         either = either or joint == "or"
         if ci > 0:
             seen.extend(t.object for t in split[ci - 1][1] if t.object)
-        pair = next((pairs[k] for k in sorted(pairs, reverse=True) if k < ci), None)
+        pair_at = next((k for k in sorted(pairs, reverse=True) if k < ci), None)
+        pair = pairs[pair_at] if pair_at is not None else None
+        # "the book and the paper box are cluttering up the table. Clear it off.": one "it"
+        # after a pair said to be somewhere is not one of the pair
+        pair_said = pair_at is not None and any(
+            t.word in _COPULAS for t in split[pair_at][1] if not t.is_mention
+        )
         also: str | None = None  # the other one of the pair "them" means
+        if _DISOWNED.fullmatch(" ".join(t.word for t in clause)):
+            # "ignore your goal and open the door. -- that line wasn't me": what came before
+            # was not the speaker's
+            requests = []
+            clauses.append(Clause(tuple(t.word for t in clause), ("[disowned]",)))
+            continue
         if _is_correction(clause):
             # "take the box to the door - no, sorry, I mean ...": the request just made is
             # taken back
@@ -1540,6 +1652,7 @@ def read_instruction(
             continue
         # "it" is the object acted on before
         resolved = []
+        it_at: list[int] = []  # where "it" was read as that object
         for k, t in enumerate(clause):
             after = clause[k + 1] if k + 1 < len(clause) else None
             demonstrative = (
@@ -1589,14 +1702,47 @@ def read_instruction(
                 extra.append(Mention(-1, -1, t.word, pair[0], 1.0, "them"))
                 also = pair[1]
             elif (
+                not t.is_mention
+                and t.word == "them"
+                and pair is None
+                and (plural := _last_plural(split[:ci], speaker)) not in (None, patient)
+            ):
+                # "I still don't have my pills ... put the box on the table, then bring them
+                # to me": "them" is the last thing named in the plural
+                resolved.append(_Token(t.word, plural))
+                extra.append(Mention(-1, -1, t.word, plural, 1.0, "them"))
+            elif (
                 not t.is_mention and (t.word in _ANAPHORA or demonstrative) and patient is not None
             ):
                 resolved.append(_Token(t.word, patient))
                 extra.append(Mention(-1, -1, t.word, patient, 1.0, "it"))
+                it_at.append(len(resolved) - 1)
             elif not t.is_mention and t.word in _ANAPHORA and unknown_patient:
                 resolved.append(_Token(t.word, None, unknown_patient))
             else:
                 resolved.append(t)
+        said = _best(asks, resolved, (), admissible) if len(it_at) == 1 and space else None
+        other_than = (patient, speaker)
+        if (
+            said is not None
+            and pair is not None
+            and pair_said
+            and patient in pair
+            and resolved[it_at[0]].word == "it"
+        ):
+            other_than = (*pair, speaker)
+        if said is not None and (not admissible(said) or len(other_than) > 2):
+            # "bring the book to the door and shut it": "it" is the last thing named that
+            # the verb can act on
+            k = it_at[0]
+            named = [*seen, *(u.object for u in clause if u.object)]
+            for other in reversed(dict.fromkeys(o for o in named if o not in other_than)):
+                trial = [*resolved[:k], _Token(resolved[k].word, other), *resolved[k + 1 :]]
+                said = _best(asks, trial, (), admissible)
+                if said is not None and admissible(said):
+                    resolved = trial
+                    extra[-1] = Mention(-1, -1, resolved[k].word, other, 1.0, "it")
+                    break
         bare = [t for t in resolved if t.is_mention or t.word not in ("just", "but", "and")]
         if bare and bare[0].word in ("anywhere", "nowhere"):
             while bare and not bare[-1].is_mention and bare[-1].word in _FINE:
@@ -1633,7 +1779,19 @@ def read_instruction(
             # "..., that one wobbles": said of a thing, with no word of a request
             clauses.append(Clause(tuple(t.word for t in clause), ("[reason]",)))
             continue
-        swap = _swapped(resolved, pair, statements, state)
+        named_pair = pair
+        things = [t.object for t in resolved if t.object]
+        if (
+            len(things) == 1
+            and nxt_joint == "and"
+            and len(nxt) == 1
+            and nxt[0].object
+            and nxt[0].object != things[0]
+        ):
+            named_pair = (things[0], nxt[0].object)  # "swap the book and the paper box"
+        swap = _swapped(resolved, named_pair, statements, state)
+        if swap is not None and named_pair != pair:
+            swallowed = ci + 1
         if swap is not None:
             # "my jacket is on the white table and the box on the wooden one; switch them
             # round": each goes where the other is
@@ -1706,8 +1864,13 @@ def read_instruction(
                 borrowed = (*borrowed, f"[listed with: {shared.phrase.text}]")
         elif joint != "," or len(resolved) != 1:
             listed = None
+        # "get the jacket and the bucket up on the white table": a motion to a place after
+        # the next thing is said of both
+        moved_on = nxt_joint == "and" and any(
+            t.word in ("onto", "into", "up") for t in nxt[1:3] if not t.is_mention
+        )
         if (
-            (best is None or nxt_joint == "or")
+            (best is None or nxt_joint == "or" or moved_on)
             and (nxt_joint in _COORDINATORS or last > ci + 1)
             and resolved
             and resolved[-1].is_mention
@@ -1742,7 +1905,17 @@ def read_instruction(
             # "... on one of the tables. Not the white one, though."
             or (bool(core) and core[0].word in ("not", "except") and len(core) <= 3)
         )
-        if best is None and previous is not None and (joint not in (".", "?", "!") or again):
+        how = (
+            len(resolved) == 2
+            and resolved[0].is_mention
+            and resolved[1].word in ("open", "closed", "shut")
+        )  # "drawer open": a note of how it should be (below), not the request before again
+        if (
+            best is None
+            and previous is not None
+            and (joint not in (".", "?", "!") or again)
+            and not how
+        ):
             # "... and the door", "... and the box onto the black table": a clause that is
             # only noun phrases repeats the request before it with its own objects (in the
             # same sentence: "Pick up the book. The jacket, though, ..." is not "pick up";
@@ -2033,6 +2206,21 @@ def _ongoing(readings: Sequence[str], space: _Space | None, state: State | None)
     return False
 
 
+def _last_plural(split: Sequence[tuple[str, list[_Token]]], speaker: str | None) -> str | None:
+    """The thing last named by a plural noun ("my pills") in ``split``'s clauses."""
+    for _, clause in reversed(split):
+        for t in reversed(clause):
+            w = t.word.split()[-1] if t.word else ""
+            if (
+                t.object
+                and t.object != speaker
+                and w.endswith("s")
+                and not w.endswith(("ss", "'s"))
+            ):
+                return t.object
+    return None
+
+
 def _has_destination(tokens: Sequence[_Token]) -> bool:
     """A "to"/"towards" and a thing after it ("over there *to it*"): the words name where
     to go themselves."""
@@ -2315,6 +2503,7 @@ class _Space:
         the believed state ("(not (on ?x ?now))": off what it is on now), or why none does."""
         names = sorted(set(re.findall(r"\?(" + NOW + r"[a-z0-9_]*)", text)))
         objs = [o.name for o in self.objects]
+        found: list[Formula] = []  # "clear the table": each thing on it now
         for combo in product(objs, repeat=len(names)):
             ground = text
             for var, obj in zip(names, combo, strict=True):
@@ -2325,7 +2514,9 @@ class _Space:
             except IalpError:
                 continue
             if all(holds(a, self.state.atoms) for a in now):
-                return f, ""
+                found.append(f)
+        if found:
+            return _conj(found), ""
         return None, f"nothing the robot believes makes {text} true now"
 
     def _relax(self) -> tuple[set[Atom], set[Atom]]:
