@@ -599,6 +599,21 @@ def test_a_weak_match_that_makes_the_request_impossible_is_named():
          "(or (on book white_table) (on book bookshelf))", [], []),
         ("I can't find my pills, they're in the drawer. Open the door, then bring them to me.",
          "(and (opened door) (holding pill_box) (at user))", [], []),
+        ("Put the book and the bucket on the same table, any one will do.",
+         "(or (and (on book wooden_table) (on blue_bucket wooden_table))"
+         " (and (on book black_table) (on blue_bucket black_table))"
+         " (and (on book white_table) (on blue_bucket white_table)))", [], []),
+        ("put the paper box and the book on the same table: the black one or the white one",
+         "(or (and (on paper_box black_table) (on book black_table))"
+         " (and (on paper_box white_table) (on book white_table)))", [], []),
+        ("I want the jacket and the book together on one table.",
+         "(or (and (on blue_jacket wooden_table) (on book wooden_table))"
+         " (and (on blue_jacket black_table) (on book black_table))"
+         " (and (on blue_jacket white_table) (on book white_table)))", [], []),
+        ("book on shelf, the bucket on white table",
+         "(and (on book bookshelf) (on blue_bucket white_table))", [], []),
+        ("Take the book to the shelf, then put the bucket where the book used to be.",
+         "(and (on book bookshelf) (on blue_bucket black_table))", [], []),
     ],
 )  # fmt: skip
 def test_session10_shapes(instruction, gold, add, remove):

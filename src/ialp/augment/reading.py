@@ -458,6 +458,10 @@ def _words(text: str) -> list[str]:
     )
     # "I want it moved: the wooden table or the bookshelf"
     text = re.sub(r"\b(moved|put|taken)\s*:", r"\1 onto", text, flags=re.I)
+    # "the pill box and the book together on one table": the same table
+    text = re.sub(
+        r"\btogether on one\b|\bon one (?=[a-z]+ together\b)", "on the same ", text, flags=re.I
+    )
     # "n gimme the jacket": spoken forms of two words
     text = re.sub(
         r"\b(gim|lem)me\b",
@@ -644,6 +648,18 @@ def _spot_mentions(
         one = w[:-1] if b == a + 1 and w.endswith("s") and len(w) > 3 else ""
         if one and one not in vocabulary and len(owners.get(one, ())) == 1 and a not in taken:
             out.append(Mention(a, b, w, next(iter(owners[one])), 1.0, "name"))
+            taken.add(a)
+            continue
+        # "book on shelf": the end of one name's compound word (bookshelf)
+        tails = {o for p, os in owners.items() if p != w and p.endswith(w) for o in os}
+        if (
+            b == a + 1
+            and len(w) > 3
+            and w not in vocabulary | owners.keys()
+            and len(tails) == 1
+            and a not in taken
+        ):
+            out.append(Mention(a, b, w, next(iter(tails)), 1.0, "name"))
             taken.add(a)
     loose = [(a, b) for a, b in loose if not any(s in taken for s in range(a, b))]
     if loose and objects:
@@ -1073,6 +1089,37 @@ def _its_place(tokens: list[_Token], state: State | None) -> list[_Token]:
             if place and n.word in place.split("_"):
                 out.append(_Token(place.replace("_", " "), place))
                 k += 2
+                continue
+        out.append(t)
+        k += 1
+    return out
+
+
+def _where_it_was(tokens: list[_Token], state: State | None) -> list[_Token]:
+    """ "Put the paper box where the book used to be": on what the believed ``state`` (the
+    state before any of the instruction is done) has the book on."""
+    if state is None:
+        return tokens
+    out: list[_Token] = []
+    k = 0
+    while k < len(tokens):
+        t = tokens[k]
+        rest = [u.word for u in tokens[k + 2 : k + 5]]
+        thing = tokens[k + 1].object if k + 1 < len(tokens) else None
+        if t.word == "where" and not t.is_mention and thing:
+            n = next(
+                (
+                    len(p)
+                    for p in (["used", "to", "be"], ["was"], ["had", "been"])
+                    if rest[: len(p)] == p
+                ),
+                0,
+            )
+            place = _under(state, thing) or _under(state, thing, "in")
+            if n and place:
+                into = place != _under(state, thing)
+                out += [_Token("in" if into else "on"), _Token(place.replace("_", " "), place)]
+                k += 2 + n
                 continue
         out.append(t)
         k += 1
@@ -1513,7 +1560,8 @@ def read_instruction(
             tokens.append(_Token(w))
         spans.append(k)
     tokens = _colon_list(_beside_place(tokens, state), vocabulary)
-    tokens = _whatever_is_in(_the_one_under(_its_place(tokens, state), state), state)
+    tokens = _the_one_under(_where_it_was(_its_place(tokens, state), state), state)
+    tokens = _whatever_is_in(tokens, state)
     tokens = _everything_else(tokens, objects, domain)
     tokens = _same(tokens, objects, domain)
     known_objects = {m.object for m in mentions}
@@ -2177,6 +2225,7 @@ def read_instruction(
                     patient = st[2]
                 continue
             statements.append(Statement(ci, st[0], st[1], st[2]))
+    requests = _joint_choice(requests, split, objects)
     if not requests and statements:
         # no verb at all ("book on the bookcase please"): what it describes is what it asks for
         requests = [Request(st.clause, st.phrase, (), st.readings, 1.0) for st in statements]
@@ -2189,6 +2238,71 @@ def read_instruction(
         tuple(statements),
         truncated,
     )
+
+
+def _joint_choice(
+    requests: list[Request],
+    split: Sequence[tuple[str, list[_Token]]],
+    objects: Sequence[TypedObject],
+) -> list[Request]:
+    """ "The jacket and the book on the same table (either the white one or the wooden
+    one)", where no table was named before: one table for all of them, any of the tables
+    (or of those named after it in the sentence)."""
+    for cs, (_, clause) in enumerate(split):
+        for t in clause:
+            words = t.word.split()
+            if not (t.object and len(words) >= 2 and words[0] == "same"):
+                continue
+            candidates = [o.name for o in objects if o.name.split("_")[-1] == words[-1]]
+            if len(candidates) < 2 or t.object not in candidates:
+                continue
+            before = [u for _, c in split[: cs + 1] for u in c]
+            if any(u.object == t.object and u.word != t.word for u in before):
+                continue  # "the same table" is the one named before (:func:`_same`)
+            start = max((k for k in range(cs + 1) if split[k][0] in ".?!"), default=0)
+            end = next((k for k in range(cs + 1, len(split)) if split[k][0] in ".?!"), len(split))
+            group = [
+                r
+                for r in requests
+                if start <= r.clause <= cs
+                and dict(r.binding).get("y") == t.object
+                and not r.alternative
+                and r.readings
+            ]
+            things = list(dict.fromkeys(dict(r.binding).get("x") for r in group))
+            if len(things) < 2:
+                continue
+            named = [u.object for _, c in split[cs + 1 : end] for u in c if u.object in candidates]
+            if named:
+                candidates = list(dict.fromkeys(named))
+            drop = group + [
+                r
+                for r in requests
+                if cs < r.clause < end
+                and dict(r.binding).get("x") in things
+                and dict(r.binding).get("y") in candidates
+            ]
+            slot = re.compile(r"\b" + re.escape(t.object) + r"\b")
+            reading = (
+                "(or "
+                + " ".join(
+                    "(and " + " ".join(slot.sub(c, r.readings[0]) for r in group) + ")"
+                    for c in candidates
+                )
+                + ")"
+            )
+            joint = Request(
+                cs,
+                "[same] {x} and the others on one " + words[-1],
+                (("x", things[0] or ""),),
+                (reading,),
+                max(r.quality for r in group),
+            )
+            at = requests.index(group[0])
+            kept = [r for r in requests if r not in drop]
+            requests = [*kept[:at], joint, *kept[at:]]
+            return requests
+    return requests
 
 
 def _ongoing(readings: Sequence[str], space: _Space | None, state: State | None) -> bool:
