@@ -1,6 +1,7 @@
 from __future__ import annotations
 
 import json
+import os
 
 import pytest
 
@@ -131,3 +132,20 @@ def test_a_decision_appended_twice_counts_once(tmp_path):
     log.path.write_text("\n".join([*lines, lines[1]]) + "\n")
     assert [(o.config, o.index) for o in log.load(5)] == [("ialp", 0), ("ialp", 1)]
     assert len(read_outcomes(log.path)) == 2
+
+
+def test_a_second_run_on_the_same_folder_is_refused(tmp_path):
+    fcntl = pytest.importorskip("fcntl")
+    path = tmp_path / "outcomes.jsonl"
+    lock = path.with_name("outcomes.jsonl.lock")
+    with lock.open("w") as other:  # another process's run, holding the folder
+        other.write("4242")
+        other.flush()
+        fcntl.flock(other, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        with pytest.raises(IalpError, match=r"another run \(process 4242\) is writing"):
+            OutcomeLog(path, model="m", seed=0).start([])
+        fcntl.flock(other, fcntl.LOCK_UN)
+    log = OutcomeLog(path, model="m", seed=0)
+    log.start([])  # free again: this process takes it, and may start it again
+    log.start([])
+    assert lock.read_text() == str(os.getpid())

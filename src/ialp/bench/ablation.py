@@ -38,6 +38,7 @@ import io
 import json
 import logging
 import math
+import os
 import random
 import statistics
 from collections.abc import Callable, Sequence
@@ -406,8 +407,11 @@ class OutcomeLog:
         return _first_per_set(out)
 
     def start(self, keep: Sequence[Outcome]) -> None:
-        """Rewrite the file with ``keep`` only; later :meth:`append` calls add to it."""
+        """Rewrite the file with ``keep`` only; later :meth:`append` calls add to it. Takes
+        the file for this process (:func:`_hold`): a second run on the same folder is
+        refused rather than appending beside this one."""
         self.path.parent.mkdir(parents=True, exist_ok=True)
+        _hold(self.path)
         with self.path.open("w", encoding="utf-8") as fh:
             for o in keep:
                 fh.write(self._line(o))
@@ -419,6 +423,39 @@ class OutcomeLog:
 
     def _line(self, o: Outcome) -> str:
         return json.dumps({**asdict(o), **self._expected(o.config)}) + "\n"
+
+
+_HELD: dict[str, Any] = {}  # outcomes files this process writes: their open lock files
+
+
+def _hold(path: Path) -> None:
+    """An exclusive advisory lock on ``path``'s ``.lock`` file, kept until the process ends
+    (the system drops it then, even after a crash). Two runs resumed on one folder at once
+    used to append the same decisions twice."""
+    key = str(path.resolve())
+    if key in _HELD:
+        return
+    try:
+        import fcntl
+    except ImportError:  # no advisory locks here (Windows): nothing is guarded
+        return
+    lock = path.with_name(path.name + ".lock")
+    fh = lock.open("a+", encoding="utf-8")
+    try:
+        fcntl.flock(fh, fcntl.LOCK_EX | fcntl.LOCK_NB)
+    except OSError:
+        fh.seek(0)
+        pid = fh.read().strip() or "unknown"
+        fh.close()
+        raise IalpError(
+            f"another run (process {pid}) is writing {path}: wait for it to end, or use "
+            "another --out"
+        ) from None
+    fh.seek(0)
+    fh.truncate()
+    fh.write(str(os.getpid()))
+    fh.flush()
+    _HELD[key] = fh
 
 
 def _records(path: Path) -> list[tuple[int, dict[str, Any], Outcome]]:
