@@ -8,8 +8,9 @@ from pathlib import Path
 import pytest
 
 from ialp.augment.embed import default_embedder
+from ialp.augment.goal_choice import choose_goal
 from ialp.augment.matching import ObjectMatch, ObjectMatcher
-from ialp.augment.reading import choose_goal, read_instruction
+from ialp.augment.reading import read_instruction
 from ialp.pddl.logic import equivalent
 from ialp.pddl.model import State
 from ialp.pddl.text import parse_goal

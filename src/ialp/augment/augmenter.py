@@ -465,7 +465,7 @@ class Augmenter:
         """The goal of the reading (``read``); True when the episode must alert (something
         named is missing, no reading is reachable). An instruction the phrases cannot read
         leaves the goal pending for ``score-pmi``."""
-        from ialp.augment.reading import choose_goal
+        from ialp.augment.goal_choice import choose_goal
 
         ep = self.ep
         reading = self._reading(state)
