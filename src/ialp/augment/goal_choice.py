@@ -16,7 +16,7 @@ import re
 from collections.abc import Sequence
 from dataclasses import dataclass
 from itertools import product
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 from ialp.errors import IalpError
 from ialp.pddl.logic import And, Atom, Formula, Not, Or, holds
@@ -24,8 +24,9 @@ from ialp.pddl.model import Domain, State, TypedObject
 from ialp.pddl.phrases import NOW, PATIENT
 from ialp.pddl.text import parse_goal
 
-if TYPE_CHECKING:
-    from ialp.augment.reading import Reading
+#: ``Reading`` below is :class:`ialp.augment.reading.Reading` (not imported: that module
+#: imports this one).
+Reading = Any
 
 __all__ = ["WEAK_MATCH", "GoalReading", "GoalSpace", "choose_goal"]
 
