@@ -36,7 +36,7 @@ from __future__ import annotations
 import logging
 import re
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from functools import lru_cache
 from itertools import pairwise
 from typing import Any
@@ -482,7 +482,9 @@ def _words(text: str) -> list[str]:
     text = _NOT_MEANT.sub(" ", text)
     text = _NOT_DOING.sub(r"\1 ; ", text)
     # "anywhere but the shelf": one exception, not a clause of its own
-    text = re.sub(r"\b(any ?where|any place) (?:but|other than)\b", r"\1 except", text, flags=re.I)
+    text = re.sub(
+        r"\b(any ?where|any place|any [a-z]+) (?:but|other than)\b", r"\1 except", text, flags=re.I
+    )
     # "paper box + bucket, both on the white table": "both" only gathers the list
     text = re.sub(r",\s*(?:both|all)(?= (?:on|onto|in|into|to|over)\b)", " ", text)
     # "I don't mind which", "either's fine": the speaker leaves the choice open (no "don't"
@@ -497,6 +499,27 @@ def _words(text: str) -> list[str]:
     )
     words = re.findall(r"[a-z0-9]+(?:'[a-z]+)?|[,;.?!:]", text.lower())
     return [_TEXTISMS.get(w, w) for w in words]
+
+
+def _both(words: list[str], objects: Sequence[TypedObject]) -> list[str]:
+    """ "Both boxes", "the two boxes": the two things whose names end in that noun, named
+    one by one ("the paper box and the pill box")."""
+    out: list[str] = []
+    k = 0
+    while k < len(words):
+        lead = 2 if words[k : k + 2] == ["the", "two"] else 1 if words[k] == "both" else 0
+        if lead and k + lead < len(words):
+            noun = words[k + lead]
+            one = noun[:-2] if noun.endswith(("xes", "ches", "shes")) else noun[:-1]
+            named = [o.name for o in objects if "_" in o.name and o.name.split("_")[-1] == one]
+            if noun.endswith("s") and len(named) == 2:
+                a, b = (n.replace("_", " ").split() for n in named)
+                out += ["the", *a, "and", "the", *b]
+                k += lead + 1
+                continue
+        out.append(words[k])
+        k += 1
+    return out
 
 
 def _spot_mentions(
@@ -851,6 +874,9 @@ def _matches(phrase: Phrase, tokens: Sequence[_Token], *, limit: int = 64) -> li
                 if e.slot:
                     if t.object is not None and any(b.object == t.object for b in binding.values()):
                         continue
+                    w = tokens[k - 1] if k > 0 and (not pos or pos[-1] != k - 1) else None
+                    if w is not None and not w.is_mention and w.word in ("off", "from"):
+                        continue  # "come up off the floor" does not put it on the floor
                     binding[e.slot] = t
                 go(ei + 1, k + 1, binding, [*pos, k], n + 1)
                 if e.slot:
@@ -1440,7 +1466,12 @@ def _is_report(clause: Sequence[_Token]) -> bool:
     words = [t for t in clause if not (not t.is_mention and t.word in _FILLERS)]
     if len(words) < 2:
         return False
-    subject, verb = words[0], words[1]
+    subject = words[0]
+    # "I already took the pill box out": words of time between the subject and its verb
+    words = [subject, *(t for t in words[1:] if t.is_mention or t.word not in _ADVERBS)]
+    if len(words) < 2:
+        return False
+    verb = words[1]
     if subject.is_mention or subject.word not in _SUBJECTS:
         return False  # "the drawer left open" says how it should be, not what was done
     if verb.is_mention or verb.word in _PRONOUNS:
@@ -1527,6 +1558,7 @@ def read_instruction(
     truncated = truncated or len(words) > MAX_WORDS
     words = words[:MAX_WORDS]
     vocabulary = frozenset(w for p in domain.phrases for e in p.elements for w in e.words)
+    words = _both(words, objects)
     mentions = _spot_mentions(words, objects, matcher, vocabulary) if words else []
     mentions = _held(words, mentions, domain, state)
     at: dict[int, Mention] = {m.start: m for m in mentions}
@@ -1843,6 +1875,13 @@ def read_instruction(
             continue
         resolved, described = _relatives(resolved)
         resolved = _excepted(resolved)
+        narrowed = _narrowed(requests, resolved, objects) if joint in (".", "!", ";") else None
+        if narrowed is not None:
+            # "... onto a table. Any table but the black one.": the choice just offered,
+            # narrowed
+            requests = narrowed
+            clauses.append(Clause(tuple(t.word for t in clause), ("[narrows the choice]",)))
+            continue
         notes: list[str] = [f"[describes: {' '.join(t.word for t in d)}]" for d in described]
         for d in described:
             for st in _statements(states, d, set(), None):
@@ -1989,6 +2028,18 @@ def read_instruction(
             best = _lent(asks, [previous_verb, thing], resolved, states, admissible)
             if best is not None:
                 borrowed = (*borrowed, f"[verb and thing: {previous_verb.word} {thing.word}]")
+        if (
+            best is None
+            and thing is not None
+            and len(resolved) > 1
+            and resolved[0].word in ("onto", "into")
+            and resolved[1].is_mention
+            and joint in (*_COORDINATORS, ",")
+        ):
+            # "the bucket needs to come up off the floor and onto a table": it moves there
+            best = _lent(asks, [_Token("move"), thing], resolved, states, admissible)
+            if best is not None:
+                borrowed = (*borrowed, f"[thing moved: {thing.word}]")
         # "jacket on the wooden table. drawer open.": a clause of things and prepositions only,
         # in an instruction that asks something, is a note of what to do
         fragment = (
@@ -2308,6 +2359,28 @@ def _ongoing(readings: Sequence[str], space: GoalSpace | None, state: State | No
         if f is not None and holds(f, state.atoms):
             return True
     return False
+
+
+def _narrowed(
+    requests: list[Request], clause: Sequence[_Token], objects: Sequence[TypedObject]
+) -> list[Request] | None:
+    """``requests`` with the last request's alternatives cut to those of ``clause``, when
+    ``clause`` is only a choice of things ("any table except the black one") of the kind the
+    alternatives range over; else None."""
+    if len(clause) != 1 or not clause[0].options or not requests:
+        return None
+    keep = set(clause[0].options)
+    head = next(iter(keep)).split("_")[-1]
+    kind = {o.name for o in objects if o.name.split("_")[-1] == head}
+    last = requests[-1].clause
+    group = [r for r in requests if r.clause == last]
+    if len(group) < 2:
+        return None
+    left = [r for r in group if not any(v in kind and v not in keep for _, v in r.binding)]
+    if not left or len(left) == len(group):
+        return None
+    left = [replace(r, alternative=k > 0) for k, r in enumerate(left)]
+    return [*(r for r in requests if r.clause != last), *left]
 
 
 def _last_plural(split: Sequence[tuple[str, list[_Token]]], speaker: str | None) -> str | None:
