@@ -251,7 +251,7 @@ _TEXTISMS = {
     "teh": "the",
     "hte": "the",
 }
-_MARKUP = re.compile(r"\([^()]*\)|<[^<>]*>")
+_MARKUP = re.compile(r"\([^()]*\)|<[^<>]*>|\[[^\[\]]*\]")
 
 
 @dataclass(frozen=True)
@@ -637,11 +637,15 @@ def _spot_mentions(
             if any(s in taken for s in span):
                 continue
             gram = words[k : k + n]
-            if gram[0] in _NP_END or gram[-1] in _NP_END or not re.fullmatch(r"[a-z0-9]+", gram[0]):
-                continue
+            odd = (
+                gram[0] in _NP_END or gram[-1] in _NP_END or not re.fullmatch(r"[a-z0-9]+", gram[0])
+            )
+            if odd and not (n == 1 and gram[0].endswith("'s")):
+                continue  # (but "door's wide open": the name, then "is")
             if any(w in _PRONOUNS for w in gram):
                 continue
-            text = "_".join(gram)
+            # "buckt onto the table": a slip of a name word outside a noun phrase too
+            text = "_".join(spelled[k : k + n]).removesuffix("'s")
             if text in names:
                 out.append(Mention(k, k + n, " ".join(gram), text, 1.0, "name"))
                 taken.update(span)
@@ -674,7 +678,7 @@ def _spot_mentions(
             taken.add(a)
     loose = [(a, b) for a, b in loose if not any(s in taken for s in range(a, b))]
     if loose and objects:
-        found = matcher.match([" ".join(words[a:b]) for a, b in loose], objects)
+        found = matcher.match([" ".join(spelled[a:b]) for a, b in loose], objects)
         ranked = sorted(zip(loose, found, strict=True), key=lambda p: -float(p[1].score))
         for (a, b), m in ranked:
             if m.object is None or float(m.score) < NAME_THRESHOLD:
@@ -877,6 +881,8 @@ def _matches(phrase: Phrase, tokens: Sequence[_Token], *, limit: int = 64) -> li
                     w = tokens[k - 1] if k > 0 and (not pos or pos[-1] != k - 1) else None
                     if w is not None and not w.is_mention and w.word in ("off", "from"):
                         continue  # "come up off the floor" does not put it on the floor
+                    if w is not None and w.word == "for" and t.word in _SPEAKER:
+                        continue  # "clear that table off for me": for whom, not where
                     binding[e.slot] = t
                 go(ei + 1, k + 1, binding, [*pos, k], n + 1)
                 if e.slot:
@@ -1574,7 +1580,11 @@ def read_instruction(
         if m is not None:
             tokens.append(_Token(m.text, m.object, "" if m.object else m.text, m.options))
             after = words[m.end] if m.end < len(words) else ""
-            if m.object and m.text.endswith("'s") and after in _PLACING | _ADVERBS | {"up"}:
+            if (
+                m.object
+                and m.text.endswith("'s")
+                and (after in _PLACING | _ADVERBS | _POSTURES | {"up"} or after.endswith("ing"))
+            ):
                 tokens.append(_Token("is"))  # "the jacket's up on the shelf": it is
         else:
             tokens.append(_Token(w))
@@ -1839,8 +1849,8 @@ def read_instruction(
         said_of = resolved[2:] if resolved[1:2] and resolved[1].word == "one" else resolved[1:]
         if (
             len(resolved) >= 2
-            and not resolved[0].is_mention
-            and resolved[0].word in ("that", "this", "it", "which")
+            and not clause[0].is_mention
+            and clause[0].word in ("that", "this", "it", "which")
             and said_of
             and not any(t.is_mention for t in said_of)
             and said_of[-1].word != "there"
