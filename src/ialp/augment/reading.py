@@ -1760,7 +1760,8 @@ def read_instruction(
             elif (
                 t.word == "there"
                 and k > 0
-                and clause[k - 1].word in ("over", "to", "out", "of", "from", "in", "back", "up")
+                and clause[k - 1].word
+                in ("over", "to", "out", "of", "off", "from", "in", "back", "up")
                 and place
                 and not _has_destination(clause[k + 1 :])
             ):
