@@ -35,7 +35,7 @@ from __future__ import annotations
 
 import logging
 import re
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, replace
 from functools import lru_cache
 from itertools import pairwise
@@ -1092,123 +1092,108 @@ def _colon_list(tokens: list[_Token], vocabulary: frozenset[str]) -> list[_Token
     return tokens
 
 
-def _its_place(tokens: list[_Token], state: State | None) -> list[_Token]:
+#: A rewrite at one token: ``(tokens, k, out, state)`` -> the tokens standing for
+#: ``tokens[k:k + n]`` and ``n``, or None where it does not apply (``out``: what is written so
+#: far, which it may shorten).
+_Rewrite = Callable[[list[_Token], int, list[_Token], State], tuple[list[_Token], int] | None]
+
+
+def _rewritten(tokens: list[_Token], state: State | None, at: _Rewrite) -> list[_Token]:
+    """``tokens`` with ``at`` applied left to right, where the believed ``state`` is known."""
+    if state is None:
+        return tokens
+    out: list[_Token] = []
+    k = 0
+    while k < len(tokens):
+        done = at(tokens, k, out, state)
+        if done is None:
+            out.append(tokens[k])
+            k += 1
+        else:
+            out += done[0]
+            k += done[1]
+    return out
+
+
+def _place_token(name: str) -> _Token:
+    return _Token(name.replace("_", " "), name)
+
+
+def _its_place(
+    tokens: list[_Token], k: int, out: list[_Token], state: State
+) -> tuple[list[_Token], int] | None:
     """ "Leave the jacket on its stand": the place the believed ``state`` has the thing on
     (or in), where the noun is a word of that place's name."""
-    if state is None:
-        return tokens
-    out: list[_Token] = []
-    k = 0
-    while k < len(tokens):
-        t, n = tokens[k], tokens[k + 1] if k + 1 < len(tokens) else _Token()
-        thing = next(
-            (u.object for u in reversed(out) if u.object or u.word in _CLAUSE_BREAKS), None
-        )
-        if t.word == "its" and not t.is_mention and n.word and not n.is_mention and thing:
-            place = _under(state, thing) or _under(state, thing, "in")
-            if place and n.word in place.split("_"):
-                out.append(_Token(place.replace("_", " "), place))
-                k += 2
-                continue
-        out.append(t)
-        k += 1
-    return out
+    t, n = tokens[k], tokens[k + 1] if k + 1 < len(tokens) else _Token()
+    if t.word != "its" or t.is_mention or not n.word or n.is_mention:
+        return None
+    thing = next((u.object for u in reversed(out) if u.object or u.word in _CLAUSE_BREAKS), None)
+    place = (_under(state, thing) or _under(state, thing, "in")) if thing else None
+    return ([_place_token(place)], 2) if place and n.word in place.split("_") else None
 
 
-def _where_it_was(tokens: list[_Token], state: State | None) -> list[_Token]:
+_USED_TO_BE = (["used", "to", "be"], ["was"], ["had", "been"])
+
+
+def _where_it_was(
+    tokens: list[_Token], k: int, out: list[_Token], state: State
+) -> tuple[list[_Token], int] | None:
     """ "Put the paper box where the book used to be": on what the believed ``state`` (the
     state before any of the instruction is done) has the book on."""
-    if state is None:
-        return tokens
-    out: list[_Token] = []
-    k = 0
-    while k < len(tokens):
-        t = tokens[k]
-        rest = [u.word for u in tokens[k + 2 : k + 5]]
-        thing = tokens[k + 1].object if k + 1 < len(tokens) else None
-        if t.word == "where" and not t.is_mention and thing:
-            n = next(
-                (
-                    len(p)
-                    for p in (["used", "to", "be"], ["was"], ["had", "been"])
-                    if rest[: len(p)] == p
-                ),
-                0,
-            )
-            place = _under(state, thing) or _under(state, thing, "in")
-            if n and place:
-                into = place != _under(state, thing)
-                out += [_Token("in" if into else "on"), _Token(place.replace("_", " "), place)]
-                k += 2 + n
-                continue
-        out.append(t)
-        k += 1
-    return out
+    thing = tokens[k + 1].object if k + 1 < len(tokens) else None
+    if tokens[k].word != "where" or tokens[k].is_mention or not thing:
+        return None
+    rest = [u.word for u in tokens[k + 2 : k + 5]]
+    n = next((len(p) for p in _USED_TO_BE if rest[: len(p)] == p), 0)
+    on = _under(state, thing)
+    place = on or _under(state, thing, "in")
+    if not n or not place:
+        return None
+    return [_Token("on" if on else "in"), _place_token(place)], 2 + n
 
 
-def _whatever_is_in(tokens: list[_Token], state: State | None) -> list[_Token]:
+def _whatever_is_in(
+    tokens: list[_Token], k: int, out: list[_Token], state: State
+) -> tuple[list[_Token], int] | None:
     """ "Take whatever is in the drawer to the door": the one thing the believed ``state``
     has in (or on) it."""
-    if state is None:
-        return tokens
-    out: list[_Token] = []
-    k = 0
-    while k < len(tokens):
-        t = tokens[k]
-        nxt = tokens[k + 1 : k + 4]
-        if not t.is_mention and t.word in ("whatever", "whatever's", "what's") and len(nxt) >= 2:
-            skip = 1 if nxt[0].word in ("is", "'s", "was") else 0
-            if t.word.endswith("'s"):
-                skip = 0
-            if (
-                len(nxt) > skip + 1
-                and nxt[skip].word in ("in", "on", "inside")
-                and nxt[skip + 1].object
-            ):
-                pred = "on" if nxt[skip].word == "on" else "in"
-                holder = nxt[skip + 1].object
-                inside = [
-                    a.args[0]
-                    for a in state.atoms
-                    if a.predicate == pred and len(a.args) == 2 and a.args[1] == holder
-                ]
-                if len(inside) == 1:
-                    out.append(_Token(inside[0].replace("_", " "), inside[0]))
-                    k += skip + 3
-                    continue
-        out.append(t)
-        k += 1
-    return out
+    t, nxt = tokens[k], tokens[k + 1 : k + 4]
+    if t.is_mention or t.word not in ("whatever", "whatever's", "what's") or len(nxt) < 2:
+        return None
+    skip = 1 if nxt[0].word in ("is", "'s", "was") and not t.word.endswith("'s") else 0
+    if len(nxt) <= skip + 1 or nxt[skip].word not in ("in", "on", "inside"):
+        return None
+    holder = nxt[skip + 1].object
+    pred = "on" if nxt[skip].word == "on" else "in"
+    inside = [
+        a.args[0]
+        for a in state.atoms
+        if a.predicate == pred and len(a.args) == 2 and a.args[1] == holder
+    ]
+    return ([_place_token(inside[0])], skip + 3) if holder and len(inside) == 1 else None
 
 
-def _the_one_under(tokens: list[_Token], state: State | None) -> list[_Token]:
+def _the_one_under(
+    tokens: list[_Token], k: int, out: list[_Token], state: State
+) -> tuple[list[_Token], int] | None:
     """ "not the one the book is on": the thing the believed ``state`` has the book on (or
     in), when there is exactly one."""
-    if state is None:
-        return tokens
-    out: list[_Token] = []
-    k = 0
-    while k < len(tokens):
-        t = tokens[k]
-        nxt = tokens[k + 1 : k + 4]
-        if (
-            not t.is_mention
-            and t.word == "one"
-            and len(nxt) == 3
-            and nxt[0].object
-            and nxt[1].word in ("is", "'s", "was", "sits", "stands", "lies")
-            and nxt[2].word in ("on", "in")
-        ):
-            under = _under(state, nxt[0].object, nxt[2].word)
-            if under is not None:
-                if out and not out[-1].is_mention and out[-1].word in _DETERMINERS:
-                    out.pop()  # "the one ...": the thing itself
-                out.append(_Token(under.replace("_", " "), under))
-                k += 4
-                continue
-        out.append(t)
-        k += 1
-    return out
+    t, nxt = tokens[k], tokens[k + 1 : k + 4]
+    if (
+        t.is_mention
+        or t.word != "one"
+        or len(nxt) != 3
+        or not nxt[0].object
+        or nxt[1].word not in ("is", "'s", "was", "sits", "stands", "lies")
+        or nxt[2].word not in ("on", "in")
+    ):
+        return None
+    under = _under(state, nxt[0].object, nxt[2].word)
+    if under is None:
+        return None
+    if out and not out[-1].is_mention and out[-1].word in _DETERMINERS:
+        out.pop()  # "the one ...": the thing itself
+    return [_place_token(under)], 4
 
 
 _BESIDE = frozenset({"next", "beside", "alongside", "with", "by", "near"})
@@ -1590,8 +1575,8 @@ def read_instruction(
             tokens.append(_Token(w))
         spans.append(k)
     tokens = _colon_list(_beside_place(tokens, state), vocabulary)
-    tokens = _the_one_under(_where_it_was(_its_place(tokens, state), state), state)
-    tokens = _whatever_is_in(tokens, state)
+    for rewrite in (_its_place, _where_it_was, _the_one_under, _whatever_is_in):
+        tokens = _rewritten(tokens, state, rewrite)
     tokens = _everything_else(tokens, objects, domain)
     tokens = _same(tokens, objects, domain)
     known_objects = {m.object for m in mentions}
