@@ -405,11 +405,20 @@ def cmd_bench_goals(args: argparse.Namespace, out: Console) -> int:
         write_goal_bench,
     )
 
+    items_path = Path(args.items) if args.items else None
+    if args.rescore:
+        from ialp.bench.goals import rescore_goal_bench
+
+        for folder, (model, outcomes, _) in rescore_goal_bench(
+            Path(args.rescore), items_path=items_path
+        ).items():
+            out.print(markdown_table(outcomes, model=model))
+            out.print(f"rewritten: {folder / 'goals.md'}, {folder / 'goals.jsonl'}")
+        return 0
     methods = args.methods or list(GOAL_METHODS)
     for m in methods:
         if m not in GOAL_METHODS:
             raise UnknownNameError("goal method", m, GOAL_METHODS)
-    items_path = Path(args.items) if args.items else None
     from ialp.bench.goals import SPLITS
 
     splits = args.splits or list(SPLITS)
@@ -631,9 +640,15 @@ def register(sub: argparse._SubParsersAction, bsub: argparse._SubParsersAction) 
     b.add_argument(
         "--splits",
         nargs="*",
-        help="dev, held-out, blind (default: all; tune on dev only)",
+        help="dev, held-out (default: both; tune on dev only)",
     )
     b.add_argument("--out", default="runs/bench", help="output folder")
+    b.add_argument(
+        "--rescore",
+        metavar="DIR",
+        help="judge the goals stored under DIR (goals.jsonl of an earlier run) again with "
+        "today's rules, rewriting its tables; runs no model",
+    )
     add_llm_options(b)
     b.set_defaults(func=cmd_bench_goals)
 

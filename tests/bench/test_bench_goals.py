@@ -125,3 +125,36 @@ def test_goals_are_judged_by_meaning_not_by_atoms(tmp_path):
     assert not equivalent(g("(not (on book bookshelf))"), g("(on book bookshelf)"))
     assert equivalent(g("(and (at user) (holding book))"), g("(and (holding book) (at user))"))
     assert not equivalent(g("(holding book)"), g("(and (holding book) (at user))"))
+
+
+def test_stored_goals_are_judged_again_in_the_states_the_task_can_be_in(tmp_path):
+    """A thing has one support, so "on the white table" means "moved from the black table to
+    the white one"; --rescore rejudges a stored run without a model."""
+    from ialp.bench.goals import GoalOutcome, judge, rescore_goal_bench
+
+    p = tmp_path / "items.toml"
+    moved = "(and (on book white_table) (not (on book black_table)))"
+    p.write_text(ITEMS.replace('goal = "(on book bookshelf)"', f'goal = "{moved}"'))
+    _, items = load_goal_items(p)
+    assert str(items[0].core) == "(on book white_table)" and not items[0].outside_templates
+
+    def g(text):
+        from ialp.pddl.text import parse_goal
+
+        scene, _ = load_goal_items(p)
+        return parse_goal(text, scene.domain, scene.objects)
+
+    assert judge(g("(on book white_table)"), items[0]) == (True, False)
+    assert judge(g(moved), items[0]) == (True, True)
+    assert judge(g("(not (on book black_table))"), items[0]) == (False, False)
+    old = GoalOutcome(
+        "read", "dev", items[0].instruction, moved, "(on book white_table)", False, 1, 0.1
+    )
+    write_goal_bench([old], tmp_path / "run" / "m", model="m")
+    ((model, outcomes, _),) = rescore_goal_bench(tmp_path / "run", items_path=p).values()
+    assert model == "m" and outcomes[0].correct and not outcomes[0].correct_strict
+    assert "dev 0/1" in (tmp_path / "run" / "m" / "goals.md").read_text()  # strict line
+    lost = GoalOutcome("read", "dev", "Fetch the moon.", moved, None, False, 1, 0.1)
+    write_goal_bench([lost], tmp_path / "run" / "m", model="m")
+    with pytest.raises(ConfigError, match=r"no item has the instruction 'Fetch the moon\.'"):
+        rescore_goal_bench(tmp_path / "run", items_path=p)

@@ -5,7 +5,11 @@ the goal it asks for. For each goal method (:data:`ialp.augment.goal.GOAL_METHOD
 augmentation runs on the symbolic world's first observation: the LLM extracts the objects, the
 matcher grounds them, and the goal is generated (``generate``) or chosen by scoring
 (``score``, ``score-pmi``). A goal is correct when it means the same as the gold goal: both
-hold in exactly the same states (:func:`ialp.pddl.logic.equivalent`). An item may change the
+hold in exactly the same states (:func:`ialp.pddl.logic.equivalent`) among those the task can
+be in, the states that keep the domain's proved invariants (:mod:`ialp.pddl.invariants`: in
+the room a thing has at most one support or holder, so "(on x b)" and "(and (on x b) (not
+(on x a)))" mean the same). ``correct_strict`` keeps the older, stricter judgement over every
+truth assignment. An item may change the
 scene's initial state (``init_add``/``init_remove``), so that closing, letting go and the like
 can be asked for. The items are split into those anyone looked at while choosing a method
 (``dev``) and those written beforehand and kept apart (``held-out``); the table reports both.
@@ -18,7 +22,7 @@ import statistics
 import time
 import tomllib
 from collections.abc import Callable, Sequence
-from dataclasses import asdict, dataclass, replace
+from dataclasses import asdict, dataclass, field, fields, replace
 from importlib import resources
 from pathlib import Path
 
@@ -27,6 +31,7 @@ from ialp.augment.goal import GOAL_METHODS
 from ialp.bench.stats import wilson
 from ialp.errors import ConfigError, IalpError, UnknownNameError
 from ialp.llm import Backend
+from ialp.pddl.invariants import Invariants, invariants
 from ialp.pddl.logic import And, Atom, Formula, equivalent, holds
 from ialp.pddl.model import State
 from ialp.pddl.text import parse_goal
@@ -37,9 +42,11 @@ __all__ = [
     "GoalItem",
     "GoalOutcome",
     "RelationOutcome",
+    "judge",
     "load_goal_items",
     "markdown_table",
     "relation_table",
+    "rescore_goal_bench",
     "run_goal_bench",
     "run_relation_bench",
     "write_goal_bench",
@@ -106,12 +113,16 @@ class GoalItem:
     kind: str = "paraphrase"
     relations: tuple[Atom, ...] = ()  # what the instruction states holds now
     missing: str = ""  # a word the alert must name (goal None)
+    #: the goal without the conjuncts the rest implies in the task's states (see ``correct``)
+    core: Formula | None = None
+    #: the proved invariants that hold in the item's initial state (see :func:`judge`)
+    invariants: Invariants | None = field(default=None, compare=False, repr=False)
 
     @property
     def outside_templates(self) -> bool:
-        """The goal is neither one atom nor "carry X to Y": the shapes the candidate goals of
-        ``score``/``score-pmi`` cannot produce."""
-        g = self.goal
+        """The goal means neither one atom nor "carry X to Y" (judged on :attr:`core`): the
+        shapes the candidate goals of ``score``/``score-pmi`` cannot produce."""
+        g = self.core if self.core is not None else self.goal
         if g is None or isinstance(g, Atom):
             return False
         parts = getattr(g, "args", ())
@@ -140,6 +151,7 @@ class GoalOutcome:
     relations_right: int = 0  # of them, believed true after the first step
     alert_expected: bool = False
     alerted: bool = False
+    correct_strict: bool = False  # the same over every truth assignment (no invariants)
 
 
 def _read_file(path: Path | None, name: str) -> tuple[str, str]:
@@ -193,6 +205,7 @@ def _items(data: dict, scene: Task, where: str, split: str | None) -> list[GoalI
         return out
 
     items = []
+    everywhere = invariants(scene.domain, scene.objects)
     for i, raw in enumerate(data.get("item", []), 1):
         unknown = set(raw) - _FIELDS
         if unknown:
@@ -233,10 +246,48 @@ def _items(data: dict, scene: Task, where: str, split: str | None) -> list[GoalI
         for r in relations:
             if r not in (init or scene.init).atoms:
                 raise ConfigError(f"{where}: item {i}: relation {r} is not so in the scene")
+        inv = everywhere.holding_in((init or scene.init).atoms)
         items.append(
-            GoalItem(item_split, instruction.strip(), goal, init, kind, relations, missing or "")
+            GoalItem(
+                item_split,
+                instruction.strip(),
+                goal,
+                init,
+                kind,
+                relations,
+                missing or "",
+                core=None if goal is None else _core(goal, inv),
+                invariants=inv,
+            )
         )
     return items
+
+
+def _core(goal: Formula, inv: Invariants) -> Formula:
+    """``goal`` without the conjuncts that the others imply in the states ``inv`` admits."""
+    if not isinstance(goal, And):
+        return goal
+    parts = list(goal.args)
+    for c in list(parts):
+        rest = [p for p in parts if p is not c]
+        if rest and equivalent(_and(rest), goal, admissible=inv.admits):
+            parts = rest
+    return _and(parts)
+
+
+def _and(parts: Sequence[Formula]) -> Formula:
+    return parts[0] if len(parts) == 1 else And(tuple(parts))
+
+
+def judge(goal: Formula | None, item: GoalItem) -> tuple[bool, bool]:
+    """Whether ``goal`` means the item's gold goal: in the states the domain's invariants
+    allow (as they hold in the item's initial state), and over every truth assignment."""
+    if goal is None or item.goal is None:
+        return False, False
+    strict = equivalent(goal, item.goal)
+    if strict or item.invariants is None:
+        return strict, strict
+    return equivalent(goal, item.goal, admissible=item.invariants.admits), False
 
 
 def run_goal_bench(
@@ -274,9 +325,9 @@ def run_goal_bench(
             alerted = built.context is None
             error = built.goal_error or aug.ep.goal_error
             if item.goal is None:
-                correct = alerted and item.missing.lower() in error.lower()
+                correct = strict = alerted and item.missing.lower() in error.lower()
             else:
-                correct = goal is not None and equivalent(goal, item.goal)
+                correct, strict = judge(goal, item)
             believed = {f.atom for f in built.facts if f.value}
             out.append(
                 GoalOutcome(
@@ -295,6 +346,7 @@ def run_goal_bench(
                     relations_right=sum(r in believed for r in item.relations),
                     alert_expected=item.goal is None,
                     alerted=alerted,
+                    correct_strict=strict,
                 )
             )
             if progress:
@@ -335,6 +387,20 @@ def markdown_table(outcomes: Sequence[GoalOutcome], *, model: str = "") -> str:
             f"| {method} | {' | '.join(cells)} | {outside} | {rel} | {alerts} | {calls:.1f} "
             f"| {secs:.2f} |"
         )
+    strict = [
+        f"{method}: "
+        + ", ".join(
+            f"{s} {sum(o.correct_strict for o in sel)}/{len(sel)}"
+            for s in splits
+            for sel in [[o for o in outcomes if o.method == method and o.split == s]]
+        )
+        for method in dict.fromkeys(o.method for o in outcomes)
+    ]
+    lines += [
+        "",
+        "Judged over every truth assignment instead (ignoring the domain's invariants, so "
+        "'(on x b)' differs from '(and (on x b) (not (on x a)))'): " + "; ".join(strict) + ".",
+    ]
     lines += ["", "By kind (all splits):", "", "| method | " + " | ".join(KINDS) + " |"]
     lines.append("|---|" + "---|" * len(KINDS))
     for method in dict.fromkeys(o.method for o in outcomes):
@@ -427,6 +493,73 @@ def relation_table(outcomes: Sequence[RelationOutcome], *, model: str = "") -> s
             f"{sum(o.true_atoms for o in sel)} | |"
         )
     return "\n".join(lines) + "\n"
+
+
+def rescore_goal_bench(
+    run_dir: Path, *, items_path: Path | None = None
+) -> dict[Path, tuple[str, list[GoalOutcome], list[RelationOutcome]]]:
+    """Judge again the goals stored in every ``goals.jsonl`` under ``run_dir`` with today's
+    rules (:func:`judge`), each record's item found by its instruction in the item files
+    (its split deciding between twins), and rewrite its ``goals.jsonl`` and ``goals.md``. Returns, per folder, the model
+    and the outcomes. Nothing is rerun: the goals are the ones the run produced."""
+    scene, items = load_goal_items(items_path)
+    by_text: dict[str, list[GoalItem]] = {}
+    for it in items:
+        by_text.setdefault(it.instruction, []).append(it)
+    names = {f.name for f in fields(GoalOutcome)}
+    found = sorted(Path(run_dir).rglob("goals.jsonl"))
+    if not found:
+        raise ConfigError(f"no goals.jsonl under {run_dir} (written by ialp bench goals)")
+    out = {}
+    for path in found:
+        outcomes, model = [], ""
+        for n, line in enumerate(path.read_text(encoding="utf-8").splitlines(), 1):
+            if not line.strip():
+                continue
+            try:
+                rec = json.loads(line)
+                model = str(rec.get("model", model))
+                old = GoalOutcome(**{k: v for k, v in rec.items() if k in names})
+            except (json.JSONDecodeError, TypeError) as e:
+                raise ConfigError(f"{path}:{n}: not a goal benchmark record ({e})") from None
+            same = by_text.get(old.instruction, [])
+            # a set run as held-out may be dev since: the split decides only between twins
+            item = next((it for it in same if it.split == old.split), same[0] if same else None)
+            if item is None:
+                raise ConfigError(
+                    f"{path}:{n}: no item has the instruction {old.instruction[:60]!r} "
+                    "(were the item files changed?)"
+                )
+            if item.goal is None:
+                outcomes.append(replace(old, correct_strict=old.correct))
+                continue
+            goal = None
+            if old.goal is not None:
+                try:
+                    goal = parse_goal(old.goal, scene.domain, scene.objects)
+                except IalpError as e:
+                    raise ConfigError(f"{path}:{n}: the stored goal does not parse: {e}") from e
+            correct, strict = judge(goal, item)
+            outcomes.append(
+                replace(
+                    old,
+                    gold=str(item.goal),
+                    correct=correct,
+                    correct_strict=strict,
+                    outside_templates=item.outside_templates,
+                )
+            )
+        relations = []
+        rel_path = path.parent / "relations.jsonl"
+        if rel_path.exists():
+            rnames = {f.name for f in fields(RelationOutcome)}
+            for line in rel_path.read_text(encoding="utf-8").splitlines():
+                if line.strip():
+                    rec = {k: v for k, v in json.loads(line).items() if k in rnames}
+                    relations.append(RelationOutcome(**{**rec, "wrong": tuple(rec["wrong"])}))
+        write_goal_bench(outcomes, path.parent, model=model, relations=relations)
+        out[path.parent] = (model, outcomes, relations)
+    return out
 
 
 def write_goal_bench(

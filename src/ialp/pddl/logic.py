@@ -334,12 +334,21 @@ def atoms_of(f: Formula) -> set[Atom]:
     return set()
 
 
-def equivalent(a: Formula, b: Formula, *, max_atoms: int = 18) -> bool:
+def equivalent(
+    a: Formula,
+    b: Formula,
+    *,
+    max_atoms: int = 18,
+    admissible: Callable[[frozenset[Atom]], bool] | None = None,
+) -> bool:
     """Whether two ground formulas hold in exactly the same states (by meaning, not form).
 
     Decided over every truth assignment to the atoms either mentions; ``(and p q)`` equals
-    ``(and q p)``, ``(not (not p))`` equals ``p``, and ``(not p)`` differs from ``p``. Raises
-    ``ValueError`` for formulas with variables or more than ``max_atoms`` atoms together."""
+    ``(and q p)``, ``(not (not p))`` equals ``p``, and ``(not p)`` differs from ``p``. With
+    ``admissible``, only the assignments it accepts count (the set of atoms true in each), for
+    example those the domain's invariants allow (:mod:`ialp.pddl.invariants`): then
+    ``(on x b)`` equals ``(and (on x b) (not (on x a)))``. Raises ``ValueError`` for formulas
+    with variables or more than ``max_atoms`` atoms together."""
     atoms = sorted(atoms_of(a) | atoms_of(b))
     if any(is_variable(t) for atom in atoms for t in atom.args):
         raise ValueError("equivalent() compares ground formulas only")
@@ -347,6 +356,8 @@ def equivalent(a: Formula, b: Formula, *, max_atoms: int = 18) -> bool:
         raise ValueError(f"{len(atoms)} atoms are too many to compare (at most {max_atoms})")
     for mask in range(1 << len(atoms)):
         true = frozenset(x for i, x in enumerate(atoms) if mask >> i & 1)
+        if admissible is not None and not admissible(true):
+            continue
         if holds(a, true) != holds(b, true):
             return False
     return True
