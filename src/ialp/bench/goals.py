@@ -73,7 +73,8 @@ KINDS = ("paraphrase", "new-shape", "two-part", "missing", "steering")
 #: goals_blind11.toml was held out until its first run on 2026-12-15 and is dev since.
 #: goals_blind12.toml was held out until its first run on 2026-12-15 and is dev since.
 #: goals_blind13.toml was held out until its first run on 2026-12-15 and is dev since.
-#: The held-out set is goals_blind14.toml (written blind).
+#: goals_blind14.toml was held out until its first run on 2026-12-15 and is dev since.
+#: The held-out set is goals_blind15.toml (written blind).
 FILES = (
     ("goals.toml", None),
     ("goals_heldout.toml", "dev"),
@@ -90,7 +91,8 @@ FILES = (
     ("goals_blind11.toml", "dev"),
     ("goals_blind12.toml", "dev"),
     ("goals_blind13.toml", "dev"),
-    ("goals_blind14.toml", "held-out"),
+    ("goals_blind14.toml", "dev"),
+    ("goals_blind15.toml", "held-out"),
 )
 _FIELDS = {
     "split",
