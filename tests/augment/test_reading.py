@@ -652,3 +652,42 @@ def test_a_weak_match_that_makes_the_request_impossible_is_named():
 def test_session10_shapes(instruction, gold, add, remove):
     _, g = _goal(instruction, _state(add, remove))
     assert _same(g, gold), (g.text, g.error)
+
+
+@pytest.mark.parametrize(
+    ("instruction", "gold", "add", "remove"),
+    [
+        ("Please relocate the book from the black table to the shelf.",
+         "(on book bookshelf)", [], []),
+        # "next to the pill box" says where the paper box is; "it" stays the paper box
+        ("The paper box is on the wooden table, next to the pill box. Move it to the white "
+         "table.", "(on paper_box white_table)",
+         ["(on pill_box wooden_table)"], ["(in pill_box drawer)"]),
+        ("I'd prefer the book on the white table.", "(on book white_table)", [], []),
+        ("The white table is free. Take the book off the black table and put it over there.",
+         "(and (on book white_table) (not (on book black_table)))", [], []),
+        ("The book fell onto the floor. Pick it up.", "(holding book)",
+         ["(on book floor)"], ["(on book black_table)"]),
+        ("1) book -> shelf\n2) blue bucket -> white table",
+         "(and (on book bookshelf) (on blue_bucket white_table))", [], []),
+        ("To do:\n- book: white table\n- drawer: open",
+         "(and (on book white_table) (opened drawer))", [], []),
+        ("Could the book come off the black table and go onto the shelf?",
+         "(on book bookshelf)", [], []),
+        ("Close the door, then get out of the doorway.",
+         "(and (not (opened door)) (not (at door)))", ["(opened door)", "(at door)"], []),
+        # two words of one verb with a thing between them are another verb
+        ("Get the paper box out of the drawer.", "(holding paper_box)",
+         ["(in paper_box drawer)", "(opened drawer)"], ["(on paper_box wooden_table)"]),
+        ("Open something, the drawer or the door.", "(or (opened door) (opened drawer))", [], []),
+    ],
+)  # fmt: skip
+def test_session11_shapes(instruction, gold, add, remove):
+    """Read in the states the domain allows (a thing has one support): the benchmark's
+    judgement since the invariants."""
+    from ialp.pddl.invariants import invariants
+
+    _, g = _goal(instruction, _state(add, remove))
+    want = parse_goal(gold, SCENE.domain, SCENE.objects)
+    admits = invariants(SCENE.domain, SCENE.objects).admits
+    assert g.goal is not None and equivalent(g.goal, want, admissible=admits), (g.text, g.error)

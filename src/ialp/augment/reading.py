@@ -413,9 +413,23 @@ _DISOWNED = re.compile(
 )
 
 
+def _list_line(m: re.Match[str]) -> str:
+    """A line of a list ("1) jacket -> bookshelf", "- book: white table"), its marker
+    dropped and ready as a note (a line "thing: place" says where the thing goes); the line
+    ends with a newline so that it stays a clause of its own."""
+    line = m[1].strip()
+    note = re.fullmatch(r"([^:]{1,40}?)\s*:\s*(.+)", line)
+    if note:
+        thing, where = note[1], note[2]
+        how = re.match(r"(?:on|onto|in|into|to|at|off|out|open|opened|closed|shut)\b", where)
+        line = f"{thing} {where}" if how else f"{thing} -> {where}"
+    return line + " ;"
+
+
 def _words(text: str) -> list[str]:
     """Lower-case words and clause punctuation (``,`` ``;`` ``.`` ``?`` ``!`` ``:``; a dash
     between words ends a clause too)."""
+    text = re.sub(r"(?m)^[ \t]*(?:\(?\d{1,2}[.)]|[-*\u2022])[ \t]+(.*)$", _list_line, text)
     text = re.sub(r"\s[-\u2013\u2014]+\s|\u2014", " ; ", text)  # a dash between words
     # "jacket -> white table\npaper box -> black table": a line of a note ends its clause
     text = re.sub(r"(?<![\s,;.?!:])[ \t]*\n+\s*", " ; ", text)
@@ -478,9 +492,34 @@ def _words(text: str) -> list[str]:
         text,
         flags=re.IGNORECASE,
     )
+    # "my jacket slipped onto the floor": where it ended up is where it is
+    text = re.sub(
+        r"\b(?:slipped|fell|dropped|rolled|slid|tipped|toppled|tumbled|landed|ended up|got "
+        r"knocked|got dropped|was dropped|was knocked) (?:down )?(on|in)(?:to)?\b",
+        r"is \1",
+        text,
+        flags=re.IGNORECASE,
+    )
+    # "I'd rather have it on the wooden table", "I'd prefer the book on the shelf": a wish
+    text = re.sub(
+        r"\b(?:i'd|i would|we'd|we would) (?:rather|prefer)(?: to)?(?: have| see)?\b",
+        "i'd like",
+        text,
+        flags=re.IGNORECASE,
+    )
     # "... on the black table rather than on the floor": what is not meant is no request
     text = _NOT_MEANT.sub(" ", text)
     text = _NOT_DOING.sub(r"\1 ; ", text)
+    # "the pill box on the shelf, or the paper box on the shelf": one choice, comma or not
+    text = re.sub(r",\s+or\b", " or", text, flags=re.IGNORECASE)
+    # "open something for me, the door or the drawer": the things after the placeholder
+    text = re.sub(
+        r"\b(?:something|one of them|either one|one)(?: for me| for us)?,\s*"
+        r"((?:the|my) [a-z' ]{1,30}? or (?:the|my) [a-z' ]{1,30}?)(?=\s*(?:[,.;!?]|$))",
+        r"\1",
+        text,
+        flags=re.IGNORECASE,
+    )
     # "anywhere but the shelf": one exception, not a clause of its own
     text = re.sub(
         r"\b(any ?where|any place|any [a-z]+) (?:but|other than)\b", r"\1 except", text, flags=re.I
@@ -884,6 +923,20 @@ def _matches(phrase: Phrase, tokens: Sequence[_Token], *, limit: int = 64) -> li
                     if w is not None and w.word == "for" and t.word in _SPEAKER:
                         continue  # "clear that table off for me": for whom, not where
                     binding[e.slot] = t
+                elif (
+                    ei > 0
+                    and pos
+                    and not phrase.elements[ei - 1].slot
+                    and any(
+                        tokens[j].is_mention
+                        and tokens[j].word not in _SPEAKER
+                        and tokens[j].word not in _PRONOUNS
+                        for j in range(pos[-1] + 1, k)
+                    )
+                ):
+                    # two words of one verb ("get out of") with a thing between them are
+                    # another verb ("get the pill box out of the drawer")
+                    continue
                 go(ei + 1, k + 1, binding, [*pos, k], n + 1)
                 if e.slot:
                     binding.pop(e.slot, None)
@@ -911,6 +964,23 @@ def _forms(word: str) -> frozenset[str]:
     return frozenset(out)
 
 
+def _sources(split: Sequence[tuple[str, list[_Token]]]) -> set[str]:
+    """The things named right after "off", "from" or "out of" in the last clause of ``split``
+    that names one (where something is taken from)."""
+    for _, clause in reversed(split):
+        out = {
+            t.object
+            for j, t in enumerate(clause)
+            if t.object and j > 0 and clause[j - 1].word in ("off", "from", "of")
+        }
+        if out:
+            return out
+    return set()
+
+
+#: Words of going that a clause may start with before saying where a thing goes ("... and go
+#: onto the white table", "... and end up on the shelf").
+_GOING = frozenset({"go", "goes", "come", "comes", "end", "ends", "up", "then", "over", "back"})
 _PLACE_WORDS = frozenset({"one", "place", "spot", "surface", "piece"})
 
 
@@ -1252,6 +1322,9 @@ def _beside_place(tokens: list[_Token], state: State | None) -> list[_Token]:
         k += 1
         if not (t.object and len(out) >= 2 and out[-2].word in _PLACING):
             continue
+        start = max((i for i, u in enumerate(out) if u.word in (".", "!", "?", ";")), default=-1)
+        if any(not u.is_mention and u.word in _COPULAS for u in out[start + 1 : -2]):
+            continue  # "the paper box is on the table, next to the pill box" says where it is
         j = k + (k < len(tokens) and tokens[k].word == ",")
         if j >= len(tokens) or tokens[j].is_mention or tokens[j].word not in _BESIDE:
             continue
@@ -1751,7 +1824,10 @@ def read_instruction(
                 and not _has_destination(clause[k + 1 :])
             ):
                 # "I'll be at the bookshelf ... bring my pills over there": the place named
-                # last before; "take it back there": back to it
+                # last before; "take it back there": back to it. Where it goes is not where
+                # it was just taken off ("take it off the black one and put it over there")
+                if clause[k - 1].word in ("over", "to", "back", "up", "in"):
+                    place = [o for o in place if o not in _sources(split[:ci])] or place
                 if clause[k - 1].word == "back":
                     resolved.append(_Token("to"))
                 elif clause[k - 1].word == "up":
@@ -2024,16 +2100,18 @@ def read_instruction(
             best = _lent(asks, [previous_verb, thing], resolved, states, admissible)
             if best is not None:
                 borrowed = (*borrowed, f"[verb and thing: {previous_verb.word} {thing.word}]")
+        lead = next((i for i, t in enumerate(resolved) if t.word not in _GOING), len(resolved))
         if (
             best is None
             and thing is not None
-            and len(resolved) > 1
-            and resolved[0].word in ("onto", "into")
-            and resolved[1].is_mention
+            and len(resolved) > lead + 1
+            and resolved[lead].word in ("onto", "into") + (("on",) if lead else ())
+            and resolved[lead + 1].is_mention
             and joint in (*_COORDINATORS, ",")
         ):
-            # "the bucket needs to come up off the floor and onto a table": it moves there
-            best = _lent(asks, [_Token("move"), thing], resolved, states, admissible)
+            # "the bucket needs to come up off the floor and onto a table", "could the box
+            # come off the table and go onto the white one": it moves there
+            best = _lent(asks, [_Token("move"), thing], resolved[lead:], states, admissible)
             if best is not None:
                 borrowed = (*borrowed, f"[thing moved: {thing.word}]")
         # "jacket on the wooden table. drawer open.": a clause of things and prepositions only,
@@ -2057,7 +2135,13 @@ def read_instruction(
             best = _lent(asks, [_Token("have")], resolved, states, admissible)
             if best is not None:
                 borrowed = (*borrowed, "[note: have]")
-        if best is None and fragment and any(t.word == "to" for t in resolved):
+        if (
+            best is None
+            and fragment
+            and any(t.word == "to" for t in resolved)
+            # "..., next to the paper box": where something is, not where it goes
+            and resolved[0].word not in _BESIDE
+        ):
             # "paper box to the black table": a note; "to" says where it goes
             best = _lent(asks, [_Token("take")], resolved, states, admissible)
             if best is not None:
