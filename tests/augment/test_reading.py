@@ -680,6 +680,12 @@ def test_session10_shapes(instruction, gold, add, remove):
         ("Get the paper box out of the drawer.", "(holding paper_box)",
          ["(in paper_box drawer)", "(opened drawer)"], ["(on paper_box wooden_table)"]),
         ("Open something, the drawer or the door.", "(or (opened door) (opened drawer))", [], []),
+        # a clause with a place of its own shares no other
+        ("Book on the white table. And the paper box goes on the shelf.",
+         "(and (on book white_table) (on paper_box bookshelf))", [], []),
+        # a correction inside a note: the thing taken back goes to the place said instead
+        ("Book on the wooden table... hang on, no, on the white table.",
+         "(on book white_table)", [], []),
     ],
 )  # fmt: skip
 def test_session11_shapes(instruction, gold, add, remove):

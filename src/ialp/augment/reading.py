@@ -928,14 +928,12 @@ def _matches(phrase: Phrase, tokens: Sequence[_Token], *, limit: int = 64) -> li
                     and pos
                     and not phrase.elements[ei - 1].slot
                     and any(
-                        tokens[j].is_mention
-                        and tokens[j].word not in _SPEAKER
-                        and tokens[j].word not in _PRONOUNS
+                        tokens[j].is_mention and tokens[j].word not in _SPEAKER
                         for j in range(pos[-1] + 1, k)
                     )
                 ):
                     # two words of one verb ("get out of") with a thing between them are
-                    # another verb ("get the pill box out of the drawer")
+                    # another verb ("get the pill box out of the drawer", "get it out")
                     continue
                 go(ei + 1, k + 1, binding, [*pos, k], n + 1)
                 if e.slot:
@@ -1732,6 +1730,8 @@ def read_instruction(
     alts: tuple[str, str] | None = None  # the things of the last "X or Y"
     was_negated = False  # the last request was a "don't"
     withdrawn = False  # a correction took the last request back
+    corrected: str | None = None  # the thing of the request it took back
+    after_correction = False
     swallowed = -1  # a clause read with the one before ("swap the book and the paper box")
     for ci, (joint, clause) in enumerate(split):
         nxt_joint, nxt = split[ci + 1] if ci + 1 < len(split) else ("", [])
@@ -1763,8 +1763,10 @@ def read_instruction(
             # taken back
             if requests and requests[-1].clause >= ci - 2 and not withdrawn:
                 last_clause = requests[-1].clause
+                corrected = _patient_of(requests[-1], objects)
                 requests = [r for r in requests if r.clause != last_clause]
                 withdrawn = True
+            after_correction = withdrawn
             rest = clause[2:] if clause[0].word == "i" else []
             if not rest:
                 clauses.append(Clause(tuple(t.word for t in clause), ("[correction]",)))
@@ -1781,6 +1783,7 @@ def read_instruction(
                 # "scratch that, I want the book": the thing meant instead, for the request
                 # taken back
                 clause = clause[2:]
+            after_correction = withdrawn  # the clause right after a correction
             withdrawn = False
         if _is_reason(clause):  # why, or what the speaker sees: nothing in it is asked for
             clauses.append(Clause(tuple(t.word for t in clause), ("[reason]",)))
@@ -2018,11 +2021,17 @@ def read_instruction(
         moved_on = nxt_joint == "and" and any(
             t.word in ("onto", "into", "up") for t in nxt[1:3] if not t.is_mention
         )
+        # "book on the white table. And the paper box goes on the shelf": a clause with a
+        # place of its own shares no other
+        own_place = any(
+            not t.is_mention and t.word in _PLACING and u.is_mention for t, u in pairwise(resolved)
+        )
         if (
             (best is None or nxt_joint == "or" or moved_on)
             and (nxt_joint in _COORDINATORS or last > ci + 1)
             and resolved
             and resolved[-1].is_mention
+            and not own_place
             and nxt
             and nxt[0].is_mention
         ):
@@ -2114,6 +2123,26 @@ def read_instruction(
             best = _lent(asks, [_Token("move"), thing], resolved[lead:], states, admissible)
             if best is not None:
                 borrowed = (*borrowed, f"[thing moved: {thing.word}]")
+        if (
+            best is None
+            and after_correction
+            and corrected is not None
+            and len(resolved) == 2
+            and resolved[0].word in _PLACING
+            and resolved[1].is_mention
+            and resolved[1].object != corrected
+        ):
+            # "pill box on the white table... wait, no, on the black table": the thing of the
+            # request taken back goes to the place said instead
+            best = _lent(
+                asks,
+                [_Token("put"), _Token(corrected.replace("_", " "), corrected)],
+                resolved,
+                states,
+                admissible,
+            )
+            if best is not None:
+                borrowed = (*borrowed, f"[corrected: {corrected}]")
         # "jacket on the wooden table. drawer open.": a clause of things and prepositions only,
         # in an instruction that asks something, is a note of what to do
         fragment = (
@@ -2510,6 +2539,19 @@ def _negated(reading: str) -> str:
     if reading.startswith("(not ") and reading.endswith(")"):
         return reading[len("(not ") : -1]
     return f"(not {reading})"
+
+
+def _patient_of(request: Request, objects: Sequence[TypedObject]) -> str | None:
+    """The thing a request acts on: its bound patient, else the first argument of its first
+    reading's first atom."""
+    bound = dict(request.binding).get(PATIENT)
+    if bound:
+        return bound
+    names = {o.name for o in objects}
+    m = re.search(
+        r"\((?:not \()?[a-z_]+ ([a-z0-9_]+)", request.readings[0] if request.readings else ""
+    )
+    return m[1] if m and m[1] in names else None
 
 
 def _lent(
