@@ -74,7 +74,8 @@ KINDS = ("paraphrase", "new-shape", "two-part", "missing", "steering")
 #: goals_blind12.toml was held out until its first run on 2026-12-15 and is dev since.
 #: goals_blind13.toml was held out until its first run on 2026-12-15 and is dev since.
 #: goals_blind14.toml was held out until its first run on 2026-12-15 and is dev since.
-#: The held-out set is goals_blind15.toml (written blind).
+#: goals_blind15.toml was held out until its first run on 2026-12-15 and is dev since.
+#: The held-out set is goals_blind16.toml (written blind).
 FILES = (
     ("goals.toml", None),
     ("goals_heldout.toml", "dev"),
@@ -92,7 +93,8 @@ FILES = (
     ("goals_blind12.toml", "dev"),
     ("goals_blind13.toml", "dev"),
     ("goals_blind14.toml", "dev"),
-    ("goals_blind15.toml", "held-out"),
+    ("goals_blind15.toml", "dev"),
+    ("goals_blind16.toml", "held-out"),
 )
 _FIELDS = {
     "split",
@@ -502,8 +504,9 @@ def rescore_goal_bench(
 ) -> dict[Path, tuple[str, list[GoalOutcome], list[RelationOutcome]]]:
     """Judge again the goals stored in every ``goals.jsonl`` under ``run_dir`` with today's
     rules (:func:`judge`), each record's item found by its instruction in the item files
-    (its split deciding between twins), and rewrite its ``goals.jsonl`` and ``goals.md``. Returns, per folder, the model
-    and the outcomes. Nothing is rerun: the goals are the ones the run produced."""
+    (its split deciding between twins), and rewrite its ``goals.jsonl`` and ``goals.md``.
+    Returns, per folder, the model and the outcomes. Nothing is rerun: the goals are the
+    ones the run produced."""
     scene, items = load_goal_items(items_path)
     by_text: dict[str, list[GoalItem]] = {}
     for it in items:
