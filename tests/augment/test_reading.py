@@ -686,6 +686,35 @@ def test_session10_shapes(instruction, gold, add, remove):
         # a correction inside a note: the thing taken back goes to the place said instead
         ("Book on the wooden table... hang on, no, on the white table.",
          "(on book white_table)", [], []),
+        # "shut away in" says where it is; nothing to shut
+        ("My pill box is locked away in the drawer. Put it on the white table.",
+         "(on pill_box white_table)", [], []),
+        ("Open the door and hang around next to it.", "(and (opened door) (at door))", [], []),
+        ("Bring me the book, the paper box or the jacket.",
+         "(or (and (holding book) (at user)) (and (holding paper_box) (at user))"
+         " (and (holding blue_jacket) (at user)))", [], []),
+        # a sentence that starts with "either": the "and" after its "or" is part of the second
+        ("Either bring me the book, or put it on the shelf and close the door.",
+         "(or (and (holding book) (at user)) (and (on book bookshelf) (not (opened door))))",
+         ["(opened door)"], []),
+        ("Put the book on either the shelf or the white table, and open the door.",
+         "(and (or (on book bookshelf) (on book white_table)) (opened door))", [], []),
+        ("Put the paper box on the shelf along with the book.",
+         "(and (on paper_box bookshelf) (on book bookshelf))", [], []),
+        ("Put the book on the shelf. Leave the paper box alone, it's fine on the wooden table.",
+         "(and (on book bookshelf) (on paper_box wooden_table))", [], []),
+        # "box" ends two names: the one the state has on the wooden table
+        ("Pick up the box on the wooden table.", "(holding paper_box)", [], []),
+        # what the robot holds, and how a door is, said as they are now
+        ("You're holding the book. Put it on the shelf.", "(on book bookshelf)",
+         ["(holding book)"], ["(on book black_table)"]),
+        ("The door has been left open again. Close it.", "(not (opened door))",
+         ["(opened door)"], []),
+        ("Bring me the book - it's on the black table.", "(and (holding book) (at user))",
+         [], []),
+        # a list's subject is no request ("... and the jacket are already done")
+        ("Put the book on the shelf. By the way: the book and the jacket are already done.",
+         "(on book bookshelf)", [], []),
     ],
 )  # fmt: skip
 def test_session11_shapes(instruction, gold, add, remove):
@@ -697,3 +726,22 @@ def test_session11_shapes(instruction, gold, add, remove):
     want = parse_goal(gold, SCENE.domain, SCENE.objects)
     admits = invariants(SCENE.domain, SCENE.objects).admits
     assert g.goal is not None and equivalent(g.goal, want, admissible=admits), (g.text, g.error)
+
+
+@pytest.mark.parametrize(
+    ("instruction", "stated"),
+    [
+        ("The book and the paper box are both sitting on the white table. Open the door.",
+         {"(on book white_table)", "(on paper_box white_table)"}),
+        ("The door's open. Close it.", {"(opened door)"}),
+        ("The drawer has been left open again, shut it.", {"(opened drawer)"}),
+        ("You've still got the book in your gripper. Put it on the shelf.", {"(holding book)"}),
+        ("Bring me my book, it's on the black table.", {"(on book black_table)"}),
+    ],
+)  # fmt: skip
+def test_session11_stated_relations(instruction, stated):
+    """How things are now, as the instruction says: the relations it states (first
+    readings)."""
+    r, _ = _goal(instruction)
+    said = {st.readings[0] for st in r.statements}
+    assert stated <= said, said

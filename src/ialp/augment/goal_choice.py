@@ -353,6 +353,13 @@ def choose_goal(
             left = tuple(x for x in f.args if x != pick.arg)
             chosen[-1] = (left[0] if len(left) == 1 else Or(left), q, who, [])
             continue
+        if req.within and chosen and isinstance(chosen[-1][0], Or):
+            # "either hand it to me, or put it on the table and shut the drawer": the last
+            # alternative has one more part
+            f, q, _, _ = chosen[-1]
+            options = (*f.args[:-1], _conj([f.args[-1], pick]))
+            chosen[-1] = (Or(options), max(q, req.quality), None, [])
+            continue
         if req.alternative and chosen:
             # "on the white table or on the shelf": either will do
             f, q, _, _ = chosen[-1]
@@ -416,10 +423,17 @@ def choose_goal(
             kept.append((f, q, who, alts))
         chosen = [*kept, (pick, req.quality, patient, others)]
     if not chosen:
+        unknown = list(dict.fromkeys(m.text for m in reading.mentions if m.object is None))
+        also = (
+            f"; it also names {', '.join(repr(u) for u in unknown)}, which matches nothing "
+            "the robot sees"
+            if unknown
+            else ""
+        )  # "switch on the lamp": what the robot cannot find may be why
         return GoalReading(
             None,
             "",
-            "no reading of the instruction can be reached: " + "; ".join(failures),
+            "no reading of the instruction can be reached: " + "; ".join(failures) + also,
             rejected=tuple(rejected),
             reading=reading,
         )

@@ -296,6 +296,9 @@ class Request:
     # "pick up the pill box or the book and hold on to it": the same request about the other
     # alternative's thing (readings); each alternative then carries its own
     each: tuple[str, ...] = ()
+    # "either hand it to me, or put it on the table *and* shut the drawer": one more part of
+    # the alternative before, not of the whole goal
+    within: bool = False
 
     def to_dict(self) -> dict[str, Any]:
         return {
@@ -307,6 +310,7 @@ class Request:
             "unknown": list(self.unknown),
             "alternative": self.alternative,
             "each": list(self.each),
+            "within": self.within,
         }
 
 
@@ -413,6 +417,16 @@ _DISOWNED = re.compile(
 )
 
 
+#: Words that only link a thing to where it is ("the book and the box are *both sitting*
+#: on the table").
+_LINKING = frozenset(
+    {"is", "are", "was", "were", "both", "all", "each", "still", "now", "currently", "already",
+     "just", "right", "lying", "sitting", "standing", "resting", "hanging", "kept", "left"}
+)  # fmt: skip
+#: How an openable thing is ("the door's open": it is open).
+_HOW_OPEN = frozenset({"open", "opened", "ajar", "closed", "shut", "wide"})
+
+
 def _list_line(m: re.Match[str]) -> str:
     """A line of a list ("1) jacket -> bookshelf", "- book: white table"), its marker
     dropped and ready as a note (a line "thing: place" says where the thing goes); the line
@@ -499,6 +513,49 @@ def _words(text: str) -> list[str]:
         r"is \1",
         text,
         flags=re.IGNORECASE,
+    )
+    # "my pill case is shut away in the drawer": where it is kept, nothing to shut
+    text = re.sub(
+        r"\b(?:shut|locked|tucked|stashed|put) away (?=in|inside)\b", "", text, flags=re.I
+    )
+    # "hang around beside it": wait there
+    text = re.sub(r"\b(?:hang|stick) (?:around|about|out)\b", "wait", text, flags=re.I)
+    # "shelve it along with the paper box": both
+    text = re.sub(r"\b(?:along|together) with\b|\bas well as\b", "and", text, flags=re.I)
+    # "don't move the paper box, it's fine on the wooden table", "bring me my book - it's on
+    # the black table": where it is
+    text = re.sub(
+        r"\bit's (?:(?:fine|ok|okay|good|happy|alright|all right|perfect|better|still|now|"
+        r"already|currently|just|sitting|lying|standing) )?(?=(?:on|in|inside|where|up|down|"
+        r"over|out|back)\b)",
+        "it is ",
+        text,
+        flags=re.I,
+    )
+    # "the door has been left open again": how it is now, not a wish
+    text = re.sub(
+        r"\b(?:has|have|had) been (?:left )?(open|opened|shut|closed)\b|\bwas left (open|shut|"
+        r"closed)\b",
+        lambda m: "is " + (m[1] or m[2]),
+        text,
+        flags=re.I,
+    )
+    # "you're holding the book", "you've still got the book in your gripper": what the robot
+    # holds now, not a request
+    text = re.sub(
+        r"(?<!whatever )(?<!what )\byou(?:'re| are)(?: still| already| now)? (?:holding|carrying) "
+        r"((?:the |my |your |that |this )[a-z' ]{1,30}?)"
+        r"(?=\s*(?:[,.;!?]|$|\band\b|\bso\b|\bbut\b))",
+        r"\1 is in your gripper",
+        text,
+        flags=re.I,
+    )
+    text = re.sub(
+        r"\byou(?:'ve| have)(?: still| already)? got ((?:the |my |your |that |this )?"
+        r"[a-z' ]{1,30}?) in your (gripper|hand|hands|grip|arms)\b",
+        r"\1 is in your \2",
+        text,
+        flags=re.I,
     )
     # "I'd rather have it on the wooden table", "I'd prefer the book on the shelf": a wish
     text = re.sub(
@@ -1264,6 +1321,31 @@ def _the_one_under(
     return [_place_token(under)], 4
 
 
+def _located(
+    tokens: list[_Token], k: int, out: list[_Token], state: State
+) -> tuple[list[_Token], int] | None:
+    """ "the box on the wooden table", where "box" ends two names: the one the believed
+    ``state`` has there (when exactly one is)."""
+    t = tokens[k]
+    if not t.object or " " in t.word or k + 2 >= len(tokens):
+        return None
+    prep, y = tokens[k + 1], tokens[k + 2]
+    if prep.is_mention or prep.word not in ("on", "in") or not y.object:
+        return None
+    word = t.word
+
+    def named(o: str) -> bool:
+        return o == word or o.endswith("_" + word)
+
+    if not named(t.object):
+        return None
+    there = {a.args[0] for a in state.atoms if a.predicate == prep.word and a.args[1] == y.object}
+    here = [o for o in there if named(o)]
+    if len(here) != 1 or here[0] == t.object:
+        return None
+    return [_Token(t.word, here[0])], 1
+
+
 _BESIDE = frozenset({"next", "beside", "alongside", "with", "by", "near"})
 
 
@@ -1639,14 +1721,17 @@ def read_instruction(
             if (
                 m.object
                 and m.text.endswith("'s")
-                and (after in _PLACING | _ADVERBS | _POSTURES | {"up"} or after.endswith("ing"))
+                and (
+                    after in _PLACING | _ADVERBS | _POSTURES | _HOW_OPEN | {"up"}
+                    or after.endswith("ing")
+                )
             ):
                 tokens.append(_Token("is"))  # "the jacket's up on the shelf": it is
         else:
             tokens.append(_Token(w))
         spans.append(k)
     tokens = _colon_list(_beside_place(tokens, state), vocabulary)
-    for rewrite in (_its_place, _where_it_was, _the_one_under, _whatever_is_in):
+    for rewrite in (_its_place, _where_it_was, _the_one_under, _whatever_is_in, _located):
         tokens = _rewritten(tokens, state, rewrite)
     tokens = _everything_else(tokens, objects, domain)
     tokens = _same(tokens, objects, domain)
@@ -1727,6 +1812,7 @@ def read_instruction(
     sentence = 0  # sentences so far: an alternative ("or") joins a request of the same one
     asked_in = -1  # the sentence of the last request
     either = False  # an "or" is waiting for its request ("or, if you can't, bring me ...")
+    either_said = False  # the sentence said "either": its "or" governs what follows it
     alts: tuple[str, str] | None = None  # the things of the last "X or Y"
     was_negated = False  # the last request was a "don't"
     withdrawn = False  # a correction took the last request back
@@ -1741,7 +1827,13 @@ def read_instruction(
         if joint in (".", "?", "!"):
             sentence += 1
             either, alts = False, None
-        either = either or joint == "or"
+        either = either or joint == "or" or (joint == "," and _list_or(split, ci))
+        if joint in (".", "?", "!") or ci == 0:
+            either_said = False
+        # "Either hand it to me, or ...": a sentence that starts with a choice of requests
+        either_said = either_said or (
+            bool(clause) and not clause[0].is_mention and clause[0].word == "either"
+        )
         if ci > 0:
             seen.extend(t.object for t in split[ci - 1][1] if t.object)
         pair_at = next((k for k in sorted(pairs, reverse=True) if k < ci), None)
@@ -2068,11 +2160,20 @@ def read_instruction(
             and resolved[0].is_mention
             and resolved[1].word in ("open", "closed", "shut")
         )  # "drawer open": a note of how it should be (below), not the request before again
+        # "note: the book and the jacket are already done": the subject of what the next
+        # clause says, not the request before again
+        subject = (
+            nxt_joint in _COORDINATORS
+            and bool(resolved)
+            and all(t.is_mention for t in resolved)
+            and any(not t.is_mention and t.word in _COPULAS for t in nxt[1:3])
+        )
         if (
             best is None
             and previous is not None
             and (joint not in (".", "?", "!") or again)
             and not how
+            and not subject
         ):
             # "... and the door", "... and the box onto the black table": a clause that is
             # only noun phrases repeats the request before it with its own objects (in the
@@ -2088,6 +2189,8 @@ def read_instruction(
             and resolved
             and resolved[0].is_mention
             and joint not in (".", "?", "!")
+            # "bring me my book - it's on the black table" says where it is
+            and not any(not t.is_mention and t.word in _COPULAS for t in resolved[1:3])
         ):
             # "I want the bucket on the table and the door open": the verb before, with
             # this clause's words
@@ -2240,6 +2343,14 @@ def read_instruction(
             # "put it on the white table or on the shelf": the second is the first's
             # alternative ("don't drop it or break it" asks for both)
             alternative = either and not negate and asked_in == sentence and bool(requests)
+            within = (
+                not alternative
+                and either_said
+                and joint == "and"
+                and asked_in == sentence
+                and bool(requests)
+                and (requests[-1].alternative or requests[-1].within)
+            )
             pat = one.binding.get(PATIENT)
             each: tuple[str, ...] = ()
             if (
@@ -2268,6 +2379,7 @@ def read_instruction(
                     unknown,
                     alternative,
                     each,
+                    within,
                 )
             )
             open_slot = next((k for k, t in one.binding.items() if t.options), None)
@@ -2375,6 +2487,25 @@ def read_instruction(
                     patient = st[2]
                 continue
             statements.append(Statement(ci, st[0], st[1], st[2]))
+            if best is None and st[2] and st[2] != speaker and resolved[0].object == st[2]:
+                # "... the book's on the black one and it stays there": the thing just
+                # described is the one a later "it" means
+                patient = st[2]
+            plural = any(not t.is_mention and t.word in ("are", "were") for t in resolved)
+            back = ci
+            while (
+                plural
+                and st[2]
+                and back > 0
+                and split[back][0] in ("and", ",")
+                and len(split[back - 1][1]) == 1
+                and split[back - 1][1][0].object not in (None, speaker, st[2])
+            ):
+                # "the book and the paper box are on the white table": said of both
+                back -= 1
+                other = split[back][1][0].object or ""
+                readings = tuple(re.sub(r"\b" + re.escape(st[2]) + r"\b", other, r) for r in st[1])
+                statements.append(Statement(back, st[0], readings, other))
     requests = _joint_choice(requests, split, objects)
     if not requests and statements:
         # no verb at all ("book on the bookcase please"): what it describes is what it asks for
@@ -2541,6 +2672,20 @@ def _negated(reading: str) -> str:
     return f"(not {reading})"
 
 
+def _list_or(split: Sequence[tuple[str, list[_Token]]], ci: int) -> bool:
+    """Clause ``ci`` is a middle item of a list of things that ends in "or" ("hand me the
+    pill box, the paper box or the book"): each item is only names."""
+    for j in range(ci, len(split)):
+        joint, clause = split[j]
+        if not clause or not all(t.is_mention for t in clause):
+            return False
+        if j > ci and joint == "or":
+            return True
+        if j > ci and joint != ",":
+            return False
+    return False
+
+
 def _patient_of(request: Request, objects: Sequence[TypedObject]) -> str | None:
     """The thing a request acts on: its bound patient, else the first argument of its first
     reading's first atom."""
@@ -2701,7 +2846,13 @@ def _statements(
             objs = {s: t.object for s, t in m.binding.items()}
             if any(v is None for v in objs.values()):
                 continue  # a statement about something the world lacks says nothing
-            if m.skipped > 2 or m.between:
+            gap = sum(
+                1
+                for a, b in pairwise(m.positions)
+                for k in range(a + 1, b)
+                if tokens[k].word not in _LINKING
+            )  # "X are both sitting on Y": words that only link X to Y do not count
+            if gap > 2 or m.between:
                 continue  # "X ... on Y" with words between is not a description of X
             ends = set(m.phrase.instantiate({s: v or "" for s, v in objs.items()})) & undo
             if request is not None and set(objs.values()) <= bound and len(bound) > 1 and not ends:
