@@ -712,6 +712,9 @@ def test_session10_shapes(instruction, gold, add, remove):
          ["(opened door)"], []),
         ("Bring me the book - it's on the black table.", "(and (holding book) (at user))",
          [], []),
+        # "one of the other tables": not the one named before
+        ("The paper box is on the wooden table. Put it on one of the other two tables.",
+         "(or (on paper_box black_table) (on paper_box white_table))", [], []),
         # a list's subject is no request ("... and the jacket are already done")
         ("Put the book on the shelf. By the way: the book and the jacket are already done.",
          "(on book bookshelf)", [], []),

@@ -703,11 +703,16 @@ def _spot_mentions(
                 obj = None  # "my reading glasses": "reading" is not what the phrase names
             if words[a] in vocabulary and words[a] not in known and e == a + 1:
                 obj = None  # "have a look": a word of the phrases, not a name
+            # "one of the other two tables": the tables are the options, however well the
+            # whole phrase matched
+            chosen = _options(words, a, b, objects) if obj is None else ()
+            if chosen:
+                obj, score, e = chosen[0], 1.0, b
             if obj is None:
                 if words[a] in vocabulary:
                     continue
                 e = b  # an unknown thing: the whole phrase names it
-            options = _options(words, a, e, objects) if obj is not None else ()
+            options = chosen or (_options(words, a, e, objects) if obj is not None else ())
             out.append(Mention(a, e, " ".join(words[a:e]), obj, score, "noun phrase", options))
             taken.update(range(a, e))
     # "take the pill box out ... carry the box to the door": a one-word phrase that is the
@@ -822,11 +827,18 @@ def _options(
         before[-3:-1] in (["one", "of"], ["any", "of"], ["either", "of"]) and before[-1] == "the"
     ):
         return ()
-    if e - a != 1:
+    phrase = list(words[a:e])
+    # "one of the other (two) tables": not the one named before
+    other = bool(phrase) and phrase[0] in ("other", "remaining")
+    phrase = [w for w in phrase[1:] if w not in _COUNTS] if other else phrase
+    if len(phrase) != 1:
         return ()
-    head = words[a]
+    head = phrase[0]
     heads = {head, head[:-1] if head.endswith("s") else head}
     found = tuple(o.name for o in objects if o.name.split("_")[-1] in heads and "_" in o.name)
+    if other:
+        said = " ".join(words[:a])
+        found = tuple(n for n in found if not re.search(rf"\b{n.replace('_', ' ')}\b", said))
     return found if len(found) > 1 else ()
 
 
