@@ -78,12 +78,18 @@ def test_goals_are_equal_in_the_states_the_invariants_allow(task):
 
 
 def test_a_state_with_two_supports_is_named_as_a_violation(task):
-    inv = invariants(task.domain, task.objects)
+    inv = invariants(task.domain, task.objects).holding_in(task.init.atoms)
+    assert [str(g) for g in inv.groups] == [HAND, SUPPORT]
     bad = {Atom("on", ("book", "black_table")), Atom("in", ("book", "drawer"))}
     (v,) = inv.violations(bad)
-    assert "(in book drawer) and (on book black_table)" in v and "for each ?o - item" in v
+    assert v == f"(in book drawer) and (on book black_table): {SUPPORT}"
     assert not inv.admits(bad)
-    assert inv.holding_in(bad).groups == inv.groups[:1]  # only "one thing in hand" is left
+    # from such a start only the weaker groups can be relied on
+    assert [str(g) for g in invariants(task.domain, task.objects).holding_in(bad).groups] == [
+        HAND,
+        "at most one of (on ?o *), (holding ?o) for each ?o - item",
+        "at most one of (in ?o *), (holding ?o) for each ?o - item",
+    ]
 
 
 def test_an_untyped_domain_without_such_actions_has_no_groups():
@@ -92,3 +98,40 @@ def test_an_untyped_domain_without_such_actions_has_no_groups():
         " (:action a :parameters (?x) :precondition (p ?x) :effect (q ?x)))"
     )
     assert mutex_groups(d) == ()
+
+
+@pytest.mark.parametrize(
+    ("domain", "problem", "kept", "false_at_start"),
+    [
+        ("blocksworld", "blocksworld-5",
+         ["at most one of (on ?o *), (ontable ?o), (holding ?o) for each ?o - object"], True),
+        ("gripper", "gripper-4",
+         ["at most one of (at-robby ?o) over all ?o - object",
+          "at most one of (at ?o *), (carry ?o *) for each ?o - object",
+          "at most one of (free ?o), (carry * ?o) for each ?o - object"], True),
+        ("briefcase", "briefcase-3", ["at most one of (is-at ?o) over all ?o - location"], False),
+    ],
+)  # fmt: skip
+def test_groups_the_actions_keep_count_only_where_the_initial_state_has_them(
+    domain, problem, kept, false_at_start
+):
+    """Blocksworld's actions keep "at most one block on anything, on the table or held, over
+    all blocks" too, but its problems start with many blocks on things: only the groups the
+    initial state satisfies are used, and every state reached (depth 8) keeps them."""
+    from pathlib import Path
+
+    from ialp.pddl import load_domain, load_problem
+
+    data = Path(__file__).resolve().parent.parent / "data" / "domains"
+    d = load_domain(data / f"{domain}-domain.pddl")
+    p = load_problem(data / f"{problem}.pddl", d)
+    everywhere = invariants(d, p.objects)
+    assert bool(everywhere.violations(p.init.atoms)) == false_at_start
+    inv = everywhere.holding_in(p.init.atoms)
+    assert [str(g) for g in inv.groups] == kept
+    sem = semantics_for(d, p.objects)
+    frontier, seen = [p.init], {p.init}
+    for _ in range(8):
+        frontier = [s for st in frontier for _, s in sem.successors(st) if s not in seen]
+        seen.update(frontier)
+    assert len(seen) > 50 and all(inv.admits(s.atoms) for s in seen)

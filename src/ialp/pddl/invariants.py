@@ -18,8 +18,9 @@ member of the same set and delete it, or leave every other member false, because
 precondition requires them false or its effect deletes them. Conditional or quantified adds of
 a member are not analysed, and such a group is dropped (sound, not complete).
 
-A proved group holds in every state reachable from an initial state that satisfies it; check
-the initial state with :meth:`Invariants.violations`.
+A proved group holds in every state reachable from an initial state that satisfies it, and
+only then: :meth:`Invariants.holding_in` keeps the groups an initial state satisfies (a group
+may be kept by every action and still be false at the start).
 """
 
 from __future__ import annotations
@@ -229,10 +230,17 @@ def _lca(domain: Domain, types: Iterable[str]) -> str:
     return next(t for t in chains[0] if t in common)
 
 
-@lru_cache(maxsize=32)
 def mutex_groups(domain: Domain) -> tuple[MutexGroup, ...]:
-    """The at-most-one groups of ``domain`` that every action keeps (the largest ones: a
-    proved group's subsets are left out)."""
+    """The strongest at-most-one groups of ``domain`` that every action keeps (a group that
+    another one implies is left out). Each holds in every state reachable from an initial
+    state that satisfies it: see :meth:`Invariants.holding_in`."""
+    return _strongest(domain, _proved(domain))
+
+
+@lru_cache(maxsize=32)
+def _proved(domain: Domain) -> tuple[MutexGroup, ...]:
+    """Every proposed group that every action keeps (weaker ones included: which of them
+    hold depends on the initial state)."""
     changed = [p for p in domain.predicates if p not in domain.static_predicates]
     slots = [
         Slot(p, i, len(domain.predicate(p)))
@@ -268,7 +276,11 @@ def mutex_groups(domain: Domain) -> tuple[MutexGroup, ...]:
                 checker = _Checker(domain, group)
                 if all(checker.keeps(a) for a in domain.actions.values()):
                     proved.append(group)
-    return tuple(g for g in proved if not any(_implies(domain, h, g) for h in proved if h != g))
+    return tuple(proved)
+
+
+def _strongest(domain: Domain, groups: Sequence[MutexGroup]) -> tuple[MutexGroup, ...]:
+    return tuple(g for g in groups if not any(_implies(domain, h, g) for h in groups if h != g))
 
 
 def _overlaps(domain: Domain, a: str, b: str) -> bool:
@@ -332,11 +344,14 @@ class Invariants:
         """The groups that ``atoms`` (an initial state) satisfies: only they hold in every state
         reachable from it."""
         atoms = list(atoms)
-        kept = tuple(g for g in self.groups if replace(self, groups=(g,)).admits(atoms))
-        return replace(self, groups=kept)
+        kept = [g for g in self.groups if replace(self, groups=(g,)).admits(atoms)]
+        return replace(self, groups=_strongest(self.domain, kept))
 
 
 def invariants(domain: Domain, objects: Sequence[TypedObject]) -> Invariants:
-    """The proved groups of ``domain`` (:func:`mutex_groups`) over ``objects``."""
+    """Every proved group of ``domain`` over ``objects`` (weaker ones included); narrow them to
+    those an initial state satisfies with :meth:`Invariants.holding_in` before relying on
+    them: a group the actions keep need not hold at the start (in blocksworld "at most one
+    block on anything" is kept by every action and false in most problems)."""
     types = {o.name: o.type for o in (*domain.constants, *objects)}
-    return Invariants(domain, mutex_groups(domain), types)
+    return Invariants(domain, _proved(domain), types)
