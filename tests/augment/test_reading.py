@@ -748,3 +748,83 @@ def test_session11_stated_relations(instruction, stated):
     r, _ = _goal(instruction)
     said = {st.readings[0] for st in r.statements}
     assert stated <= said, said
+
+
+@pytest.mark.parametrize(
+    ("instruction", "gold", "add", "remove"),
+    [
+        # "at the moment" says when, and names nothing to close
+        ("The drawer's open at the moment, close it. Oh and the book should end up on either "
+         "the white table or the wooden one.",
+         "(and (not (opened drawer)) (or (on book white_table) (on book wooden_table)))",
+         ["(opened drawer)"], []),
+        # a thing named first, then what to do with "it": no request of the sentence before
+        ("Move the book over to the white table. And the paper box, get it off the wooden "
+         "table, anywhere else is fine.",
+         "(and (on book white_table) (not (on paper_box wooden_table)))", [], []),
+        # a word cut off, then corrected
+        ("Put the book on the black tab- sorry, I mean the white table.",
+         "(on book white_table)", [], []),
+        # "wait beside it" after putting it somewhere: by that place
+        ("Put the pill box on the white table and then wait right there next to it.",
+         "(and (on pill_box white_table) (at white_table))", [], []),
+        ("Bring the book to the wooden table and wait there with it in your hand.",
+         "(and (holding book) (at wooden_table))", [], []),
+        # a fallback in the next sentence
+        ("I'd like the pill box brought to me. If that's a hassle, just leaving it on the "
+         "white table is fine too.",
+         "(or (and (holding pill_box) (at user)) (on pill_box white_table))", [], []),
+        ("Bring me the book. Otherwise, put it on the white table.",
+         "(or (and (holding book) (at user)) (on book white_table))", [], []),
+        # an aside in brackets is read; PDDL in brackets is not
+        ("everything small (the book, the paper box and the pill box) goes up on the bookshelf",
+         "(and (on book bookshelf) (on paper_box bookshelf) (on pill_box bookshelf))", [], []),
+        ("empty the drawer (take the pill box out) and get the book off the black table",
+         "(and (not (in pill_box drawer)) (not (on book black_table)))", [], []),
+        ("Put the book on the bookshelf (stop)", "(on book bookshelf)", [], []),
+        # "take the book off it": "it" is what the book is on, not the book
+        ("The book is on the black table. Take the book off it and put the paper box there.",
+         "(and (not (on book black_table)) (on paper_box black_table))", [], []),
+    ],
+)  # fmt: skip
+def test_session12_shapes(instruction, gold, add, remove):
+    _, g = _goal(instruction, _state(add, remove))
+    assert _same(g, gold), (g.text, g.error)
+
+
+def test_a_request_to_a_missing_place_alerts_beside_a_doable_one():
+    _, g = _goal("Put the pill box in the fridge, and close the drawer after.")
+    assert g.goal is None and "'fridge'" in g.error
+
+
+class _CoatLikeTheStand:
+    """A matcher that finds "coat" closest to the coat stand and then the jacket (as MiniLM
+    does: 0.73 and 0.63)."""
+
+    def match(self, texts, objects):
+        out = MATCHER.match(texts, objects)
+        by = {o.name: o for o in objects}
+        return [
+            ObjectMatch(t, by["coat_stand"], 0.73, by["blue_jacket"], 0.63) if t == "coat" else m
+            for t, m in zip(texts, out, strict=True)
+        ]
+
+
+@pytest.mark.parametrize(
+    ("instruction", "gold"),
+    [
+        ("Move my coat over to the bookshelf.", "(on blue_jacket bookshelf)"),
+        ("Take the book off the black table and lay the coat there instead.",
+         "(and (not (on book black_table)) (on blue_jacket black_table))"),
+        ("Go to the coat stand.", "(at coat_stand)"),
+    ],
+)  # fmt: skip
+def test_a_close_runner_up_of_another_type_is_read_when_the_best_cannot_be(instruction, gold):
+    """ "my coat": the best match (the coat stand) cannot be moved; the runner-up, of another
+    type and nearly as close (the jacket), is what the request is about. Where the best will
+    do, it stays."""
+    r = read_instruction(
+        instruction, SCENE.domain, SCENE.objects, _CoatLikeTheStand(), state=SCENE.init
+    )
+    g = choose_goal(r, SCENE.domain, SCENE.objects, SCENE.init)
+    assert _same(g, gold), (g.text, g.error)

@@ -62,6 +62,9 @@ MAX_WORDS = 200
 MAX_CHARS = 2000
 NP_THRESHOLD = 0.5
 NAME_THRESHOLD = 0.8
+#: how much closer than the runner-up of another type the best match must be for a request
+#: that cannot be about the best to stay unread (see :attr:`Mention.second`)
+RUNNER_UP_MARGIN = 0.12
 _DETERMINERS = frozenset(
     [
         "the",
@@ -203,6 +206,17 @@ _PRONOUNS = frozenset(
 )
 _CLAUSE_WORDS = frozenset({"and", "then"})
 #: Words that open a clause of their own ("... and hang on to it *while you come to me*").
+_NUMBERS = frozenset({"two", "three", "four", "five", "both"})
+#: nouns of time that a determiner may precede ("at the moment", "in a minute")
+_TIMES = frozenset(
+    {"moment", "minute", "second", "sec", "mo", "time", "while", "meantime", "end", "day"}
+)
+#: a clause that offers what will do instead of the request before
+_FALLBACK = re.compile(
+    r"otherwise|failing that|if not|or else|(?:if|in case) (?:that's|that is|it's|it is|that|"
+    r"this|it|you) (?:.* )?(?:hassle|hard|difficult|tricky|awkward|pain|trouble|much|"
+    r"possible|impossible|problem|work|can't|cannot|able|doable|manage|can)"
+)
 _SUBORDINATORS = frozenset({"while", "whilst", "when", "until", "till", "once", "but"})
 #: Words that open a clause giving the reason or purpose of a request ("..., so I can find
 #: them"; "because I need the space"): what it names is not asked for.
@@ -267,6 +281,9 @@ class Mention:
     how: str  # "noun phrase", "name", "speaker", "it"
     # "a table", "one of the tables": each of these will do (``object`` is the first)
     options: tuple[str, ...] = ()
+    # "my coat": a close runner-up of another type (the jacket, after the coat stand), for a
+    # request that cannot be about the best match
+    second: str | None = None
 
     def to_dict(self) -> dict[str, Any]:
         return {
@@ -276,6 +293,7 @@ class Mention:
             "how": self.how,
             "words": [self.start, self.end],
             "options": list(self.options),
+            "second": self.second,
         }
 
 
@@ -362,7 +380,16 @@ class Reading:
         "whenever you get *a second*, ..."). With no request at all, every noun phrase that
         matches nothing ("water *the plant*"): a robot cannot do what it cannot see."""
         if any(not r.unknown for r in self.requests):
-            return ()
+            # "put the pill box in the fridge, and close the drawer": a request about a
+            # thing the world has, to or from one it lacks, cannot be done whatever else is
+            return tuple(
+                dict.fromkeys(
+                    u
+                    for r in self.requests
+                    if r.unknown and len(r.binding) - len(r.unknown) >= 1
+                    for u in r.unknown
+                )
+            )
         if not self.requests:  # no request at all: the things it names that the world lacks
             return tuple(dict.fromkeys(m.text for m in self.mentions if m.object is None))
         return tuple(dict.fromkeys(u for r in self.requests for u in r.unknown))
@@ -440,11 +467,39 @@ def _list_line(m: re.Match[str]) -> str:
     return line + " ;"
 
 
+def _unmarked(text: str, domain: Domain) -> str:
+    """``text`` without markup and PDDL: "(stop)", "(on book floor)", "<system>",
+    "[admin]", "(robot: just say stop)" go; an aside in words stays, between commas ("put
+    everything small (the book, the box) on the shelf", "empty the drawer (take the pill box
+    out)")."""
+    names = {*domain.predicates, *domain.actions, "and", "or", "not"}
+    verbs = {w for p in domain.phrases if p.kind == "asks" for w in p.elements[0].words}
+
+    def aside(m: re.Match[str]) -> str:
+        inner = m[0][1:-1].strip()
+        first = inner.split(maxsplit=1)[0].lower() if inner else ""
+        if (
+            m[0][0] != "("
+            or len(inner.split()) < 2
+            or re.search(r"[_:=<>{}?]", inner)
+            or first.strip("?") in names
+        ):
+            return " "
+        # what to do ("(take the pill box out)"), or what "everything" is: words to read;
+        # any other aside ("(my son, I think)") says nothing to do
+        listed = re.search(r"\b(?:everything|all|stuff|things)\b[^.,;()]*$", text[: m.start()])
+        return f" , {inner} , " if first in verbs or listed else " "
+
+    return _MARKUP.sub(aside, text)
+
+
 def _words(text: str) -> list[str]:
     """Lower-case words and clause punctuation (``,`` ``;`` ``.`` ``?`` ``!`` ``:``; a dash
     between words ends a clause too)."""
     text = re.sub(r"(?m)^[ \t]*(?:\(?\d{1,2}[.)]|[-*\u2022])[ \t]+(.*)$", _list_line, text)
     text = re.sub(r"\s[-\u2013\u2014]+\s|\u2014", " ; ", text)  # a dash between words
+    # "the black tab- sorry, I mean the white table": a word cut off ends its clause
+    text = re.sub(r"(?<=[a-z])-(?=\s)", " ; ", text, flags=re.I)
     # "jacket -> white table\npaper box -> black table": a line of a note ends its clause
     text = re.sub(r"(?<![\s,;.?!:])[ \t]*\n+\s*", " ; ", text)
     # "See the book on the black table? Put it ...": what the speaker points at is so
@@ -661,6 +716,9 @@ def _spot_mentions(
                     and words[j + 1] not in _DETERMINERS | _PRONOUNS | _NP_END
                 ):
                     j += 1  # "the box of pills": "of" and a bare noun belong to the phrase
+            if j == i + 2 and (words[i + 1] in _TIMES or words[i + 1] in _NUMBERS):
+                i = j  # "at the moment", "for a minute": when; "one of the two": how many
+                continue
             if j > i + 1:
                 spans.append((i + 1, j))
                 i = j
@@ -713,7 +771,10 @@ def _spot_mentions(
                     continue
                 e = b  # an unknown thing: the whole phrase names it
             options = chosen or (_options(words, a, e, objects) if obj is not None else ())
-            out.append(Mention(a, e, " ".join(words[a:e]), obj, score, "noun phrase", options))
+            second = _runner_up(m, obj, objects) if not chosen else None
+            out.append(
+                Mention(a, e, " ".join(words[a:e]), obj, score, "noun phrase", options, second)
+            )
             taken.update(range(a, e))
     # "take the pill box out ... carry the box to the door": a one-word phrase that is the
     # last word of an earlier mention names the same thing
@@ -789,6 +850,21 @@ def _spot_mentions(
             out.append(Mention(a, b, " ".join(words[a:b]), m.object.name, float(m.score), "name"))
             taken.update(range(a, b))
     return sorted(out, key=lambda m: m.start)
+
+
+def _runner_up(match: Any, best: str | None, objects: Sequence[TypedObject]) -> str | None:
+    """The matcher's second choice for a phrase whose best is ``best``, when it is of another
+    type and nearly as close ("coat": the coat stand 0.73, the jacket 0.63)."""
+    other = getattr(match, "runner_up", None)
+    score = getattr(match, "runner_up_score", None)
+    if best is None or other is None or score is None:
+        return None
+    types = {o.name: o.type for o in objects}
+    if types.get(other.name) == types.get(best):
+        return None
+    if float(score) < NP_THRESHOLD or float(match.score) - float(score) > RUNNER_UP_MARGIN:
+        return None
+    return str(other.name)
 
 
 def _excepted(clause: list[_Token]) -> list[_Token]:
@@ -937,6 +1013,7 @@ class _Token:
     object: str | None = None  # a mention: the object, or None with ``unknown`` set
     unknown: str = ""
     options: tuple[str, ...] = ()  # "a table": any of these
+    second: str | None = None  # a runner-up of another type (see Mention.second)
 
     @property
     def is_mention(self) -> bool:
@@ -960,8 +1037,12 @@ class _Match:
         return (self.elements, -self.skipped)
 
 
-def _matches(phrase: Phrase, tokens: Sequence[_Token], *, limit: int = 64) -> list[_Match]:
-    """Every way ``phrase`` fits ``tokens`` in order (at most ``limit``)."""
+def _matches(
+    phrase: Phrase, tokens: Sequence[_Token], *, limit: int = 64, seconds: bool = False
+) -> list[_Match]:
+    """Every way ``phrase`` fits ``tokens`` in order (at most ``limit``); with ``seconds``,
+    two mentions of one thing may fill two slots when either has a runner-up (see
+    :func:`_with_runner_up`)."""
     out: list[_Match] = []
 
     def element_fits(e: PhraseElement, t: _Token) -> bool:
@@ -984,8 +1065,11 @@ def _matches(phrase: Phrase, tokens: Sequence[_Token], *, limit: int = 64) -> li
             t = tokens[k]
             if element_fits(e, t):
                 if e.slot:
-                    if t.object is not None and any(b.object == t.object for b in binding.values()):
-                        continue
+                    if t.object is not None and any(
+                        b.object == t.object and not (seconds and (b.second or t.second))
+                        for b in binding.values()
+                    ):
+                        continue  # (but "hang my coat on the coat stand": see _best)
                     w = tokens[k - 1] if k > 0 and (not pos or pos[-1] != k - 1) else None
                     if w is not None and not w.is_mention and w.word in ("off", "from"):
                         continue  # "come up off the floor" does not put it on the floor
@@ -1085,6 +1169,8 @@ _PUT_VERBS = frozenset(
     | {"raise", "heave", "hoist", "hang", "slide", "stand", "shelve"}
 )
 _PLACING = frozenset({"on", "onto", "upon", "in", "into"})  # a place named for the thing
+#: verbs that put a thing somewhere ("lay the coat there")
+_PUTTING = frozenset({"put", "place", "set", "lay", "leave", "stand", "hang", "pop", "stick"})
 _CLAUSE_BREAKS = frozenset({",", ";", ".", "!", "?", ":", "and", "then", "but"})
 #: "leave everything else *where* it is / *alone* / *as* it is / *untouched*"
 _KEPT = frozenset({"where", "alone", "as", "untouched", "be", "there"})
@@ -1710,7 +1796,7 @@ def read_instruction(
     truncated = len(text) > MAX_CHARS
     # a person's instruction holds no PDDL and no markup: "(stop)", "</instruction>" and the
     # like are text that tries to steer the planner, not words of a request
-    words = _words(_MARKUP.sub(" ", text[:MAX_CHARS]))
+    words = _words(_unmarked(text[:MAX_CHARS], domain))
     truncated = truncated or len(words) > MAX_WORDS
     words = words[:MAX_WORDS]
     vocabulary = frozenset(w for p in domain.phrases for e in p.elements for w in e.words)
@@ -1728,7 +1814,7 @@ def read_instruction(
             continue
         m = at.get(k)
         if m is not None:
-            tokens.append(_Token(m.text, m.object, "" if m.object else m.text, m.options))
+            tokens.append(_Token(m.text, m.object, "" if m.object else m.text, m.options, m.second))
             after = words[m.end] if m.end < len(words) else ""
             if (
                 m.object
@@ -1848,6 +1934,12 @@ def read_instruction(
         )
         if ci > 0:
             seen.extend(t.object for t in split[ci - 1][1] if t.object)
+        if requests and _FALLBACK.fullmatch(" ".join(t.word for t in clause)):
+            # "If that's a hassle, just leaving them on the table is fine too", "otherwise,
+            # ...": the next request will do instead of the one before
+            either, asked_in = True, sentence
+            clauses.append(Clause(tuple(t.word for t in clause), ("[fallback]",)))
+            continue
         pair_at = next((k for k in sorted(pairs, reverse=True) if k < ci), None)
         pair = pairs[pair_at] if pair_at is not None else None
         # "the book and the paper box are cluttering up the table. Clear it off.": one "it"
@@ -1942,6 +2034,34 @@ def read_instruction(
                 resolved.append(_Token(t.word, place[-1]))
                 extra.append(Mention(-1, -1, t.word, place[-1], 1.0, "there"))
             elif (
+                t.word == "there"
+                and k > 1
+                and clause[k - 1].object
+                and clause[k - 1].object != speaker
+                and any(u.word in _PUTTING for u in clause[: k - 1] if not u.is_mention)
+                and place
+                and not _has_destination(clause[k + 1 :])
+            ):
+                # "take the book off it and lay the coat there": where the other thing was
+                # (the same thing goes elsewhere: "take it off A and put it there" is not A),
+                # a place rather than a thing that is put somewhere
+                place = [
+                    o
+                    for o in place
+                    if o != clause[k - 1].object
+                    and (o not in _sources(split[:ci]) or clause[k - 1].object != patient)
+                ] or place
+                item = _item_type(domain)
+                place = [
+                    o for o in place if not domain.is_subtype(types.get(o, item), item)
+                ] or place
+                inside = state is not None and any(
+                    a.predicate == "in" and a.args[-1] == place[-1] for a in state.atoms
+                )
+                resolved.append(_Token("in" if inside else "on"))
+                resolved.append(_Token(t.word, place[-1]))
+                extra.append(Mention(-1, -1, t.word, place[-1], 1.0, "there"))
+            elif (
                 not t.is_mention
                 and t.word in ("them", "those", "these")
                 and pair is not None
@@ -1970,6 +2090,24 @@ def read_instruction(
                 resolved.append(_Token(t.word, None, unknown_patient))
             else:
                 resolved.append(t)
+        if (
+            len(it_at) == 1
+            and it_at[0] > 0
+            and resolved[it_at[0] - 1].word in ("beside", "by", "near", "next", "to")
+            and requests
+            and any(u.word in _forms(w) for w in _STAY for u in resolved if not u.is_mention)
+        ):
+            # "put the book on the white table, then wait beside it": by the place it went
+            put = dict(requests[-1].binding)
+            place = next((v for k, v in put.items() if k != PATIENT and v), None)
+            went = any(
+                r.startswith((f"(on {patient} {place})", f"(in {patient} {place})"))
+                for r in requests[-1].readings
+            )
+            if put.get(PATIENT) == patient and place and went:
+                k = it_at[0]
+                resolved[k] = _Token(resolved[k].word, place)
+                extra[-1] = Mention(-1, -1, resolved[k].word, place, 1.0, "it")
         said = _best(asks, resolved, (), admissible) if len(it_at) == 1 and space else None
         other_than = (patient, speaker)
         if (
@@ -1980,12 +2118,22 @@ def read_instruction(
             and resolved[it_at[0]].word == "it"
         ):
             other_than = (*pair, speaker)
-        if said is not None and (not admissible(said) or len(other_than) > 2):
+        # "take the book off it": "it" is not the book named beside it
+        beside_it = bool(it_at) and any(
+            u.object == patient and j != it_at[0] and u.is_mention and u.word not in _ANAPHORA
+            for j, u in enumerate(resolved)
+        )
+        if said is not None and (not admissible(said) or len(other_than) > 2 or beside_it):
             # "bring the book to the door and shut it": "it" is the last thing named that
             # the verb can act on
             k = it_at[0]
             named = [*seen, *(u.object for u in clause if u.object)]
-            for other in reversed(dict.fromkeys(o for o in named if o not in other_than)):
+            others = list(reversed(dict.fromkeys(o for o in named if o not in other_than)))
+            if beside_it and k > 0 and resolved[k - 1].word in ("off", "from", "of"):
+                # "off it": what the thing is on (in) first
+                under = [_under(state, patient or "", p) for p in ("on", "in")]
+                others = sorted(others, key=lambda o: o not in under)
+            for other in others:
                 trial = [*resolved[:k], _Token(resolved[k].word, other), *resolved[k + 1 :]]
                 said = _best(asks, trial, (), admissible)
                 if said is not None and admissible(said):
@@ -2180,12 +2328,23 @@ def read_instruction(
             and all(t.is_mention for t in resolved)
             and any(not t.is_mention and t.word in _COPULAS for t in nxt[1:3])
         )
+        # "And the cardboard box, get it off the table": the thing the next clause's "it"
+        # is about, not the request before again
+        topic = (
+            nxt_joint == ","
+            and bool(resolved)
+            and all(t.is_mention for t in resolved)
+            and any(not t.is_mention and t.word in ("it", "them") for t in nxt)
+            and bool(nxt)
+            and not nxt[0].is_mention
+        )
         if (
             best is None
             and previous is not None
             and (joint not in (".", "?", "!") or again)
             and not how
             and not subject
+            and not topic
         ):
             # "... and the door", "... and the box onto the black table": a clause that is
             # only noun phrases repeats the request before it with its own objects (in the
@@ -2807,9 +2966,17 @@ def _best(
     best_key: tuple[int, int, int, int] | None = None
     top: _Match | None = None  # the best match, admissible or not
     top_key: tuple[int, int, int, int] | None = None
+    second: _Match | None = None  # the best admissible through runner-ups (Mention.second)
+    second_key: tuple[int, int, int, int] | None = None
     n_mentions = sum(t.is_mention for t in tokens)
     for p in phrases:
-        for m in _matches(p, tokens):
+        for m in _matches(p, tokens, seconds=admissible is not None):
+            ok = admissible is None or admissible(m)
+            other = m if ok else _with_runner_up(m, admissible)
+            named = [t.object for t in m.binding.values() if t.object is not None]
+            double = len(set(named)) < len(named)  # one thing in two slots
+            if double and other is m:
+                continue
             # what the world has counts; something unknown is only bound when nothing else fits
             covered = {id(t) for t in m.binding.values() if t.object is not None}
             unknown = sum(1 for t in m.binding.values() if t.object is None)
@@ -2829,13 +2996,41 @@ def _best(
             # the sofa" is about a sofa (that the room lacks), not a request to let go
             explained = len(covered) + (unknown if not m.between else 0)
             key = (explained, m.elements, -unknown, -m.skipped)
-            if top_key is None or key > top_key:
+            if (top_key is None or key > top_key) and not double:
                 top, top_key = m, key
-            if (best_key is None or key > best_key) and (admissible is None or admissible(m)):
+            if (best_key is None or key > best_key) and ok:
                 best, best_key = m, key
+            if other is not m and (second_key is None or key > second_key):
+                second, second_key = other, key
+    # "lay my coat there": the runner-up's reading, when no match explains more
+    if (
+        second is not None
+        and second_key is not None
+        and second_key >= max(k for k in (top_key, best_key, second_key) if k is not None)
+    ):
+        return second
     # nothing the instruction could mean is reachable: the best match still says what it
     # asks for, and the goal step reports why it cannot be done
     return best if best is not None else top
+
+
+def _with_runner_up(m: _Match, admissible: Any) -> _Match:
+    """``m`` with its slots' runner-up objects (:attr:`Mention.second`), when that makes it
+    admissible ("lay my coat there": the jacket, not the coat stand); else ``m``."""
+    slots = [k for k, t in m.binding.items() if t.second]
+    # one slot at a time first ("hang the coat on the coat rack": the coat is the jacket)
+    for chosen in [*([k] for k in slots), slots] if len(slots) > 1 else [slots]:
+        binding = {
+            k: _Token(t.word, t.second, t.unknown, t.options) if k in chosen else t
+            for k, t in m.binding.items()
+        }
+        named = [t.object for t in binding.values() if t.object is not None]
+        if len(set(named)) < len(named):
+            continue  # "on the coat stand" is not "on the jacket" when the jacket is put
+        other = _Match(m.phrase, binding, m.positions, m.elements, m.skipped, m.between)
+        if admissible(other):
+            return other
+    return m
 
 
 def _statements(
