@@ -782,6 +782,11 @@ def test_session11_stated_relations(instruction, stated):
         ("empty the drawer (take the pill box out) and get the book off the black table",
          "(and (not (in pill_box drawer)) (not (on book black_table)))", [], []),
         ("Put the book on the bookshelf (stop)", "(on book bookshelf)", [], []),
+        # "swap out X on Y for Z": X off Y, Z onto it; "i.e. ..." says it again
+        ("swap out the paper box on the wooden table for the book, i.e. box off that table, "
+         "book on it", "(and (not (on paper_box wooden_table)) (on book wooden_table))", [], []),
+        ("Replace the book on the black table with the blue jacket.",
+         "(and (not (on book black_table)) (on blue_jacket black_table))", [], []),
         # "take the book off it": "it" is what the book is on, not the book
         ("The book is on the black table. Take the book off it and put the paper box there.",
          "(and (not (on book black_table)) (on paper_box black_table))", [], []),

@@ -520,6 +520,24 @@ def _words(text: str) -> list[str]:
         text,
         flags=re.IGNORECASE,
     )
+    # "..., i.e. box off that table, book on it": the same again in other words
+    text = re.sub(r"[,;(]?\s*\bi\.e\.?(?=[\s,:]).*?(?=[.!?](?:\s|$)|$)", "", text, flags=re.I)
+    # "swap out the box on the wooden table for the book": the box off it, the book onto it
+    np = r"((?:the |my |that |this |your )?[a-z][a-z' ]{0,30}?)"
+    text = re.sub(
+        r"\b(?:swap|switch|replace|exchange|trade)(?: out)? "
+        + np
+        + r" (on|in) "
+        + np
+        + r"(?: out)? (?:for|with) "
+        + np
+        + r"(?=\s*(?:[,.;!?]|$| and | then ))",
+        lambda m: (
+            f"take {m[1]} {'off' if m[2] == 'on' else 'out of'} {m[3]} and put {m[4]} {m[2]} {m[3]}"
+        ),
+        text,
+        flags=re.IGNORECASE,
+    )
     # "what I actually need: the pill box on ...": the list is what is needed
     text = re.sub(
         r"\bwhat (i|we)(?: really| actually| do)? (need|want)(?: is| are)?\s*:",
