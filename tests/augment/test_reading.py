@@ -787,6 +787,14 @@ def test_session11_stated_relations(instruction, stated):
          "book on it", "(and (not (on paper_box wooden_table)) (on book wooden_table))", [], []),
         ("Replace the book on the black table with the blue jacket.",
          "(and (not (on book black_table)) (on blue_jacket black_table))", [], []),
+        # let go of it after taking it out: out of the drawer, and put down
+        ("get the pill box out of the drawer, set it down anywhere, shut the drawer",
+         "(and (not (in pill_box drawer)) (not (holding pill_box)) (not (opened drawer)))",
+         [], []),
+        # "put it down. Not on the shelf though": still put down
+        ("Take the paper box off the wooden table and put it down. Not on the bookshelf though.",
+         "(and (not (on paper_box wooden_table)) (not (holding paper_box))"
+         " (not (on paper_box bookshelf)))", [], []),
         # "take the book off it": "it" is what the book is on, not the book
         ("The book is on the black table. Take the book off it and put the paper box there.",
          "(and (not (on book black_table)) (on paper_box black_table))", [], []),

@@ -301,6 +301,8 @@ def choose_goal(
     # reading, quality, patient, the request's other readings
     chosen: list[tuple[Formula, float, str | None, list[Formula]]] = []
     failures: list[str] = []
+    # what the robot holds: the predicates the domain's roles say its gripper senses
+    grip = {n for n, r in domain.roles.items() if r.mechanism == "gripper"}
     for req in reading.requests:
         if req.unknown:
             rejected.append((req.phrase, f"names {', '.join(req.unknown)}: not in the scene"))
@@ -327,6 +329,15 @@ def choose_goal(
             else:
                 others.append(f)
         pick = pick if pick is not None else done
+        if isinstance(pick, Atom) and pick.predicate in grip:
+            # "get the pill box out of the drawer, set it down anywhere": where it came from
+            # is what stays asked for when a later request lets go of it
+            for st in reading.statements:
+                if st.clause != req.clause or st.subject not in pick.args:
+                    continue
+                g, _ = space.parse(f"(not {st.readings[0]})")
+                if g is not None and space.reachable(g) and g not in others:
+                    others.append(g)
         if pick is None:
             # a name matched only weakly may be something the room lacks ("my nightstand"
             # is not the drawer): say so
@@ -390,7 +401,14 @@ def choose_goal(
             if _clash(space, f, pick):
                 # "carry the book to the table and hold on to it there": the earlier request
                 # had another reading (carried there) that the later one leaves standing
-                fit = next((g for g in alts if not _clash(space, g, pick)), None)
+                fit = next(
+                    (
+                        g
+                        for g in alts
+                        if not _clash(space, g, pick) and not _placed_elsewhere(g, pick)
+                    ),
+                    None,
+                )
                 if fit is not None:
                     rejected.append((str(f), f"the later {pick} leaves the reading {fit}"))
                     kept.append((fit, q, who, []))
@@ -407,6 +425,8 @@ def choose_goal(
                     or all(_lit_holds(x, space.state) for x in _literals(f))
                 )
                 and (_relocates(f, pick, who) or space.settles(pick, f))
+                # ("put it down. Not on the shelf though": still put down, just not there)
+                and not (_lets_go(f, grip) and all(isinstance(x, Not) for x in _literals(pick)))
             ):
                 rejected.append((str(f), f"the later {pick} says where {who} ends up"))
                 continue
@@ -475,6 +495,12 @@ def _relocates(f: Formula, g: Formula, who: str) -> bool:
     ):
         return False
     return any(isinstance(x, Atom) and len(x.args) == 2 and x.args[0] == who for x in _literals(g))
+
+
+def _lets_go(f: Formula, grip: set[str]) -> bool:
+    """``f`` is "(not (holding X))", ``grip`` the predicates the gripper senses: put it
+    down."""
+    return isinstance(f, Not) and isinstance(f.arg, Atom) and f.arg.predicate in grip
 
 
 def _placed_elsewhere(f: Formula, g: Formula) -> bool:
