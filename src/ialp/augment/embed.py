@@ -188,6 +188,8 @@ class ExactEmbedder:
     """
 
     name = "exact"
+    #: vectors of different calls are not comparable (the matcher then embeds all at once)
+    per_call = True
 
     def __repr__(self) -> str:
         return "ExactEmbedder()"

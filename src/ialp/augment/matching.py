@@ -20,6 +20,17 @@ How a query is compared (in this order):
    with its type ("coat stand (hanger)"); the object's score is the better of the two cosine
    similarities with the query. The type carries meaning the name lacks ("cloth hanger" is
    closest to "coat stand (hanger)", about 0.63, and to nothing else above 0.37).
+5. **wordnet**: a query that matches nothing so far is looked up in WordNet
+   (:mod:`ialp.augment.lexicon`; its head noun, the last word, in its first senses). Each
+   synonym replaces the head ("the blue pail" -> "blue bucket") and is compared as in 4:
+   it needs the threshold when it is a word of the object's name ("bucket"), and the
+   threshold plus :data:`GLOSS_MARGIN` otherwise ("flora" is not the floor). A broader
+   term that is the head noun of an object's name ("carton" -> *box*, the head of "paper
+   box") lets the concept's gloss ("a box made of cardboard") be compared instead: it must
+   reach the threshold plus :data:`GLOSS_MARGIN`, and its best object must have that head
+   noun ("desk" -> *table* fails: its gloss, "a piece of furniture with a writing surface
+   ...", is closest to the drawer). A word WordNet lacks, or one none of whose words fits,
+   stays unmatched.
 """
 
 from __future__ import annotations
@@ -29,11 +40,13 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from ialp.augment.embed import MiniLMEmbedder, TextEmbedder, normalise_name
+from ialp.augment.lexicon import WordNet, default_lexicon
 from ialp.errors import ConfigError
 from ialp.pddl.model import TypedObject
 
 __all__ = [
     "DEFAULT_THRESHOLD",
+    "GLOSS_MARGIN",
     "PRONOUN_ALIASES",
     "ObjectMatch",
     "ObjectMatcher",
@@ -42,6 +55,10 @@ __all__ = [
 
 #: Cosine similarity a match needs by default (all-MiniLM-L6-v2; see the module docstring).
 DEFAULT_THRESHOLD = 0.5
+
+#: How much more than the threshold a gloss needs to match (step 5 of the module docstring):
+#: a gloss is a longer, looser text than a name.
+GLOSS_MARGIN = 0.1
 
 #: Pronouns for the person who gives the instruction, rewritten before embedding.
 PRONOUN_ALIASES: Mapping[str, str] = {
@@ -110,12 +127,15 @@ class ObjectMatcher:
 
     ``embedder=None`` uses all-MiniLM-L6-v2 (loaded on the first match that needs it).
     ``threshold`` is the cosine similarity a match needs; ``aliases`` rewrites normalised
-    queries before embedding (pass ``{}`` to turn the pronoun step off).
+    queries before embedding (pass ``{}`` to turn the pronoun step off); ``lexicon`` gives
+    the synonyms and broader terms of step 5 (default: WordNet, when installed; ``None``
+    turns the step off).
     """
 
     embedder: TextEmbedder | None = None
     threshold: float = DEFAULT_THRESHOLD
     aliases: Mapping[str, str] = field(default_factory=lambda: dict(PRONOUN_ALIASES))
+    lexicon: WordNet | None = field(default_factory=default_lexicon)
 
     def __post_init__(self) -> None:
         if not isinstance(self.threshold, int | float) or not -1.0 <= self.threshold <= 1.0:
@@ -187,12 +207,61 @@ class ObjectMatcher:
     ) -> None:
         import numpy as np
 
+        sims = self._similarities(objects, [t for _, t, _ in pending])
+        for row, (i, text, method) in enumerate(pending):
+            scores = sims[row]
+            order = np.argsort(-scores, kind="stable")
+            best = objects[int(order[0])]
+            best_score = float(scores[order[0]])
+            second = objects[int(order[1])] if len(order) > 1 else None
+            second_score = float(scores[order[1]]) if len(order) > 1 else None
+            ok = best_score >= self.threshold
+            if not ok and method == "embedding" and self.lexicon is not None:
+                found = self._lexicon_match(text, objects)
+                if found is not None:
+                    obj, score, said = found
+                    out[i] = ObjectMatch(
+                        query=queries[i],
+                        object=obj,
+                        score=score,
+                        method="wordnet",
+                        text=said,
+                        embedder=self._embedder().name,
+                        best=obj,
+                        best_score=score,
+                    )
+                    continue
+            out[i] = ObjectMatch(
+                query=queries[i],
+                object=best if ok else None,
+                score=best_score,
+                runner_up=second,
+                runner_up_score=second_score,
+                method=method,
+                text=text,
+                embedder=self._embedder().name,
+                best=best,
+                best_score=best_score,
+                reason=None
+                if ok
+                else (
+                    f"no object is similar enough: the best, {best.name}, scores "
+                    f"{best_score:.3f} < threshold {self.threshold:.3f}"
+                ),
+            )
+
+    def _similarities(self, objects: list[TypedObject], texts: list[str]) -> Any:
+        """Cosine similarities (texts x objects), each object the better of its two
+        descriptions."""
+        import numpy as np
+
         embedder = self._embedder()
         descriptions = [d for o in objects for d in _describe(o)]
-        texts = [t for _, t, _ in pending]
         wanted = [*descriptions, *texts]
         # the same object descriptions come back at every call: embed each text once
         cache = self.__dict__.setdefault("_vectors", {})
+        if getattr(embedder, "per_call", False):
+            cache.clear()  # its vectors compare only within one call
         new = list(dict.fromkeys(t for t in wanted if (embedder.name, t) not in cache))
         if new:
             fresh = embedder.embed(new)
@@ -209,34 +278,40 @@ class ObjectMatcher:
                 del cache[k]
         obj_vecs = vectors[: len(descriptions)].reshape(len(objects), 2, -1)
         query_vecs = vectors[len(descriptions) :]
-        sims = np.einsum("okd,qd->qok", obj_vecs, query_vecs).max(axis=2)  # (queries, objects)
-        sims = np.clip(sims, -1.0, 1.0)  # float rounding can exceed 1 for equal texts
-        for row, (i, text, method) in enumerate(pending):
-            scores = sims[row]
-            order = np.argsort(-scores, kind="stable")
-            best = objects[int(order[0])]
-            best_score = float(scores[order[0]])
-            second = objects[int(order[1])] if len(order) > 1 else None
-            second_score = float(scores[order[1]]) if len(order) > 1 else None
-            ok = best_score >= self.threshold
-            out[i] = ObjectMatch(
-                query=queries[i],
-                object=best if ok else None,
-                score=best_score,
-                runner_up=second,
-                runner_up_score=second_score,
-                method=method,
-                text=text,
-                embedder=embedder.name,
-                best=best,
-                best_score=best_score,
-                reason=None
-                if ok
-                else (
-                    f"no object is similar enough: the best, {best.name}, scores "
-                    f"{best_score:.3f} < threshold {self.threshold:.3f}"
-                ),
-            )
+        sims = np.einsum("okd,qd->qok", obj_vecs, query_vecs).max(axis=2)
+        return np.clip(sims, -1.0, 1.0)  # float rounding can exceed 1 for equal texts
+
+    def _lexicon_match(
+        self, text: str, objects: list[TypedObject]
+    ) -> tuple[TypedObject, float, str] | None:
+        """Step 5 of the module docstring: the object, its score and the text compared."""
+        words = text.split()
+        if self.lexicon is None or not words or not words[-1].isalpha():
+            return None
+        senses = self.lexicon.senses(words[-1])
+        heads = {(normalise_name(o.name) or o.name).split()[-1] for o in objects}
+        tried: list[tuple[str, str | None]] = []  # (text, the head noun its object needs)
+        for sense in senses:
+            tried += [(" ".join([*words[:-1], w]), None) for w in sense.synonyms]
+            tried += [(sense.gloss, h) for h in sense.hypernyms if h in heads and sense.gloss]
+        tried = list(dict.fromkeys(tried))
+        if not tried:
+            return None
+        sims = self._similarities(objects, [t for t, _ in tried])
+        best: tuple[TypedObject, float, str] | None = None
+        for row, (said, head) in enumerate(tried):
+            k = int(sims[row].argmax())
+            score, obj = float(sims[row][k]), objects[k]
+            name = (normalise_name(obj.name) or obj.name).split()
+            if head and name[-1] != head:
+                continue
+            # a synonym that is a word of the name needs the threshold; one that only looks
+            # or sounds like it ("flora", "floor"), or a gloss, needs the margin too
+            shared = head is None and said.split()[-1] in name
+            need = self.threshold + (0.0 if shared else GLOSS_MARGIN)
+            if score >= need and (best is None or score > best[1]):
+                best = (obj, score, said)
+        return best
 
 
 def task_objects(matches: Iterable[ObjectMatch]) -> tuple[TypedObject, ...]:
