@@ -31,3 +31,26 @@ def test_a_now_variable_that_nothing_satisfies_says_so():
     space = GoalSpace(SCENE.domain, SCENE.objects, SCENE.init)
     f, why = space.parse("(not (on ?now white_table))")
     assert f is None and "nothing the robot believes" in why
+
+
+def test_an_any_variable_is_any_object_of_its_type():
+    # "shelve the book" in the room: "(on ?x ?any_shelf)", the one shelf
+    space = GoalSpace(SCENE.domain, SCENE.objects, SCENE.init)
+    f, why = space.parse("(on book ?any_shelf)")
+    assert why == "" and f == _atom("(on book bookshelf)")
+    tables, _ = space.parse("(on book ?any_surface)")  # four surfaces: any of them
+    assert tables == _atom(
+        "(or (on book wooden_table) (on book black_table) (on book white_table) (on book floor))"
+    )
+    none, why = space.parse("(on book ?any_fridge)")
+    assert none is None and "names no type" in why
+    only = GoalSpace(SCENE.domain, [o for o in SCENE.objects if o.type != "shelf"], SCENE.init)
+    none, why = only.parse("(on book ?any_shelf)")
+    assert none is None and "shelf" in why
+
+
+def test_a_denial_of_what_can_never_hold_is_vacuous():
+    space = GoalSpace(SCENE.domain, SCENE.objects, SCENE.init)
+    assert space.vacuous(_atom("(not (in user drawer))"))  # no action puts the user in it
+    assert not space.vacuous(_atom("(not (in pill_box drawer))"))  # it is in it now
+    assert not space.vacuous(_atom("(not (on book white_table))"))  # it could be put there

@@ -21,7 +21,7 @@ from typing import Any
 from ialp.errors import IalpError
 from ialp.pddl.logic import And, Atom, Formula, Not, Or, holds
 from ialp.pddl.model import Domain, State, TypedObject
-from ialp.pddl.phrases import NOW, PATIENT
+from ialp.pddl.phrases import ANY, NOW, PATIENT
 from ialp.pddl.text import parse_goal
 
 #: ``Reading`` below is :class:`ialp.augment.reading.Reading` (not imported: that module
@@ -106,12 +106,35 @@ class GoalSpace:
         self._reached, self._deletable = self._relax()
 
     def parse(self, text: str) -> tuple[Formula | None, str]:
+        if "?" + ANY in text:
+            return self._as_any(text)
         if "?" + NOW in text:
             return self._as_now(text)
         try:
             return parse_goal(text, self.domain, self.objects), ""
         except IalpError as e:
             return None, getattr(e, "reason", None) or str(e)
+
+    def _as_any(self, text: str) -> tuple[Formula | None, str]:
+        """``text`` with each ``?any_TYPE`` variable made each object of that type: one
+        reading per object, joined by "or" ("on a shelf": on any of them)."""
+        var = re.search(r"\?(" + ANY + r"([a-z0-9_-]+))", text)
+        if var is None:
+            return None, f"{text}: a ?{ANY} variable needs a type"
+        kind = var.group(2)
+        if kind not in self.domain.types and kind != "object":
+            return None, f"{text}: ?{var.group(1)} names no type of the domain"
+        found: list[Formula] = []
+        why = ""
+        for o in self.objects:
+            if not self.domain.is_subtype(o.type, kind):
+                continue
+            f, why = self.parse(re.sub(r"\?" + var.group(1) + r"\b", o.name, text))
+            if f is not None:
+                found.append(f)
+        if not found:
+            return None, why or f"the problem has no object of type {kind}"
+        return (found[0] if len(found) == 1 else Or(tuple(found))), ""
 
     def _as_now(self, text: str) -> tuple[Formula | None, str]:
         """``text`` with its ``?now`` variables bound so that the atoms they are in hold in
@@ -172,6 +195,15 @@ class GoalSpace:
                 if self.mutex(a, b):
                     return False
         return True
+
+    def vacuous(self, f: Formula) -> bool:
+        """``f`` only denies relations that can never hold from here ("(not (in user
+        drawer))": no action puts the user in the drawer): a request it cannot be."""
+        lits = _literals(f)
+        return bool(lits) and all(
+            isinstance(x, Not) and isinstance(x.arg, Atom) and x.arg not in self._reached
+            for x in lits
+        )
 
     def mutex(self, a: Formula, b: Formula) -> bool:
         """``a`` and ``b`` cannot hold together: opposite literals, or every action that makes
@@ -275,6 +307,29 @@ def _conj(parts: Sequence[Formula]) -> Formula:
     return flat[0] if len(flat) == 1 else And(tuple(flat))
 
 
+def _open_choices(requests: Sequence[Any]) -> list[Any]:
+    """The requests without a choice that leaves everything open ("hold it or put it down,
+    I don't mind": a request and, as its alternative, its negation ask for nothing)."""
+
+    def first(r: Any) -> str:
+        return " ".join(r.readings[0].split()) if r.readings else ""
+
+    out: list[Any] = []
+    for r in requests:
+        if (
+            out
+            and r.alternative
+            and not out[-1].alternative
+            and first(r)
+            and first(out[-1])
+            and (first(r) == f"(not {first(out[-1])})" or first(out[-1]) == f"(not {first(r)})")
+        ):
+            out.pop()
+            continue
+        out.append(r)
+    return out
+
+
 def choose_goal(
     reading: Reading,
     domain: Domain,
@@ -303,7 +358,7 @@ def choose_goal(
     failures: list[str] = []
     # what the robot holds: the predicates the domain's roles say its gripper senses
     grip = {n for n, r in domain.roles.items() if r.mechanism == "gripper"}
-    for req in reading.requests:
+    for req in _open_choices(reading.requests):
         if req.unknown:
             rejected.append((req.phrase, f"names {', '.join(req.unknown)}: not in the scene"))
             continue
@@ -370,6 +425,11 @@ def choose_goal(
             f, q, _, _ = chosen[-1]
             options = (*f.args[:-1], _conj([f.args[-1], pick]))
             chosen[-1] = (Or(options), max(q, req.quality), None, [])
+            continue
+        if req.within and chosen and not req.alternative:
+            # "either put X on A and Y on B, or ...": the first alternative has two parts
+            f, q, _, _ = chosen[-1]
+            chosen[-1] = (_conj([f, pick]), max(q, req.quality), None, [])
             continue
         if req.alternative and chosen:
             # "on the white table or on the shelf": either will do

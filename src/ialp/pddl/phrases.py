@@ -25,6 +25,8 @@ X to the table" reads as putting it there and "take X to the door" as carrying i
 The patient, the object a later "it" refers to, is the slot named ``x``. A variable that no slot
 binds and whose name starts with ``now`` (``?now``) is filled with the object that makes the atom
 true in what the robot believes now ("leave {x} where it is" means ``(on ?x ?now)``: as it is).
+An unbound variable named ``any_`` and a type of the domain (``?any_shelf``) stands for an
+object of that type, any of them ("shelve {x}" means ``(on ?x ?any_shelf)``: on a shelf).
 
 Nothing here is English grammar beyond the words a domain lists: a domain of your own
 declares its own verbs and prepositions (see docs/domain.md).
@@ -38,7 +40,7 @@ from typing import Any
 
 from ialp.errors import DomainError
 
-__all__ = ["NOW", "PATIENT", "Phrase", "PhraseElement", "parse_phrases"]
+__all__ = ["ANY", "NOW", "PATIENT", "Phrase", "PhraseElement", "parse_phrases"]
 
 #: The slot a later "it" refers to.
 PATIENT = "x"
@@ -46,6 +48,9 @@ PATIENT = "x"
 #: ``?now2``) stand for whatever makes the atom true in what the robot believes now: "leave
 #: the box where it is" means ``(on ?x ?now)``, kept as it is.
 NOW = "now"
+#: Variables of a meaning that no slot binds and whose name is this and a type
+#: (``?any_shelf``) stand for any object of that type.
+ANY = "any_"
 
 _SLOT = re.compile(r"\{([a-z][a-z0-9_]*)\}")
 _WORD = re.compile(r"[a-z][a-z'-]*")
@@ -161,7 +166,7 @@ def parse_phrases(
                 raise DomainError(f"{where}: an asks pattern needs a word, not only slots: {p!r}")
             slots = {e.slot for e in elements if e.slot}
             for m in means:
-                used = {v for v in _VAR.findall(m) if not v.startswith(NOW)}
+                used = {v for v in _VAR.findall(m) if not v.startswith((NOW, ANY))}
                 if used - slots:
                     raise DomainError(
                         f"{where}: means {m!r} uses ?{', ?'.join(sorted(used - slots))}, which "
