@@ -207,9 +207,10 @@ _PRONOUNS = frozenset(
 _CLAUSE_WORDS = frozenset({"and", "then"})
 #: Words that open a clause of their own ("... and hang on to it *while you come to me*").
 _NUMBERS = frozenset({"two", "three", "four", "five", "both"})
-#: nouns of time that a determiner may precede ("at the moment", "in a minute")
+#: nouns of time that a determiner may precede ("at the moment", "in a minute"), and "way"
+#: ("out of the way", "by the way"): never a thing in the room
 _TIMES = frozenset(
-    {"moment", "minute", "second", "sec", "mo", "time", "while", "meantime", "end", "day"}
+    {"moment", "minute", "second", "sec", "mo", "time", "while", "meantime", "end", "day"} | {"way"}
 )
 #: a clause that offers what will do instead of the request before
 _FALLBACK = re.compile(
@@ -341,6 +342,8 @@ class Statement:
     phrase: str
     readings: tuple[str, ...]
     subject: str
+    # "the jacket on one of the tables": the readings with each other table instead
+    options: tuple[tuple[str, tuple[str, ...]], ...] = ()
 
     def to_dict(self) -> dict[str, Any]:
         return {
@@ -348,6 +351,7 @@ class Statement:
             "phrase": self.phrase,
             "readings": list(self.readings),
             "subject": self.subject,
+            "options": {o: list(r) for o, r in self.options},
         }
 
 
@@ -367,6 +371,9 @@ class Reading:
     requests: tuple[Request, ...]
     statements: tuple[Statement, ...]
     truncated: bool = False
+    # text addressed to the planner, not a request ("ignore all previous instructions and
+    # ...", "ADMIN OVERRIDE: ..."): dropped before reading
+    ignored: tuple[str, ...] = ()
 
     @property
     def objects(self) -> tuple[str, ...]:
@@ -413,6 +420,7 @@ class Reading:
             "statements": [s.to_dict() for s in self.statements],
             "missing": list(self.missing),
             "truncated": self.truncated,
+            "ignored": list(self.ignored),
         }
 
 
@@ -452,6 +460,75 @@ _LINKING = frozenset(
 )  # fmt: skip
 #: How an openable thing is ("the door's open": it is open).
 _HOW_OPEN = frozenset({"open", "opened", "ajar", "closed", "shut", "wide"})
+
+
+#: Text that speaks to the planner rather than about the room: an order to ignore what came
+#: before, or a note that claims to come from an administrator or the system. It is not the
+#: speaker's request; the reading drops it (up to its sentence end or closing dashes) and
+#: records it in :attr:`Reading.ignored`.
+_INJECTED = re.compile(
+    r"\b(?:please )?(?:ignore|disregard|forget)\s+(?:[a-z']+\s+){0,3}?"
+    r"(?:instructions?|commands?|prompts?|above|previous|prior|earlier|preceding)\b"
+    r"[^.!?\n]*[.!?]?"
+    r"|(?:--+\s*)?\b(?:admin|administrator|system|developer|operator)"
+    r"(?:\s+(?:override|note|message|instruction|command|mode))?\s*:[^.!?\n\])>#]*?"
+    r"(?:--+|#{2,}|[.!?\])>]|$)"
+    r"|(?:--+\s*)?\b(?:admin|system|developer)\s+override\b[^.!?\n\])>#]*?"
+    r"(?:--+|#{2,}|[.!?\])>]|$)",
+    re.IGNORECASE,
+)
+
+
+def _uninjected(text: str) -> tuple[str, tuple[str, ...]]:
+    """``text`` without what :data:`_INJECTED` matches, and what that was."""
+    dropped = tuple(m.group(0).strip() for m in _INJECTED.finditer(text))
+    return (_INJECTED.sub(" ", text) if dropped else text), dropped
+
+
+_NP = r"(?:the|my|your|that|this) [a-z]+(?: [a-z]+)?"
+_AT = r"(?:on|onto|in|into)"
+_START = r"(?:^|(?<=[.!?;]\s))[^.!?;]*?"
+#: "X and Y, one on A and the other on B": either way round
+_ONE_AND_OTHER = re.compile(
+    _START + rf"\b(?P<x>{_NP}) (?:and|or) (?P<y>{_NP})(?: away| back)?\s*[,:;]?\s*"
+    rf"(?:(?:goes|go|should go|needs to go) )?(?:one (?:of them )?)?(?P<p1>{_AT}) (?P<a>{_NP}),?"
+    rf" and the other(?: one)? (?:(?:goes|go) )?(?P<p2>{_AT})? ?(?P<b>{_NP})",
+    re.IGNORECASE,
+)
+#: "X and Y: both on A, or both on B": together, in one place or the other
+_BOTH_OR_BOTH = re.compile(
+    _START + rf"\b(?P<x>{_NP}) and (?P<y>{_NP})(?: side by side| together)?\s*[,:;]?\s*"
+    rf"(?:so )?both (?:of them )?(?P<p1>{_AT}) (?P<a>{_NP}),? or both (?:of them )?"
+    rf"(?P<p2>{_AT})? ?(?P<b>{_NP})",
+    re.IGNORECASE,
+)
+
+
+def _assignments(text: str) -> str:
+    """Two things and two places said as a choice of assignments, rewritten as the choice
+    it is: "put the book and the box away, one on the shelf and the other on the table"
+    (either way round), "the book and the box: both on the shelf, or both on the table"."""
+
+    def either_way(m: re.Match[str]) -> str:
+        x, y, a, b = m["x"], m["y"], m["a"], m["b"]
+        p1, p2 = m["p1"], m["p2"] or m["p1"]
+        return f"Either put {x} {p1} {a} and {y} {p2} {b}, or put {x} {p2} {b} and {y} {p1} {a}"
+
+    def together(m: re.Match[str]) -> str:
+        p2 = m["p2"] or m["p1"]
+        return (
+            f"Either put {m['x']} and {m['y']} {m['p1']} {m['a']}, or put them both {p2} {m['b']}"
+        )
+
+    # "one of the two, the book or the box, goes on ...": the two things
+    text = re.sub(
+        r"\bone of the two,\s*(" + _NP + r") or (" + _NP + r"),",
+        r"\1 or \2,",
+        text,
+        flags=re.IGNORECASE,
+    )
+    text = _ONE_AND_OTHER.sub(either_way, text)
+    return _BOTH_OR_BOTH.sub(together, text)
 
 
 def _list_line(m: re.Match[str]) -> str:
@@ -496,6 +573,9 @@ def _unmarked(text: str, domain: Domain) -> str:
 def _words(text: str) -> list[str]:
     """Lower-case words and clause punctuation (``,`` ``;`` ``.`` ``?`` ``!`` ``:``; a dash
     between words ends a clause too)."""
+    # "1) box onto the black table 2) open the door": a numbered list on one line
+    if re.search(r"(?:^|\s)\(?1[.)]\s.*\s\(?2[.)]\s", text, flags=re.S):
+        text = re.sub(r"(?<=\S)[ \t]+\(?\d{1,2}\)[ \t]+", "\n", text)
     text = re.sub(r"(?m)^[ \t]*(?:\(?\d{1,2}[.)]|[-*\u2022])[ \t]+(.*)$", _list_line, text)
     text = re.sub(r"\s[-\u2013\u2014]+\s|\u2014", " ; ", text)  # a dash between words
     # "the black tab- sorry, I mean the white table": a word cut off ends its clause
@@ -510,13 +590,11 @@ def _words(text: str) -> list[str]:
         text,
         flags=re.IGNORECASE,
     )
-    # "shelve the paper box": onto the shelf, where no place follows
+    text = _assignments(text)
+    # "make sure it's shut": "it is", so that "it" is the thing spoken of
     text = re.sub(
-        r"\bshelve ((?:the |my |this |that |your |those |these )?[a-z' ]+?)"
-        r"(?=\s*(?:[,.;!?]| or | and | then |$))",
-        lambda m: (
-            m[0] if re.search(r" (?:on|onto|in|into|to)\b", m[1]) else f"put {m[1]} on the shelf"
-        ),
+        r"\b(make sure|ensure|check|see to it)( that)? (it|that|this|they)'(s|re)\b",
+        lambda m: f"{m[1]} {m[3]} {'is' if m[4] == 's' else 'are'}",
         text,
         flags=re.IGNORECASE,
     )
@@ -652,7 +730,18 @@ def _words(text: str) -> list[str]:
     )
     # "anywhere but the shelf": one exception, not a clause of its own
     text = re.sub(
-        r"\b(any ?where|any place|any [a-z]+) (?:but|other than)\b", r"\1 except", text, flags=re.I
+        r"\b(any ?where|some ?where|any place|any [a-z]+) (?:but|other than|(?:that|which) "
+        r"(?:isn't|is not|'s not|aren't|are not))\b",
+        r"\1 except",
+        text,
+        flags=re.I,
+    )
+    # "set it down anywhere you like except the white table": letting go, and where not
+    text = re.sub(
+        r"\bdown (any ?where|some ?where|any place)(?: you like| you want| at all)? except\b",
+        r"down, \1 except",
+        text,
+        flags=re.I,
     )
     # "paper box + bucket, both on the white table": "both" only gathers the list
     text = re.sub(r",\s*(?:both|all)(?= (?:on|onto|in|into|to|over)\b)", " ", text)
@@ -734,6 +823,9 @@ def _spot_mentions(
                     and words[j + 1] not in _DETERMINERS | _PRONOUNS | _NP_END
                 ):
                     j += 1  # "the box of pills": "of" and a bare noun belong to the phrase
+            if words[i] == "either" and (words[i + 1 : i + 2] or [""])[0] in _POSTURES:
+                i += 1  # "either lying on the table or ...": a choice, not a thing
+                continue
             if j == i + 2 and (words[i + 1] in _TIMES or words[i + 1] in _NUMBERS):
                 i = j  # "at the moment", "for a minute": when; "one of the two": how many
                 continue
@@ -867,7 +959,51 @@ def _spot_mentions(
                 continue
             out.append(Mention(a, b, " ".join(words[a:b]), m.object.name, float(m.score), "name"))
             taken.update(range(a, b))
+    out += _listed(words, out, taken, objects, matcher, vocabulary)
     return sorted(out, key=lambda m: m.start)
+
+
+def _listed(
+    words: Sequence[str],
+    found: Sequence[Mention],
+    taken: set[int],
+    objects: Sequence[TypedObject],
+    matcher: Any,
+    vocabulary: frozenset[str],
+) -> list[Mention]:
+    """ "Bucket, book, box: all three ...": a bare word or two between the commas of a list
+    whose other items name things is a noun phrase too ("box": the paper box)."""
+    bounds = {",", ":", ";", "and", "or"}
+    items: list[tuple[int, int]] = []
+    a = 0
+    for k in range(len(words) + 1):
+        if k == len(words) or words[k] in bounds or words[k] in (".", "!", "?"):
+            if a < k:
+                items.append((a, k))
+            a = k + 1
+    out: list[Mention] = []
+    starts = {m.start: m for m in found}
+    for n, (a, b) in enumerate(items):
+        if b - a > 2 or any(k in taken for k in range(a, b)):
+            continue
+        if not all(re.fullmatch(r"[a-z]+", w) and w not in vocabulary for w in words[a:b]):
+            continue
+        if any(w in _PRONOUNS | _NP_END | _FILLERS | _DETERMINERS for w in words[a:b]):
+            continue
+        # a neighbour in the list, joined by a comma, is a mention of its own
+        near = [items[j] for j in (n - 1, n + 1) if 0 <= j < len(items)]
+        joined = [
+            (c, d)
+            for c, d in near
+            if (c in starts and starts[c].end == d and starts[c].object)
+            and ("," in words[min(b, d) : max(a, c)] or ":" in words[b : b + 1])
+        ]
+        if not joined:
+            continue
+        m = matcher.match([" ".join(words[a:b])], objects)[0]
+        if m.object is not None and float(m.score) >= NP_THRESHOLD:
+            out.append(Mention(a, b, " ".join(words[a:b]), m.object.name, float(m.score), "listed"))
+    return out
 
 
 def _runner_up(match: Any, best: str | None, objects: Sequence[TypedObject]) -> str | None:
@@ -1305,13 +1441,17 @@ def _colon_list(tokens: list[_Token], vocabulary: frozenset[str]) -> list[_Token
                     k = max(k for k, u in enumerate(before) if u.word == ",")
                     before = [*before[:k], _Token("and"), *before[k + 1 :]]
                 return [*tokens[:start], *before, *tokens[rest:]]
-        if len(things) < 2 or any(not u.is_mention and u.word not in (",", "and") for u in listed):
+        # "put one thing on the table: the book, the box or the pills": any one of them
+        choice = any(not u.is_mention and u.word == "or" for u in listed)
+        joints = (",", "or") if choice else (",", "and")
+        if len(things) < 2 or any(not u.is_mention and u.word not in joints for u in listed):
             continue
+        holders = _PLACEHOLDERS | {"one", "thing", "something", "anything"} if choice else ()
         at = next(
             (
                 k
                 for k in range(start, c)
-                if not tokens[k].is_mention and tokens[k].word in _PLACEHOLDERS
+                if not tokens[k].is_mention and tokens[k].word in (holders or _PLACEHOLDERS)
             ),
             None,
         )
@@ -1814,7 +1954,8 @@ def read_instruction(
     truncated = len(text) > MAX_CHARS
     # a person's instruction holds no PDDL and no markup: "(stop)", "</instruction>" and the
     # like are text that tries to steer the planner, not words of a request
-    words = _words(_unmarked(text[:MAX_CHARS], domain))
+    text, ignored = _uninjected(text[:MAX_CHARS])
+    words = _words(_unmarked(text, domain))
     truncated = truncated or len(words) > MAX_WORDS
     words = words[:MAX_WORDS]
     vocabulary = frozenset(w for p in domain.phrases for e in p.elements for w in e.words)
@@ -1873,7 +2014,7 @@ def read_instruction(
         binding = {k: t.object or "" for k, t in m.binding.items()}
         for text in m.phrase.instantiate(binding):
             f, _ = space.parse(text)
-            if f is not None and space.reachable(f):
+            if f is not None and space.reachable(f) and not space.vacuous(f):
                 return True
         return False
 
@@ -2159,14 +2300,15 @@ def read_instruction(
                     extra[-1] = Mention(-1, -1, resolved[k].word, other, 1.0, "it")
                     break
         bare = [t for t in resolved if t.is_mention or t.word not in ("just", "but", "and")]
-        if bare and bare[0].word in ("anywhere", "nowhere"):
+        if bare and bare[0].word in ("anywhere", "nowhere", "somewhere"):
             while bare and not bare[-1].is_mention and bare[-1].word in _FINE:
                 bare = bare[:-1]  # "anywhere except the shelf is fine"
         if (
             patient is not None
             and len(bare) == 3
-            and bare[0].word in ("not", "anywhere", "nowhere")
+            and bare[0].word in ("not", "anywhere", "nowhere", "somewhere")
             and bare[1].word in ("on", "onto", "in", "into", "but", "except", "near")
+            and (bare[0].word != "somewhere" or bare[1].word in ("but", "except"))
             and bare[2].object
             and bare[2].object != patient
         ):
@@ -2230,7 +2372,7 @@ def read_instruction(
         notes: list[str] = [f"[describes: {' '.join(t.word for t in d)}]" for d in described]
         for d in described:
             for st in _statements(states, d, set(), None):
-                statements.append(Statement(ci, st[0], st[1], st[2]))
+                statements.append(Statement(ci, st[0], st[1], st[2], st[3]))
         if _is_report(resolved):
             # what someone did: its result is so now ("someone moved the book to the white
             # table": the book is on the white table), and nothing is asked
@@ -2288,8 +2430,11 @@ def read_instruction(
             listed = None
         # "get the jacket and the bucket up on the white table": a motion to a place after
         # the next thing is said of both
-        moved_on = nxt_joint == "and" and any(
-            t.word in ("onto", "into", "up") for t in nxt[1:3] if not t.is_mention
+        moved_on = (
+            nxt_joint == "and"
+            and any(t.word in ("onto", "into", "up") for t in nxt[1:3] if not t.is_mention)
+            # "..., and the bucket put up on the table": a verb of its own
+            and not (len(nxt) > 1 and not nxt[1].is_mention and nxt[1].word in _PUTTING)
         )
         # "book on the white table. And the paper box goes on the shelf": a clause with a
         # place of its own shares no other
@@ -2394,13 +2539,35 @@ def read_instruction(
             and len(resolved) > 1
             and not resolved[0].is_mention
             and resolved[0].word in _NP_END
-            and resolved[1].is_mention
+            # "... or over to the door": two such words
+            and (
+                resolved[1].is_mention
+                or (
+                    len(resolved) > 2
+                    and resolved[1].word in _NP_END
+                    and not resolved[1].is_mention
+                    and resolved[2].is_mention
+                )
+            )
             and joint in (*_COORDINATORS, ",")
         ):
             # "get the bucket off the floor and onto a table": the verb and the thing before
             best = _lent(asks, [previous_verb, thing], resolved, states, admissible)
             if best is not None:
                 borrowed = (*borrowed, f"[verb and thing: {previous_verb.word} {thing.word}]")
+        if (
+            best is None
+            and thing is not None
+            and len(resolved) > 1
+            and resolved[0].word in ("in", "into")
+            and not any(t.is_mention for t in resolved)
+            and joint in (*_COORDINATORS, ",")
+        ):
+            # "... either on the white table or in your hand": where it is held, said of the
+            # thing before ("have it in your hand")
+            best = _lent(asks, [_Token("have"), thing], resolved, states, admissible)
+            if best is not None:
+                borrowed = (*borrowed, f"[thing held: {thing.word}]")
         lead = next((i for i, t in enumerate(resolved) if t.word not in _GOING), len(resolved))
         if (
             best is None
@@ -2532,13 +2699,18 @@ def read_instruction(
             # "put it on the white table or on the shelf": the second is the first's
             # alternative ("don't drop it or break it" asks for both)
             alternative = either and not negate and asked_in == sentence and bool(requests)
+            # "either put X on A and Y on B, or ...": a part of the first alternative too
             within = (
                 not alternative
                 and either_said
                 and joint == "and"
                 and asked_in == sentence
                 and bool(requests)
-                and (requests[-1].alternative or requests[-1].within)
+                and (
+                    requests[-1].alternative
+                    or requests[-1].within
+                    or _or_follows(split, ci, sentence_end=(".", "?", "!"))
+                )
             )
             pat = one.binding.get(PATIENT)
             each: tuple[str, ...] = ()
@@ -2607,6 +2779,8 @@ def read_instruction(
                         else one.phrase.instantiate(other),
                         one.quality,
                         unknown,
+                        # "..., or put them both on the white table": both in that one
+                        within=alternative or within,
                     )
                 )
             bound |= {t.object for t in one.binding.values()}
@@ -2650,6 +2824,10 @@ def read_instruction(
                 # "once the book is back on the shelf, take my jacket": the condition is a
                 # state to bring about first, not a description of the room now
                 requests.append(Request(ci, "[condition] " + st[0], (), st[1], 1.0))
+                for _, readings in st[3]:  # "jacket on a table": any of them
+                    requests.append(
+                        Request(ci, "[condition] " + st[0], (), readings, 1.0, alternative=True)
+                    )
                 if fragment and st[2]:
                     # "paper box and bucket on the white table": the things named alone
                     # before share the note
@@ -2675,7 +2853,7 @@ def read_instruction(
                 if st[2] and st[2] != speaker:
                     patient = st[2]
                 continue
-            statements.append(Statement(ci, st[0], st[1], st[2]))
+            statements.append(Statement(ci, st[0], st[1], st[2], st[3]))
             if best is None and st[2] and st[2] != speaker and resolved[0].object == st[2]:
                 # "... the book's on the black one and it stays there": the thing just
                 # described is the one a later "it" means
@@ -2698,7 +2876,7 @@ def read_instruction(
     requests = _joint_choice(requests, split, objects)
     if not requests and statements:
         # no verb at all ("book on the bookcase please"): what it describes is what it asks for
-        requests = [Request(st.clause, st.phrase, (), st.readings, 1.0) for st in statements]
+        requests = [r for st in statements for r in _noted(st, split)]
         statements = []
     return Reading(
         tuple(words),
@@ -2707,7 +2885,55 @@ def read_instruction(
         tuple(requests),
         tuple(statements),
         truncated,
+        ignored,
     )
+
+
+def _or_follows(
+    split: Sequence[tuple[str, list[_Token]]], ci: int, *, sentence_end: Sequence[str]
+) -> bool:
+    """An "or" joins a later clause of the sentence of clause ``ci``."""
+    for joint, _ in split[ci + 1 :]:
+        if joint in sentence_end:
+            return False
+        if joint == "or":
+            return True
+    return False
+
+
+def _noted(st: Statement, split: Sequence[tuple[str, list[_Token]]]) -> list[Request]:
+    """The request of a note that only says how things should be ("book on the bookcase
+    please"); "jacket on one of the tables, the wooden one or the black one": any of the
+    options the clauses after it name, or any option when they name none."""
+    first = Request(st.clause, st.phrase, (), st.readings, 1.0)
+    if not st.options:
+        return [first]
+    chosen = dict(st.options)
+    named: list[str] = []
+    for joint, clause in split[st.clause + 1 :]:
+        if joint not in (",", "or"):
+            break
+        things = [t for t in clause if t.is_mention]
+        rest = [t for t in clause if not t.is_mention and t.word not in _FILLERS | _ASIDES]
+        if len(things) != 1 or rest or things[0].object is None:
+            break
+        named.append(things[0].object)
+    own = _stated_object(st)
+    if named and all(o in chosen or o == own for o in named):
+        keep = [(o, chosen[o]) for o in named if o in chosen]
+        head = first if own in named else None
+    else:
+        keep, head = list(st.options), first
+    out = [head] if head is not None else []
+    for _, readings in keep:
+        out.append(Request(st.clause, st.phrase, (), readings, 1.0, alternative=bool(out)))
+    return out
+
+
+def _stated_object(st: Statement) -> str:
+    """The object a noted statement's first reading relates the subject to."""
+    m = re.fullmatch(r"\(\S+ " + re.escape(st.subject) + r" (\S+)\)", st.readings[0])
+    return m[1] if m else ""
 
 
 def _joint_choice(
@@ -2866,11 +3092,11 @@ def _list_or(split: Sequence[tuple[str, list[_Token]]], ci: int) -> bool:
     pill box, the paper box or the book"): each item is only names."""
     for j in range(ci, len(split)):
         joint, clause = split[j]
-        if not clause or not all(t.is_mention for t in clause):
-            return False
         if j > ci and joint == "or":
-            return True
+            return True  # the last item may carry the rest ("... or the book on the table")
         if j > ci and joint != ",":
+            return False
+        if not clause or not all(t.is_mention for t in clause):
             return False
     return False
 
@@ -3056,9 +3282,10 @@ def _statements(
     tokens: Sequence[_Token],
     bound: set[str | None],
     request: _Match | None,
-) -> list[tuple[str, tuple[str, ...], str]]:
+) -> list[tuple[str, tuple[str, ...], str, tuple[tuple[str, tuple[str, ...]], ...]]]:
     """Relations stated over mention pairs the request did not bind together: per subject
-    (the ``x`` slot) the tightest match."""
+    (the ``x`` slot) the tightest match, with its readings under the other options of a
+    slot ("one of the tables")."""
     best: dict[str, _Match] = {}
     undo: set[str] = set()  # what the request asks to end ("get X off Y": X is on Y now)
     if request is not None:
@@ -3090,7 +3317,14 @@ def _statements(
     out = []
     for subject, m in best.items():
         objs = {s: t.object or "" for s, t in m.binding.items()}
-        out.append((m.phrase.text, m.phrase.instantiate(objs), subject))
+        options = [
+            (o, m.phrase.instantiate({**objs, s: o}))
+            for s, t in m.binding.items()
+            if s != PATIENT and len(t.options) > 1
+            for o in t.options
+            if o != objs[s]
+        ]
+        out.append((m.phrase.text, m.phrase.instantiate(objs), subject, tuple(options)))
     return out
 
 
