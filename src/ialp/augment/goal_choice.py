@@ -197,13 +197,21 @@ class GoalSpace:
         return True
 
     def vacuous(self, f: Formula) -> bool:
-        """``f`` only denies relations that can never hold from here ("(not (in user
-        drawer))": no action puts the user in the drawer): a request it cannot be."""
+        """``f`` only denies relations that no action of the domain ever makes true and that
+        do not hold now ("(not (in user drawer))": nothing puts the user in the drawer): a
+        request it cannot be. (Preconditions are not looked at: what the robot believes
+        before it has looked around may lack a relation that holds.)"""
         lits = _literals(f)
-        return bool(lits) and all(
-            isinstance(x, Not) and isinstance(x.arg, Atom) and x.arg not in self._reached
-            for x in lits
-        )
+        if not lits or not all(isinstance(x, Not) and isinstance(x.arg, Atom) for x in lits):
+            return False
+        if "_addable" not in self.__dict__:
+            self._addable = {
+                e.literal.atom
+                for a in self.sem.ground_actions
+                for e in self.sem.info(a).effects
+                if e.literal.positive
+            }
+        return all(x.arg not in self._addable and x.arg not in self.state.atoms for x in lits)
 
     def mutex(self, a: Formula, b: Formula) -> bool:
         """``a`` and ``b`` cannot hold together: opposite literals, or every action that makes
