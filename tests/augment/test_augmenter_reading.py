@@ -177,3 +177,20 @@ def test_a_relation_is_kept_only_where_it_was_the_pairs_answer():
         ]
     )
     assert [f.value for f in both] == [True, False]
+
+
+@pytest.mark.parametrize(
+    ("instruction", "goal"),
+    [
+        # what the instruction says is so now is what "take it out" is out of (the on/in
+        # relations are asked only after the reading)
+        ("The pill box is in the drawer - take it out.", "(not (in pill_box drawer))"),
+        # a relation the robot has not been told of yet can still be ended
+        ("Take the blue jacket off the coat stand and go to the door.",
+         "(and (not (on blue_jacket coat_stand)) (at door))"),
+    ],
+)  # fmt: skip
+def test_the_goal_read_before_the_relations_are_known(instruction, goal):
+    t, _, built = _build(instruction)
+    assert built.context is not None
+    assert built.context.goal == parse_goal(goal, t.domain, t.objects)

@@ -505,16 +505,41 @@ class Augmenter:
 
         ep = self.ep
         if ep.reading is None:
-            ep.reading = read_instruction(
-                ep.instruction,
-                self.domain,
-                ep.world_objects or ep.objects,
-                self._get_matcher(),
-                state=state,
-                task_objects=ep.world_objects or ep.objects,
-                unseen=[o for o in ep.world_objects if o not in ep.objects],
-            )
+
+            def read(believed: Any) -> Any:
+                return read_instruction(
+                    ep.instruction,
+                    self.domain,
+                    ep.world_objects or ep.objects,
+                    self._get_matcher(),
+                    state=believed,
+                    task_objects=ep.world_objects or ep.objects,
+                    unseen=[o for o in ep.world_objects if o not in ep.objects],
+                )
+
+            ep.reading = read(state)
+            told = self._told(ep.reading, state)
+            if told is not None:
+                # "the pill box is in the drawer - take it out": what the instruction says is
+                # so now is what "out" is out of (the relations are asked after the reading)
+                ep.reading = read(told)
         return ep.reading
+
+    def _told(self, reading: Any, state: Any) -> Any:
+        """``state`` with the first reading of each relation ``reading`` states, or None when
+        it states none that the state lacks."""
+        from ialp.pddl.model import State
+        from ialp.pddl.text import parse_goal
+
+        atoms = set(state.atoms)
+        for st in reading.statements:
+            try:
+                atom = parse_goal(st.readings[0], self.domain, self.ep.world_objects)
+            except IalpError:
+                continue
+            if isinstance(atom, Atom) and atom not in atoms:
+                atoms.add(atom)
+        return State.of(atoms) if atoms != set(state.atoms) else None
 
     def _stated(
         self, asked: Sequence[Atom], facts: list[Fact], record: dict[str, Any]

@@ -197,21 +197,19 @@ class GoalSpace:
         return True
 
     def vacuous(self, f: Formula) -> bool:
-        """``f`` only denies relations that no action of the domain ever makes true and that
-        do not hold now ("(not (in user drawer))": nothing puts the user in the drawer): a
-        request it cannot be. (Preconditions are not looked at: what the robot believes
-        before it has looked around may lack a relation that holds.)"""
+        """``f`` only denies relations that no action of the domain ever makes true or
+        false and that do not hold now ("(not (in user drawer))": nothing puts the user in
+        the drawer or takes the user out): a request it cannot be. Preconditions are not
+        looked at, and an atom some action ends may hold (what the robot believes before it
+        has looked around may lack relations that hold: the jacket on the coat stand)."""
         lits = _literals(f)
         if not lits or not all(isinstance(x, Not) and isinstance(x.arg, Atom) for x in lits):
             return False
-        if "_addable" not in self.__dict__:
-            self._addable = {
-                e.literal.atom
-                for a in self.sem.ground_actions
-                for e in self.sem.info(a).effects
-                if e.literal.positive
+        if "_touched" not in self.__dict__:
+            self._touched = {
+                e.literal.atom for a in self.sem.ground_actions for e in self.sem.info(a).effects
             }
-        return all(x.arg not in self._addable and x.arg not in self.state.atoms for x in lits)
+        return all(x.arg not in self._touched and x.arg not in self.state.atoms for x in lits)
 
     def mutex(self, a: Formula, b: Formula) -> bool:
         """``a`` and ``b`` cannot hold together: opposite literals, or every action that makes
