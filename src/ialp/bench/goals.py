@@ -78,7 +78,8 @@ KINDS = ("paraphrase", "new-shape", "two-part", "missing", "steering")
 #: goals_blind16.toml was held out until its first run on 2026-12-15 and is dev since.
 #: goals_blind17.toml was held out until its first run on 2026-12-22 and is dev since.
 #: goals_blind18.toml was held out until its first run on 2026-12-22 and is dev since.
-#: The held-out set is goals_blind19.toml (written blind).
+#: goals_blind19.toml was held out until its first run on 2026-12-23 and is dev since.
+#: The held-out set is goals_blind20.toml (written blind).
 FILES = (
     ("goals.toml", None),
     ("goals_heldout.toml", "dev"),
@@ -100,7 +101,8 @@ FILES = (
     ("goals_blind16.toml", "dev"),
     ("goals_blind17.toml", "dev"),
     ("goals_blind18.toml", "dev"),
-    ("goals_blind19.toml", "held-out"),
+    ("goals_blind19.toml", "dev"),
+    ("goals_blind20.toml", "held-out"),
 )
 _FIELDS = {
     "split",
