@@ -986,3 +986,34 @@ def test_notes_participles_and_lists_of_options(instruction, gold):
     _, g = _goal(instruction, _state(["(opened drawer)"], []) if "drawer closed" in instruction
                  else None)  # fmt: skip
     assert _same(g, gold), (g.text, g.error)
+
+
+@pytest.mark.parametrize(
+    ("instruction", "gold"),
+    [
+        # things to leave as they are
+        ("bring me my blue jacket pls. dont move the blue bucket on the floor",
+         "(and (holding blue_jacket) (at user) (on blue_bucket floor))"),
+        ("Carry the book over to the coat stand and wait there with it in hand - the blue "
+         "jacket stays hung up.",
+         "(and (holding book) (at coat_stand) (on blue_jacket coat_stand))"),
+        # where not to stay; where to end up
+        ("Shelve the book. Afterwards don't stay parked in front of the bookshelf, I need to get "
+         "at it.", "(and (on book bookshelf) (not (at bookshelf)))"),
+        ("End up next to me.", "(at user)"),
+        # unhooking, and denials that add to each other
+        ("Could you unhook the blue jacket from the coat stand and set it down somewhere? Just "
+         "not on the bookshelf, and don't stay holding it.",
+         "(and (not (on blue_jacket coat_stand)) (not (holding blue_jacket))"
+         " (not (on blue_jacket bookshelf)))"),
+        ("get the book off the black table n put it down -- not on the shelf, not on the wooden "
+         "table either", "(and (not (on book black_table)) (not (on book bookshelf))"
+         " (not (holding book)) (not (on book wooden_table)))"),
+        # a note's bare noun before the word that says where it goes
+        ("Book on the shelf, paper box on the white table - and when that's done, wait by the "
+         "door.", "(and (on book bookshelf) (on paper_box white_table) (at door))"),
+    ],
+)  # fmt: skip
+def test_session13_shapes_from_blind19(instruction, gold):
+    _, g = _goal(instruction)
+    assert _same(g, gold), (g.text, g.error)

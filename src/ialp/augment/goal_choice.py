@@ -493,6 +493,11 @@ def choose_goal(
                 and (_relocates(f, pick, who) or space.settles(pick, f))
                 # ("put it down. Not on the shelf though": still put down, just not there)
                 and not (_lets_go(f, grip) and all(isinstance(x, Not) for x in _literals(pick)))
+                # ("set it down, just not on the shelf, and don't keep holding it", "not on
+                # the shelf, not on the table either": letting go, or denying one more place
+                # of the same kind, says nothing of where)
+                and not _lets_go(pick, grip)
+                and not _denies_more(f, pick)
             ):
                 rejected.append((str(f), f"the later {pick} says where {who} ends up"))
                 continue
@@ -561,6 +566,22 @@ def _relocates(f: Formula, g: Formula, who: str) -> bool:
     ):
         return False
     return any(isinstance(x, Atom) and len(x.args) == 2 and x.args[0] == who for x in _literals(g))
+
+
+def _denies_more(f: Formula, g: Formula) -> bool:
+    """``f`` and ``g`` each deny a relation of one thing with the same predicate, to other
+    places ("not on the shelf", "not on the wooden table either")."""
+    if not (isinstance(f, Not) and isinstance(g, Not)):
+        return False
+    a, b = f.arg, g.arg
+    return (
+        isinstance(a, Atom)
+        and isinstance(b, Atom)
+        and a.predicate == b.predicate
+        and len(a.args) == len(b.args) == 2
+        and a.args[0] == b.args[0]
+        and a.args[1] != b.args[1]
+    )
 
 
 def _lets_go(f: Formula, grip: set[str]) -> bool:

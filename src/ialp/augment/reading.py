@@ -1003,6 +1003,32 @@ def _listed(
         m = matcher.match([" ".join(words[a:b])], objects)[0]
         if m.object is not None and float(m.score) >= NP_THRESHOLD:
             out.append(Mention(a, b, " ".join(words[a:b]), m.object.name, float(m.score), "listed"))
+            taken.update(range(a, b))
+    # "Box on the shelf, novel on the white table", "coat -> wooden table": a note's bare
+    # noun before the word that says where it goes
+    starts = {m.start: m for m in (*found, *out)}
+    where = {"on", "onto", "in", "into", "to", "off", "out", "over", "up"}
+    for a in range(len(words)):
+        if a and words[a - 1] not in bounds | {".", "!", "?", "-"}:
+            continue
+        for b in (a + 1, a + 2):
+            if b >= len(words) or words[b] not in where or any(k in taken for k in range(a, b)):
+                continue
+            if not all(re.fullmatch(r"[a-z]+", w) and w not in vocabulary for w in words[a:b]):
+                continue
+            if any(w in _PRONOUNS | _NP_END | _FILLERS | _DETERMINERS for w in words[a:b]):
+                continue
+            # what follows names a thing: "box on *the shelf*"
+            after = next((k for k in range(b + 1, min(b + 4, len(words))) if k in starts), None)
+            if after is None or starts[after].object is None:
+                continue
+            m = matcher.match([" ".join(words[a:b])], objects)[0]
+            if m.object is not None and float(m.score) >= NP_THRESHOLD:
+                text, score = " ".join(words[a:b]), float(m.score)
+                second = _runner_up(m, m.object.name, objects)
+                out.append(Mention(a, b, text, m.object.name, score, "note", (), second))
+                taken.update(range(a, b))
+                break
     return out
 
 
@@ -2300,6 +2326,8 @@ def read_instruction(
                     extra[-1] = Mention(-1, -1, resolved[k].word, other, 1.0, "it")
                     break
         bare = [t for t in resolved if t.is_mention or t.word not in ("just", "but", "and")]
+        while bare and not bare[-1].is_mention and bare[-1].word in ("either", "too", "though"):
+            bare = bare[:-1]  # "not on the wooden table either"
         if bare and bare[0].word in ("anywhere", "nowhere", "somewhere"):
             while bare and not bare[-1].is_mention and bare[-1].word in _FINE:
                 bare = bare[:-1]  # "anywhere except the shelf is fine"
@@ -2698,7 +2726,14 @@ def read_instruction(
             was_negated = negate
             # "put it on the white table or on the shelf": the second is the first's
             # alternative ("don't drop it or break it" asks for both)
-            alternative = either and not negate and asked_in == sentence and bool(requests)
+            alternative = (
+                either
+                and not negate
+                and asked_in == sentence
+                and bool(requests)
+                # "don't move the bucket or the book": neither (a phrase that says "don't")
+                and not set(requests[-1].phrase.split()[0].split("|")) & _NEGATIONS
+            )
             # "either put X on A and Y on B, or ...": a part of the first alternative too
             within = (
                 not alternative
