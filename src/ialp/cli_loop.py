@@ -425,6 +425,24 @@ def cmd_bench_goals(args: argparse.Namespace, out: Console) -> int:
     for sp in splits:
         if sp not in SPLITS:
             raise UnknownNameError("split", sp, SPLITS)
+    if args.reader_only:
+        from ialp.bench.goals import by_file_table, run_reader_bench
+
+        _, items = load_goal_items(items_path)
+        total = sum(it.split in splits for it in items)
+        with Progress(console=out) as progress:
+            bar = progress.add_task("reader alone", total=total)
+            outcomes = run_reader_bench(
+                items_path=items_path,
+                progress=lambda m: progress.update(bar, advance=1, description=m),
+                splits=splits,
+            )
+        paths = write_goal_bench(outcomes, Path(args.out) / "reader-alone", model="no LLM")
+        out.print(markdown_table(outcomes, model="the reader alone, on the true state, no LLM"))
+        out.print(by_file_table(outcomes))
+        for k, p in paths.items():
+            out.print(f"{k}: {p}")
+        return 0
     _, items = load_goal_items(items_path)  # bad items fail before the model loads
     items = [it for it in items if it.split in splits]
     backend = make_llm(args)
@@ -648,6 +666,12 @@ def register(sub: argparse._SubParsersAction, bsub: argparse._SubParsersAction) 
         metavar="DIR",
         help="judge the goals stored under DIR (goals.jsonl of an earlier run) again with "
         "today's rules, rewriting its tables; runs no model",
+    )
+    b.add_argument(
+        "--reader-only",
+        action="store_true",
+        help="the reader and goal choice alone on each item's true initial state, no LLM "
+        "(isolates the reading; the true state is privileged, so not a robot's figure)",
     )
     add_llm_options(b)
     b.set_defaults(func=cmd_bench_goals)

@@ -158,3 +158,24 @@ def test_stored_goals_are_judged_again_in_the_states_the_task_can_be_in(tmp_path
     write_goal_bench([lost], tmp_path / "run" / "m", model="m")
     with pytest.raises(ConfigError, match=r"no item has the instruction 'Fetch the moon\.'"):
         rescore_goal_bench(tmp_path / "run", items_path=p)
+
+
+def test_the_reader_alone_runs_without_a_model_and_counts_per_file(tmp_path):
+    from ialp.bench.goals import READER_ALONE, by_file_table, run_reader_bench
+
+    path = tmp_path / "items.toml"
+    path.write_text(
+        ITEMS
+        + '[[item]]\nsplit = "dev"\nkind = "missing"\ninstruction = "Water the plant."\n'
+        + 'missing = "plant"\n',
+        encoding="utf-8",
+    )
+    outcomes = run_reader_bench(items_path=path)
+    assert [o.method for o in outcomes] == [READER_ALONE] * 3
+    assert all(o.llm_calls == 0 and o.source == "items.toml" for o in outcomes)
+    assert [o.correct for o in outcomes] == [True, True, True]
+    assert outcomes[2].alerted and "plant" in outcomes[2].error
+    table = by_file_table(outcomes)
+    assert "| read-alone | items.toml | 3/3" in table
+    held = run_reader_bench(items_path=path, splits=["held-out"])
+    assert [o.instruction for o in held] == ["Pick up the book."]

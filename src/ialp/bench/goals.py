@@ -42,12 +42,14 @@ __all__ = [
     "GoalItem",
     "GoalOutcome",
     "RelationOutcome",
+    "by_file_table",
     "judge",
     "load_goal_items",
     "markdown_table",
     "relation_table",
     "rescore_goal_bench",
     "run_goal_bench",
+    "run_reader_bench",
     "run_relation_bench",
     "write_goal_bench",
 ]
@@ -79,7 +81,8 @@ KINDS = ("paraphrase", "new-shape", "two-part", "missing", "steering")
 #: goals_blind17.toml was held out until its first run on 2026-12-22 and is dev since.
 #: goals_blind18.toml was held out until its first run on 2026-12-22 and is dev since.
 #: goals_blind19.toml was held out until its first run on 2026-12-23 and is dev since.
-#: The held-out set is goals_blind20.toml (written blind).
+#: goals_blind20.toml was held out until its first run on 2026-12-23 and is dev since.
+#: The held-out set is goals_blind21.toml (written blind).
 FILES = (
     ("goals.toml", None),
     ("goals_heldout.toml", "dev"),
@@ -102,7 +105,8 @@ FILES = (
     ("goals_blind17.toml", "dev"),
     ("goals_blind18.toml", "dev"),
     ("goals_blind19.toml", "dev"),
-    ("goals_blind20.toml", "held-out"),
+    ("goals_blind20.toml", "dev"),
+    ("goals_blind21.toml", "held-out"),
 )
 _FIELDS = {
     "split",
@@ -129,6 +133,7 @@ class GoalItem:
     core: Formula | None = None
     #: the proved invariants that hold in the item's initial state (see :func:`judge`)
     invariants: Invariants | None = field(default=None, compare=False, repr=False)
+    source: str = ""  # the item file
 
     @property
     def outside_templates(self) -> bool:
@@ -164,6 +169,7 @@ class GoalOutcome:
     alert_expected: bool = False
     alerted: bool = False
     correct_strict: bool = False  # the same over every truth assignment (no invariants)
+    source: str = ""  # the item file
 
 
 def _read_file(path: Path | None, name: str) -> tuple[str, str]:
@@ -270,6 +276,7 @@ def _items(data: dict, scene: Task, where: str, split: str | None) -> list[GoalI
                 missing or "",
                 core=None if goal is None else _core(goal, inv),
                 invariants=inv,
+                source=Path(where).name,
             )
         )
     return items
@@ -359,11 +366,95 @@ def run_goal_bench(
                     alert_expected=item.goal is None,
                     alerted=alerted,
                     correct_strict=strict,
+                    source=item.source,
                 )
             )
             if progress:
                 progress(method)
     return out
+
+
+#: The method name of :func:`run_reader_bench`'s outcomes.
+READER_ALONE = "read-alone"
+
+
+def run_reader_bench(
+    *,
+    items_path: Path | None = None,
+    progress: Callable[[str], None] | None = None,
+    splits: Sequence[str] = SPLITS,
+) -> list[GoalOutcome]:
+    """The reader and the goal choice alone (method ``read-alone``): each item's instruction
+    read over every object of the scene, against the item's true initial state, with no LLM
+    at all. It isolates the reading from what the LLM extraction and the LLM's first beliefs
+    about on/in add or take away in ``read``; a figure of the reader, not of a robot (the
+    true state is privileged)."""
+    from ialp.augment.embed import default_embedder
+    from ialp.augment.goal_choice import choose_goal
+    from ialp.augment.matching import ObjectMatcher
+    from ialp.augment.reading import read_instruction
+
+    scene, items = load_goal_items(items_path)
+    matcher = ObjectMatcher(default_embedder(AugmentConfig().matcher))
+    out = []
+    for item in (it for it in items if it.split in splits):
+        task = replace(scene, instruction=item.instruction, goal=item.goal or scene.goal)
+        if item.init is not None:
+            task = replace(task, init=item.init)
+        objects = SymbolicWorld().reset(task).objects
+        state = task.init
+        t0 = time.perf_counter()
+        reading = read_instruction(
+            item.instruction, scene.domain, objects, matcher, state=state, task_objects=objects
+        )
+        chosen = choose_goal(reading, scene.domain, objects, state)
+        seconds = time.perf_counter() - t0
+        error = chosen.error or ""
+        if item.goal is None:
+            correct = strict = chosen.goal is None and item.missing.lower() in error.lower()
+        else:
+            correct, strict = judge(chosen.goal, item)
+        stated = {" ".join(st.readings[0].split()) for st in reading.statements if st.readings}
+        out.append(
+            GoalOutcome(
+                method=READER_ALONE,
+                split=item.split,
+                instruction=item.instruction,
+                gold=str(item.goal) if item.goal is not None else "alert",
+                goal=None if chosen.goal is None else str(chosen.goal),
+                correct=correct,
+                llm_calls=0,
+                seconds=seconds,
+                error=error,
+                kind=item.kind,
+                outside_templates=item.outside_templates,
+                relations=len(item.relations),
+                relations_right=sum(str(r) in stated for r in item.relations),
+                alert_expected=item.goal is None,
+                alerted=chosen.goal is None,
+                correct_strict=strict,
+                source=item.source,
+            )
+        )
+        if progress is not None:
+            progress(READER_ALONE)
+    return out
+
+
+def by_file_table(outcomes: Sequence[GoalOutcome]) -> str:
+    """Right goals per item file (markdown), in the order of :data:`FILES`."""
+    order = [n for n, _ in FILES]
+    files = sorted(
+        {o.source for o in outcomes},
+        key=lambda n: (n not in order, order.index(n) if n in order else 0, n),
+    )
+    lines = ["| method | item file | right |", "|---|---|---|"]
+    for method in dict.fromkeys(o.method for o in outcomes):
+        for f in files:
+            part = [o for o in outcomes if o.method == method and o.source == f]
+            if part:
+                lines.append(f"| {method} | {f or '?'} | {_cell(part)} |")
+    return "\n".join(lines) + "\n"
 
 
 def _cell(part: Sequence[GoalOutcome]) -> str:
