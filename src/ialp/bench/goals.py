@@ -309,6 +309,21 @@ def judge(goal: Formula | None, item: GoalItem) -> tuple[bool, bool]:
     return equivalent(goal, item.goal, admissible=item.invariants.admits), False
 
 
+def _item_task(scene: Task, item: GoalItem) -> Task:
+    """The scene with the item's instruction, gold goal and initial state."""
+    task = replace(scene, instruction=item.instruction, goal=item.goal or scene.goal)
+    return task if item.init is None else replace(task, init=item.init)
+
+
+def _verdict(item: GoalItem, goal: Formula | None, alerted: bool, error: str) -> tuple[bool, bool]:
+    """(right in the states the task can be in, right over every truth assignment): an item
+    without a goal is right when the episode alerts naming its missing word."""
+    if item.goal is None:
+        ok = alerted and item.missing.lower() in error.lower()
+        return ok, ok
+    return judge(goal, item)
+
+
 def run_goal_bench(
     backend: Backend,
     *,
@@ -330,9 +345,7 @@ def run_goal_bench(
     out = []
     for method in methods:
         for item in items:
-            task = replace(scene, instruction=item.instruction, goal=item.goal or scene.goal)
-            if item.init is not None:
-                task = replace(task, init=item.init)
+            task = _item_task(scene, item)
             world = SymbolicWorld()
             obs = world.reset(task)
             aug = Augmenter(backend, scene.domain, AugmentConfig(goal=method), matcher=matcher)
@@ -343,10 +356,7 @@ def run_goal_bench(
             goal = aug.ep.goal if built.context is not None else None
             alerted = built.context is None
             error = built.goal_error or aug.ep.goal_error
-            if item.goal is None:
-                correct = strict = alerted and item.missing.lower() in error.lower()
-            else:
-                correct, strict = judge(goal, item)
+            correct, strict = _verdict(item, goal, alerted, error)
             believed = {f.atom for f in built.facts if f.value}
             out.append(
                 GoalOutcome(
@@ -398,9 +408,7 @@ def run_reader_bench(
     matcher = ObjectMatcher(default_embedder(AugmentConfig().matcher))
     out = []
     for item in (it for it in items if it.split in splits):
-        task = replace(scene, instruction=item.instruction, goal=item.goal or scene.goal)
-        if item.init is not None:
-            task = replace(task, init=item.init)
+        task = _item_task(scene, item)
         objects = SymbolicWorld().reset(task).objects
         state = task.init
         t0 = time.perf_counter()
@@ -410,10 +418,7 @@ def run_reader_bench(
         chosen = choose_goal(reading, scene.domain, objects, state)
         seconds = time.perf_counter() - t0
         error = chosen.error or ""
-        if item.goal is None:
-            correct = strict = chosen.goal is None and item.missing.lower() in error.lower()
-        else:
-            correct, strict = judge(chosen.goal, item)
+        correct, strict = _verdict(item, chosen.goal, chosen.goal is None, error)
         stated = {" ".join(st.readings[0].split()) for st in reading.statements if st.readings}
         out.append(
             GoalOutcome(
