@@ -62,6 +62,7 @@ class _Lexicon:
             "pail": (Sense(("bucket",), ("vessel",), "a cylindrical vessel"),),
             "carton": (Sense((), ("box",), "a paper box"),),
             "desk": (Sense((), ("table",), "furniture with a writing surface and drawers"),),
+            "anorak": (Sense(("parka",), ("jacket",), "a kind of heavy jacket"),),
         }.get(word, ())
 
 
@@ -82,6 +83,14 @@ def test_a_broader_term_needs_its_gloss_to_point_at_an_object_with_that_head():
     assert desk.object is None and desk.method == "embedding"
 
 
+def test_a_broader_term_naming_one_object_only_stands_for_its_head():
+    matcher = ObjectMatcher(LexicalEmbedder(), lexicon=_Lexicon())
+    [anorak] = matcher.match(["my anorak"], OBJECTS)
+    # the room has one jacket: an anorak is that jacket in other words
+    assert anorak.object is not None and anorak.object.name == "blue_jacket"
+    assert anorak.method == "wordnet" and anorak.text == "jacket"
+
+
 def test_the_step_can_be_turned_off_and_never_overrides_a_match():
     [off] = ObjectMatcher(LexicalEmbedder(), lexicon=None).match(["pail"], OBJECTS)
     assert off.object is None
@@ -97,6 +106,8 @@ def test_the_step_can_be_turned_off_and_never_overrides_a_match():
         ("the pail", "blue_bucket"),
         ("carton", "paper_box"),
         ("notebook", None),  # a book, says WordNet, with blank pages
+        ("anorak", "blue_jacket"),  # a jacket, and the room has one jacket
+        ("my windbreaker", "blue_jacket"),
         ("umbrella", None),
         ("fridge", None),
     ],

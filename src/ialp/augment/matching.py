@@ -25,8 +25,11 @@ How a query is compared (in this order):
    synonym replaces the head ("the blue pail" -> "blue bucket") and is compared as in 4:
    it needs the threshold when it is a word of the object's name ("bucket"), and the
    threshold plus :data:`GLOSS_MARGIN` otherwise ("flora" is not the floor). A broader
-   term that is the head noun of an object's name ("carton" -> *box*, the head of "paper
-   box") lets the concept's gloss ("a box made of cardboard") be compared instead: it must
+   term that is the head noun of exactly one object's name replaces the head like a synonym
+   ("anorak" -> *jacket*: the blue jacket is the only jacket; not for a compound of it,
+   "notebook" -> *book*, which names a kind of its own). One that is the head noun of
+   several ("carton" -> *box*, the head of "paper box" and "pill box") lets the concept's
+   gloss ("a box made of cardboard") be compared instead: it must
    reach the threshold plus :data:`GLOSS_MARGIN`, and its best object must have that head
    noun ("desk" -> *table* fails: its gloss, "a piece of furniture with a writing surface
    ...", is closest to the drawer). A word WordNet lacks, or one none of whose words fits,
@@ -289,11 +292,19 @@ class ObjectMatcher:
         if self.lexicon is None or not words or not words[-1].isalpha():
             return None
         senses = self.lexicon.senses(words[-1])
-        heads = {(normalise_name(o.name) or o.name).split()[-1] for o in objects}
+        named = [(normalise_name(o.name) or o.name).split()[-1] for o in objects]
+        heads = set(named)
         tried: list[tuple[str, str | None]] = []  # (text, the head noun its object needs)
         for sense in senses:
             tried += [(" ".join([*words[:-1], w]), None) for w in sense.synonyms]
-            tried += [(sense.gloss, h) for h in sense.hypernyms if h in heads and sense.gloss]
+            for h in sense.hypernyms:
+                if h in heads and named.count(h) == 1 and h not in words[-1]:
+                    # "anorak" -> *jacket*: the broader term is the head of one object's name
+                    # only, so the query names that object in other words (but a compound
+                    # of that head, "notebook", names a kind of its own)
+                    tried.append((" ".join([*words[:-1], h]), None))
+                elif h in heads and sense.gloss:
+                    tried.append((sense.gloss, h))
         tried = list(dict.fromkeys(tried))
         if not tried:
             return None
