@@ -1017,3 +1017,44 @@ def test_notes_participles_and_lists_of_options(instruction, gold):
 def test_session13_shapes_from_blind19(instruction, gold):
     _, g = _goal(instruction)
     assert _same(g, gold), (g.text, g.error)
+
+
+@pytest.mark.parametrize(
+    ("instruction", "presupposed"),
+    [
+        ("Unhook the blue jacket from the coat stand.",
+         [("blue_jacket", ("(on blue_jacket coat_stand)", "(in blue_jacket coat_stand)"))]),
+        ("Fish the pill box out of the drawer.",
+         [("pill_box", ("(on pill_box drawer)", "(in pill_box drawer)"))]),
+        # forbidding a place says nothing of where the thing is now
+        ("Put the book down anywhere except the black table.", []),
+        ("The paper box shouldn't be on the wooden table.", []),
+        ("Put the book on the white table.", []),
+    ],
+)  # fmt: skip
+def test_a_request_to_end_a_relation_presupposes_it(instruction, presupposed):
+    r = read_instruction(instruction, SCENE.domain, SCENE.objects, MATCHER, state=_state())
+    assert list(r.presupposed()) == presupposed
+
+
+def test_a_statement_over_one_thing_twice_takes_the_runner_up():
+    # "the coat on the coat stand": the best match of "coat" is the stand itself; what is on
+    # the stand is the runner-up, the jacket (told so before the relations are known)
+    state = _state(remove=["(on blue_jacket coat_stand)"])
+    text = "Don't touch the coat on the coat stand."
+    r = read_instruction(text, SCENE.domain, SCENE.objects, _CoatLikeTheStand(), state=state)
+    assert [s.readings for s in r.statements] == [("(on blue_jacket coat_stand)",)]
+
+
+@pytest.mark.parametrize(
+    ("instruction", "gold"),
+    [
+        ("Take the pill box out of the drawer; the drawer can stay open.",
+         "(and (not (in pill_box drawer)) (opened drawer))"),
+        ("The door should stay shut.", "(not (opened door))"),
+    ],
+)  # fmt: skip
+def test_what_may_stay_open_or_shut(instruction, gold):
+    state = _state(add=["(opened drawer)", "(opened door)"])
+    _, g = _goal(instruction, state)
+    assert _same(g, gold), (g.text, g.error)

@@ -65,6 +65,13 @@ NAME_THRESHOLD = 0.8
 #: how much closer than the runner-up of another type the best match must be for a request
 #: that cannot be about the best to stay unread (see :attr:`Mention.second`)
 RUNNER_UP_MARGIN = 0.12
+#: Words that make a phrase forbid a relation rather than end one (see
+#: :meth:`Reading.presupposed`).
+_NEGATING = frozenset(
+    {"not", "don't", "dont", "shouldn't", "mustn't", "can't", "cannot", "never", "except"}
+    | {"isn't", "no", "nowhere", "without", "won't", "anywhere", "somewhere"}
+)
+
 _DETERMINERS = frozenset(
     [
         "the",
@@ -400,6 +407,30 @@ class Reading:
         if not self.requests:  # no request at all: the things it names that the world lacks
             return tuple(dict.fromkeys(m.text for m in self.mentions if m.object is None))
         return tuple(dict.fromkeys(u for r in self.requests for u in r.unknown))
+
+    def presupposed(self) -> tuple[tuple[str, tuple[str, ...]], ...]:
+        """What the requests to end a relation take as holding now: "clear the box off the
+        wooden table", "get the pills out of the drawer" say the box is on the table and
+        the pills in the drawer. Per such request, its subject and the positive relations of
+        its readings (most likely first). Requests that only forbid a relation ("just not on
+        the bookshelf", "anywhere except the black table") and alternatives presuppose
+        nothing."""
+        out = []
+        for r in self.requests:
+            if r.alternative or r.within or r.phrase.startswith(("[", "not:")):
+                continue
+            if set(re.split(r"[\s|]+", r.phrase)) & _NEGATING:
+                continue
+            atoms = []
+            for text in r.readings:
+                m = re.fullmatch(r"\(not (\((\S+) (\S+) (\S+)\))\)", " ".join(text.split()))
+                if m is None or "?" in m.group(1):
+                    break
+                atoms.append(m.group(1))
+            else:
+                if atoms:
+                    out.append((atoms[0].split()[1], tuple(atoms)))
+        return tuple(out)
 
     def requested_atoms(self) -> frozenset[str]:
         """The positive atoms (as text) of every reading of every request: what the
@@ -3293,6 +3324,17 @@ def _best(
     return best if best is not None else top
 
 
+def _distinct(m: _Match) -> _Match | None:
+    """``m`` when its slots name different things; else with runner-ups
+    (:attr:`Mention.second`) that make them different ("the coat on the coat stand": the
+    jacket on the stand); else None."""
+    named = [t.object for t in m.binding.values() if t.object is not None]
+    if len(set(named)) == len(named):
+        return m
+    other = _with_runner_up(m, lambda c: True)
+    return None if other is m else other
+
+
 def _with_runner_up(m: _Match, admissible: Any) -> _Match:
     """``m`` with its slots' runner-up objects (:attr:`Mention.second`), when that makes it
     admissible ("lay my coat there": the jacket, not the coat stand); else ``m``."""
@@ -3329,7 +3371,10 @@ def _statements(
             r[len("(not ") : -1] for r in request.phrase.instantiate(rb) if r.startswith("(not ")
         }
     for p in phrases:
-        for m in _matches(p, tokens):
+        for m in _matches(p, tokens, seconds=True):
+            m = _distinct(m)  # "the coat on the stand": the jacket, runner-up of "coat"
+            if m is None:
+                continue
             objs = {s: t.object for s, t in m.binding.items()}
             if any(v is None for v in objs.values()):
                 continue  # a statement about something the world lacks says nothing
