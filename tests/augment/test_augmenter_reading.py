@@ -13,6 +13,8 @@ from ialp.augment.augmenter import MAX_INSTRUCTION_CHARS, AugmentConfig
 from ialp.augment.embed import default_embedder
 from ialp.augment.matching import ObjectMatcher
 from ialp.llm.scripted import ScriptedBackend
+from ialp.pddl.logic import equivalent
+from ialp.pddl.model import State
 from ialp.pddl.text import parse_goal
 from ialp.tasks import get_task
 from ialp.world.symbolic import SymbolicWorld
@@ -91,8 +93,6 @@ def test_the_agent_alerts_with_the_reason():
 def _holding_the_pill_box():
     """An augmenter for "stop holding the pill box" with the pill box in the gripper: the
     goal needs a place the instruction does not name."""
-    from ialp.pddl.model import State
-
     t = get_task("take_pillbox")
     d, objs = t.domain, t.objects
     atoms = (set(t.init.atoms) - {parse_goal("(in pill_box drawer)", d, objs)}) | {
@@ -194,3 +194,61 @@ def test_the_goal_read_before_the_relations_are_known(instruction, goal):
     t, _, built = _build(instruction)
     assert built.context is not None
     assert built.context.goal == parse_goal(goal, t.domain, t.objects)
+
+
+def _facts(built) -> dict:
+    return {str(f.atom): f for f in built.facts}
+
+
+def test_a_request_to_end_a_relation_says_it_holds_now():
+    # "clear the box off the wooden table": the box is on the table now, whatever the LLM
+    # answers, so the request is not already met
+    t, _, built = _build("Clear the paper box off the wooden table, then come to me.", "place_box")
+    f = _facts(built)["(on paper_box wooden_table)"]
+    assert f.value and f.source == "instruction"
+    goal = parse_goal("(and (not (on paper_box wooden_table)) (at user))", t.domain, t.objects)
+    assert built.context.goal == goal
+
+
+def test_a_request_to_leave_a_thing_where_no_action_puts_it_says_it_is_there():
+    # no action of the room puts anything in the drawer: "leave it inside" can only mean it
+    # is there now, and the goal keeps it there
+    t, _, built = _build("Open the drawer for me but leave the pill box inside it.")
+    f = _facts(built)["(in pill_box drawer)"]
+    assert f.value and f.source == "instruction"
+    goal = parse_goal("(and (opened drawer) (in pill_box drawer))", t.domain, t.objects)
+    assert built.context.goal == goal
+
+
+def test_a_request_to_put_a_thing_where_no_action_puts_it_is_not_believed_done():
+    _, _, built = _build("Put the book in the drawer.")
+    assert built.context is None
+    assert not _facts(built).get("(in book drawer)") or not _facts(built)["(in book drawer)"].value
+
+
+def test_every_table_a_mention_leaves_open_joins_the_task_objects():
+    t, aug, built = _build("Get the pill box out of the drawer and put it on a table, any is fine.")
+    tables = {o.name for o in t.objects if o.type == "surface" and o.name != "floor"}
+    assert tables <= {o.name for o in aug.ep.objects}
+    text = "(or (on pill_box wooden_table) (on pill_box black_table) (on pill_box white_table))"
+    assert equivalent(built.context.goal, parse_goal(text, t.domain, t.objects))
+
+
+def test_a_place_left_open_gets_somewhere_else_from_the_world():
+    # holding the book, "anywhere except the black table" needs another surface: one joins
+    # instead of the letting go being dropped for the later "except"
+    d = get_task("insert_book").domain
+    t = get_task("insert_book")
+    atoms = {a for a in t.init.atoms if str(a) != "(on book black_table)"}
+    atoms.add(parse_goal("(holding book)", d, t.objects))
+    text = "You're holding the book. Put it down anywhere except the black table."
+    t = replace(t, instruction=text, init=State.of(atoms))
+    obs = SymbolicWorld().reset(t)
+    be = ScriptedBackend(lambda prompt, n: [EXTRACTION] * n)
+    aug = Augmenter(be, d, AugmentConfig(matcher="lexical"),
+                    matcher=ObjectMatcher(default_embedder("lexical")))  # fmt: skip
+    aug.reset(text, obs)
+    built = aug.build(obs)
+    goal = parse_goal("(and (not (holding book)) (not (on book black_table)))", d, t.objects)
+    assert built.context.goal == goal
+    assert built.record.get("objects_added_for_goal")

@@ -259,7 +259,11 @@ class Augmenter:
                 )
                 ep.setup_record = record
                 return record
-            named = [o for o in observation.objects if o.name in first.objects]
+            # "on a table, any of the three": every table the mention leaves open; and the
+            # runner-up a mention may mean ("my coat": the jacket, not the coat stand)
+            said = {*first.objects, *(o for m in first.mentions for o in m.options)}
+            said |= {m.second for m in first.mentions if m.second}
+            named = [o for o in observation.objects if o.name in said]
             ep.objects = tuple(dict.fromkeys((*ep.objects, *named)))
         if not ep.objects:
             ep.goal = None
@@ -470,18 +474,17 @@ class Augmenter:
         ep = self.ep
         reading = self._reading(state)
         chosen = choose_goal(reading, self.domain, ep.objects, state)
-        if (chosen.goal is None or chosen.unmet) and not chosen.unread and not reading.missing:
+        if _shortfall(chosen) and not chosen.unread and not reading.missing:
             # a goal may need an object the instruction does not name (somewhere to put
-            # the book down): the first world object that makes a reading reachable joins
+            # the book down, "anywhere except the black table"): the first world object
+            # that makes more of the reading reachable joins
             for extra in ep.world_objects:
                 if extra in ep.objects:
                     continue
                 checks, facts = self._perceive_extra(extra, observation)
                 more = state_of([*state_facts, *facts])
                 trial = choose_goal(reading, self.domain, (*ep.objects, extra), more)
-                if trial.goal is not None and len(trial.unmet) < len(chosen.unmet) + (
-                    chosen.goal is None
-                ):
+                if trial.goal is not None and _shortfall(trial) < _shortfall(chosen):
                     ep.objects = (*ep.objects, extra)
                     # its relations too, so that what the actions do to them is tracked
                     ep.checks = self._complete_checks((*ep.checks, *checks), ep.objects)
@@ -532,9 +535,11 @@ class Augmenter:
         from ialp.pddl.text import parse_goal
 
         atoms = set(state.atoms)
-        for st in reading.statements:
+        firsts = [st.readings[0] for st in reading.statements if st.readings]
+        firsts += [texts[0] for _, texts in reading.presupposed()]
+        for text in firsts:
             try:
-                atom = parse_goal(st.readings[0], self.domain, self.ep.world_objects)
+                atom = parse_goal(text, self.domain, self.ep.world_objects)
             except IalpError:
                 continue
             if isinstance(atom, Atom) and atom not in atoms:
@@ -565,6 +570,21 @@ class Augmenter:
                     atoms.append(f)
             if atoms:
                 stated.setdefault(st.subject, tuple(atoms))
+        for subject, texts in reading.presupposed():
+            # "clear the box off the wooden table": it is on the table now
+            atoms = []
+            for text in texts:
+                try:
+                    f = parse_goal(text, self.domain, ep.objects)
+                except IalpError:
+                    continue
+                if isinstance(f, Atom) and set(f.args) <= names:
+                    atoms.append(f)
+            if atoms:
+                stated.setdefault(subject, tuple(atoms))
+        for subject, atom in self._kept(reading, names):
+            # "leave the pill box inside it": nothing puts it there, so it is there now
+            stated.setdefault(subject, (atom,))
         requested = reading.requested_atoms()
         out: list[Fact] = []
         rest: list[Atom] = []
@@ -586,6 +606,42 @@ class Augmenter:
                 rest.append(atom)
         record["stated_relations"] = {s: [str(a) for a in v] for s, v in stated.items()}
         return out, rest, ambiguous
+
+    def _kept(self, reading: Any, names: set[str]) -> list[tuple[str, Atom]]:
+        """Relations a request to leave or keep something somewhere ("leave the pill box in
+        the drawer", "keep the book on the shelf") asks for that no action of the domain can
+        make true: the request can only mean that they hold now. Per request, its subject and
+        the first such reading."""
+        from ialp.pddl.semantics import semantics_for
+        from ialp.pddl.text import parse_goal
+
+        ep = self.ep
+        out: list[tuple[str, Atom]] = []
+        added: set[Atom] | None = None
+        for r in reading.requests:
+            clause = reading.clauses[r.clause] if r.clause < len(reading.clauses) else None
+            words = set(clause.words) if clause is not None else set()
+            if r.alternative or r.phrase.startswith(("[", "not:")) or not words & _KEEPING:
+                continue
+            for text in r.readings:
+                try:
+                    f = parse_goal(text, self.domain, ep.objects)
+                except IalpError:
+                    continue
+                if not isinstance(f, Atom) or not set(f.args) <= names:
+                    continue
+                if added is None:
+                    sem = semantics_for(self.domain, tuple(sorted(set(ep.objects))))
+                    added = {
+                        e.literal.atom
+                        for a in sem.ground_actions
+                        for e in sem.info(a).effects
+                        if e.literal.positive
+                    }
+                if f not in added:
+                    out.append((f.args[0], f))
+                    break
+        return out
 
     def _not_done_yet(self, goal: Formula, facts: list[Fact], record: dict[str, Any]) -> list[Fact]:
         """Before the first action the goal cannot hold yet (an instruction asks for a
@@ -729,6 +785,16 @@ class Augmenter:
         ep.belief = new
 
 
+def _shortfall(chosen: Any) -> int:
+    """How much of a reading a goal choice could not keep: no goal at all, each request none
+    of whose readings is reachable, each one dropped because it cannot hold together with a
+    later one over the objects at hand."""
+    from ialp.augment.goal_choice import CLASH
+
+    clashes = sum(1 for _, why in chosen.rejected if why.startswith(CLASH))
+    return (chosen.goal is None) + len(chosen.unmet) + clashes
+
+
 def _exclusive_support(facts: Sequence[Fact]) -> list[Fact]:
     """An item rests on or in one thing at most. Per item, keep the single relation whose
     answer the LLM scored highest across all partners (if it was that pair's most probable
@@ -766,6 +832,9 @@ def _exclusive_support(facts: Sequence[Fact]) -> list[Fact]:
 
 
 _ANOTHER = "one support per object: the instruction states another"
+
+#: Verbs of a request to leave something as it is (see :meth:`Augmenter._kept`).
+_KEEPING = frozenset({"leave", "keep", "stay", "stays", "remain", "remains", "staying"})
 
 
 def _choose_stated(facts: Sequence[Fact], stated: dict[str, tuple[Atom, ...]]) -> list[Fact]:

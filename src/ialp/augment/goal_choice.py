@@ -75,6 +75,11 @@ class GoalReading:
         }
 
 
+#: Why an earlier request is left out for a later one (see :func:`choose_goal`): the two are
+#: not reachable together over the objects at hand.
+CLASH = "cannot hold together with the later"
+
+
 class GoalSpace:
     """The goal space over the task objects and the believed state: a formula is admissible
     when it is type-correct, relaxed-reachable (every atom it needs is added by some action
@@ -479,7 +484,7 @@ def choose_goal(
                     rejected.append((str(f), f"the later {pick} leaves the reading {fit}"))
                     kept.append((fit, q, who, []))
                     continue
-                rejected.append((str(f), f"cannot hold together with the later {pick}"))
+                rejected.append((str(f), f"{CLASH} {pick}"))
                 continue
             if (
                 who is not None
