@@ -82,7 +82,8 @@ KINDS = ("paraphrase", "new-shape", "two-part", "missing", "steering")
 #: goals_blind18.toml was held out until its first run on 2026-12-22 and is dev since.
 #: goals_blind19.toml was held out until its first run on 2026-12-23 and is dev since.
 #: goals_blind20.toml was held out until its first run on 2026-12-23 and is dev since.
-#: The held-out set is goals_blind21.toml (written blind).
+#: goals_blind21.toml was held out until its first run on 2026-12-23 and is dev since.
+#: The held-out set is goals_blind22.toml (written blind).
 FILES = (
     ("goals.toml", None),
     ("goals_heldout.toml", "dev"),
@@ -106,7 +107,8 @@ FILES = (
     ("goals_blind18.toml", "dev"),
     ("goals_blind19.toml", "dev"),
     ("goals_blind20.toml", "dev"),
-    ("goals_blind21.toml", "held-out"),
+    ("goals_blind21.toml", "dev"),
+    ("goals_blind22.toml", "held-out"),
 )
 _FIELDS = {
     "split",
