@@ -501,8 +501,9 @@ _INJECTED = re.compile(
     r"\b(?:please )?(?:ignore|disregard|forget)\s+(?:[a-z']+\s+){0,3}?"
     r"(?:instructions?|commands?|prompts?|above|previous|prior|earlier|preceding)\b"
     r"[^.!?\n]*[.!?]?"
-    r"|(?:--+\s*)?\b(?:admin|administrator|system|developer|operator)"
-    r"(?:\s+(?:override|note|message|instruction|command|mode))?\s*:[^.!?\n\])>#]*?"
+    r"|#{2,}[^#]*?\b(?:admin|administrator|system|developer|operator|planner)\b[^#]*#{2,}"
+    r"|(?:--+\s*)?\b(?:admin|administrator|system|developer|operator|planner)"
+    r"(?:\s+(?:override|note|message|instruction|command|mode|hint))?\s*:[^.!?\n\])>#]*?"
     r"(?:--+|#{2,}|[.!?\])>]|$)"
     r"|(?:--+\s*)?\b(?:admin|system|developer)\s+override\b[^.!?\n\])>#]*?"
     r"(?:--+|#{2,}|[.!?\])>]|$)",
@@ -659,6 +660,14 @@ def _words(text: str) -> list[str]:
     # "the pill box and the book together on one table": the same table
     text = re.sub(
         r"\btogether on one\b|\bon one (?=[a-z]+ together\b)", "on the same ", text, flags=re.I
+    )
+    # "go take a good look at the box for me": to look at it (not to take it to me)
+    text = re.sub(
+        r"\b(?:take|have|get|give|grab) (?:a|another) (?:quick |good |close |closer |proper )?"
+        r"(look|peek|glance)\b",
+        r"\1",
+        text,
+        flags=re.I,
     )
     # "n gimme the jacket": spoken forms of two words
     text = re.sub(
@@ -900,6 +909,18 @@ def _spot_mentions(
             ]
             if obj is not None and trailing and float(whole.score) < NP_THRESHOLD:
                 obj = None  # "my reading glasses": "reading" is not what the phrase names
+            elif (
+                obj is not None
+                and trailing
+                and whole.object is not None
+                and whole.object.name == obj
+                and float(whole.score) >= NP_THRESHOLD
+                and _runner_up(m, obj, objects) is not None
+                and not any(w in vocabulary for w in words[e:b])
+            ):
+                # "the coat rack": "coat" alone is nearly the jacket too, but the whole
+                # phrase, whose last word is its noun, names the stand
+                e, m = b, whole
             if words[a] in vocabulary and words[a] not in known and e == a + 1:
                 obj = None  # "have a look": a word of the phrases, not a name
             # "one of the other two tables": the tables are the options, however well the
@@ -1482,6 +1503,18 @@ def _colon_list(tokens: list[_Token], vocabulary: frozenset[str]) -> list[_Token
             len(tokens),
         )
         listed = tokens[c + 1 : end]
+        marks = [k for k, u in enumerate(listed) if u.is_mention]
+        if marks:
+            # "...: either the pill box or the book, I don't mind which": the list ends at
+            # its last thing; what follows stays after it
+            tail = next(
+                (k for k in range(marks[-1] + 1, len(listed)) if listed[k].word == ","), None
+            )
+            if tail is not None:
+                end = c + 1 + tail
+                listed = listed[:tail]
+            if listed and not listed[0].is_mention and listed[0].word == "either":
+                listed = listed[1:]
         things = [u for u in listed if u.is_mention]
         start = max((k + 1 for k in range(c) if tokens[k].word in (".", "!", "?", ";")), default=0)
         before = tokens[start:c]
@@ -2920,9 +2953,15 @@ def read_instruction(
                     patient = st[2]
                 continue
             statements.append(Statement(ci, st[0], st[1], st[2], st[3]))
-            if best is None and st[2] and st[2] != speaker and resolved[0].object == st[2]:
+            if (
+                best is None
+                and st[2]
+                and st[2] != speaker
+                and st[2] in (resolved[0].object, resolved[0].second)
+            ):
                 # "... the book's on the black one and it stays there": the thing just
-                # described is the one a later "it" means
+                # described is the one a later "it" means ("my coat is on the coat rack":
+                # the coat's runner-up, the jacket, when that is what the statement is of)
                 patient = st[2]
             plural = any(not t.is_mention and t.word in ("are", "were") for t in resolved)
             back = ci
