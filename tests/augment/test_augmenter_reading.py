@@ -200,24 +200,24 @@ def _facts(built) -> dict:
     return {str(f.atom): f for f in built.facts}
 
 
-def test_a_request_to_end_a_relation_says_it_holds_now():
-    # "clear the box off the wooden table": the box is on the table now, whatever the LLM
-    # answers, so the request is not already met
-    t, _, built = _build("Clear the paper box off the wooden table, then come to me.", "place_box")
-    f = _facts(built)["(on paper_box wooden_table)"]
+@pytest.mark.parametrize(
+    ("instruction", "task", "now", "goal"),
+    [
+        # "clear the box off the wooden table": the box is on the table now, whatever the LLM
+        # answers, so the request is not already met
+        ("Clear the paper box off the wooden table, then come to me.", "place_box",
+         "(on paper_box wooden_table)", "(and (not (on paper_box wooden_table)) (at user))"),
+        # no action of the room puts anything in the drawer: "leave it inside" can only mean
+        # it is there now, and the goal keeps it there
+        ("Open the drawer for me but leave the pill box inside it.", "take_pillbox",
+         "(in pill_box drawer)", "(and (opened drawer) (in pill_box drawer))"),
+    ],
+)  # fmt: skip
+def test_a_request_can_say_what_holds_now(instruction, task, now, goal):
+    t, _, built = _build(instruction, task)
+    f = _facts(built)[now]
     assert f.value and f.source == "instruction"
-    goal = parse_goal("(and (not (on paper_box wooden_table)) (at user))", t.domain, t.objects)
-    assert built.context.goal == goal
-
-
-def test_a_request_to_leave_a_thing_where_no_action_puts_it_says_it_is_there():
-    # no action of the room puts anything in the drawer: "leave it inside" can only mean it
-    # is there now, and the goal keeps it there
-    t, _, built = _build("Open the drawer for me but leave the pill box inside it.")
-    f = _facts(built)["(in pill_box drawer)"]
-    assert f.value and f.source == "instruction"
-    goal = parse_goal("(and (opened drawer) (in pill_box drawer))", t.domain, t.objects)
-    assert built.context.goal == goal
+    assert built.context.goal == parse_goal(goal, t.domain, t.objects)
 
 
 def test_a_request_to_put_a_thing_where_no_action_puts_it_is_not_believed_done():

@@ -559,19 +559,10 @@ class Augmenter:
         reading = self._reading(state_of(facts))
         names = {o.name for o in ep.objects}
         stated: dict[str, tuple[Atom, ...]] = {}
-        for st in reading.statements:
-            atoms = []
-            for text in st.readings:
-                try:
-                    f = parse_goal(text, self.domain, ep.objects)
-                except IalpError:
-                    continue
-                if isinstance(f, Atom) and set(f.args) <= names:
-                    atoms.append(f)
-            if atoms:
-                stated.setdefault(st.subject, tuple(atoms))
-        for subject, texts in reading.presupposed():
-            # "clear the box off the wooden table": it is on the table now
+        # what it says is so, then what its requests to end a relation take as so ("clear
+        # the box off the wooden table": it is on the table now)
+        told = [(st.subject, st.readings) for st in reading.statements]
+        for subject, texts in (*told, *reading.presupposed()):
             atoms = []
             for text in texts:
                 try:
