@@ -1099,3 +1099,57 @@ def test_it_after_a_statement_of_the_runner_up_means_the_runner_up():
 def test_more_ways_to_say_it(instruction, gold):
     _, g = _goal(instruction)
     assert _same(g, gold), (g.text, g.error)
+
+
+_ALL_LET_GO = (
+    "(not (holding paper_box)) (not (holding blue_jacket)) (not (holding pill_box))"
+    " (not (holding book)) (not (holding blue_bucket))"
+)
+
+
+@pytest.mark.parametrize(
+    ("instruction", "gold", "add", "remove"),
+    [
+        ("Carry the book over to where I'm sitting.", "(and (holding book) (at user))", [], []),
+        ("Lift the bucket onto the white table, and after that come over to where I am.",
+         "(and (on blue_bucket white_table) (at user))", [], []),
+        ("Hoist the bucket onto a table - I don't mind which, as long as it's not the black one.",
+         "(or (on blue_bucket wooden_table) (on blue_bucket white_table))", [], []),
+        ("Move the paper box onto one of the other two tables - black or white, whichever's "
+         "handier.", "(or (on paper_box black_table) (on paper_box white_table))", [], []),
+        ("jacket: coat stand -> a table, any of the three",
+         "(or (on blue_jacket wooden_table) (on blue_jacket black_table)"
+         " (on blue_jacket white_table))", [], []),
+        ("Put the paper box on the black table - actually no, make that the bookshelf.",
+         "(on paper_box bookshelf)", [], []),
+        ("Make it quick: put the book on the bookshelf.", "(on book bookshelf)", [], []),
+        ("Head over to the bookshelf with empty hands.",
+         f"(and (at bookshelf) {_ALL_LET_GO})", [], []),
+        ("Open the door, then come back to me, hands empty.",
+         f"(and (opened door) (at user) {_ALL_LET_GO})", [], []),
+        ("I left the drawer pulled out; could you slide it back in?", "(not (opened drawer))",
+         ["(opened drawer)"], []),
+        ("Point your camera at the book; also, get the door open.",
+         "(and (detected book) (opened door))", [], []),
+        ("I'd like the bucket in your camera's view. It stays on the floor.",
+         "(and (detected blue_bucket) (on blue_bucket floor))", [], []),
+        ("Put the paper box beside the book on the black table. The book doesn't move.",
+         "(and (on paper_box black_table) (on book black_table))", [], []),
+        ("You've got the jacket in your gripper. Let go of it on the black table.",
+         "(on blue_jacket black_table)", ["(holding blue_jacket)"],
+         ["(on blue_jacket coat_stand)"]),
+        ("Station yourself by the door.", "(at door)", [], []),
+        ("Move the book from the black table to the bookshelf, then put the paper box where "
+         "the book used to be.", "(and (on book bookshelf) (on paper_box black_table))", [], []),
+    ],
+)  # fmt: skip
+def test_shapes_from_blind22(instruction, gold, add, remove):
+    _, g = _goal(instruction, _state(add, remove))
+    assert _same(g, gold), (g.text, g.error)
+
+
+def test_a_phrase_of_the_domain_does_not_hide_a_missing_thing():
+    # "plant" is a word no phrase of the room uses, so "the plant" is something the robot
+    # cannot see, and the reading says so
+    r, g = _goal("Water the plant by the window, please.")
+    assert g.goal is None and "plant" in " ".join(r.missing)

@@ -602,9 +602,23 @@ def _unmarked(text: str, domain: Domain) -> str:
     return _MARKUP.sub(aside, text)
 
 
+def _the(phrase: str) -> str:
+    """``phrase`` as a noun phrase: "the" before it unless it has a determiner."""
+    return phrase if phrase.split()[0].lower() in _DETERMINERS else "the " + phrase
+
+
 def _words(text: str) -> list[str]:
     """Lower-case words and clause punctuation (``,`` ``;`` ``.`` ``?`` ``!`` ``:``; a dash
     between words ends a clause too)."""
+    # "jacket: coat stand -> white table": a note of a move, from one place to another
+    # (before the lines of a list become notes)
+    text = re.sub(
+        r"((?:^|[\n;.!?])\s*(?:[-*\u2022]\s+)?)((?:the |my )?[a-z][a-z']*(?: [a-z][a-z']*)?)"
+        r"\s*:\s*((?:the )?[a-z][a-z' ]{0,30}?)\s*(?:->|=>|\u2192)\s*",
+        lambda m: f"{m[1]}{_the(m[2])} from {_the(m[3])} to ",
+        text,
+        flags=re.I,
+    )
     # "1) box onto the black table 2) open the door": a numbered list on one line
     if re.search(r"(?:^|\s)\(?1[.)]\s.*\s\(?2[.)]\s", text, flags=re.S):
         text = re.sub(r"(?<=\S)[ \t]+\(?\d{1,2}\)[ \t]+", "\n", text)
@@ -685,6 +699,39 @@ def _words(text: str) -> list[str]:
         flags=re.IGNORECASE,
     )
     text = text.replace("\u2019", "'").replace("\u2018", "'")  # curly apostrophes
+    # "carry it over to where I'm sitting", "come over here with me": where the speaker is
+    text = re.sub(
+        r"\b(?:where (?:i|we)(?:'m| am|'re| are)(?: (?:sitting|standing|waiting|working|lying|"
+        r"sat|now|right now))?)\b",
+        "me",
+        text,
+        flags=re.I,
+    )
+    text = re.sub(
+        r"\b(?:over )?here (with|by|next to|beside) (me|us)\b",
+        r"\1 \2",
+        text,
+        flags=re.I,
+    )
+    # "put it on the black table - actually no, make that the shelf": a correction
+    text = re.sub(
+        r"\b(?:(?:actually|no|wait|sorry|oh),? )+make (?:that|it)\b"
+        r"|\bmake that\b(?= (?:the|my|a|an|on|onto|in|into)\b)",
+        "no, i mean",
+        text,
+        flags=re.I,
+    )
+    # "come back with empty hands", "by the door, hands empty": holding nothing
+    text = re.sub(
+        r"[,;]?\s*\b(?:with (?:empty|free) hands|(?:your |both )?hands (?:empty|free)|"
+        r"empty[- ]handed|with nothing in (?:your )?(?:hands?|gripper|grip|arms)|"
+        r"(?:without|not|(?:and )?don't|(?:and )?do not) (?:carrying|holding|carry|hold) "
+        r"anything(?: (?:there|with you|in your (?:hands?|gripper)))?)(?=\s*(?:[,.;!?]|$|and\b|"
+        r"then\b))",
+        " ; let go of everything ; ",
+        text,
+        flags=re.I,
+    )
     # "pill box + jacket -> black table": the symbols of a note
     text = re.sub(r"\s*(?:->|=>|\u2192)\s*", " to ", text)
     text = re.sub(r"\s+[+&]\s+", " and ", text)
@@ -780,6 +827,23 @@ def _words(text: str) -> list[str]:
     text = re.sub(
         r"\bdown (any ?where|some ?where|any place)(?: you like| you want| at all)? except\b",
         r"down, \1 except",
+        text,
+        flags=re.I,
+    )
+    # "onto a table, as long as it's not the black one": an exception to the choice
+    text = re.sub(
+        r"\b(?:as|so) long as (?:it's|it is|it isn't|it is not|it's not|that's|that is)"
+        r"(?: not)?(?= (?:the|my|that|on|in)\b)|\bprovided (?:it's|it is) not\b",
+        "not",
+        text,
+        flags=re.I,
+    )
+    # "onto one of the other two tables - black or white": the two options, each a thing
+    text = re.sub(
+        r"(\b(?:a|an|any|either|one of(?: the)?(?: other| remaining)?(?: two| 2)?)"
+        r"(?: other)? [a-z]+\s*[-,:;(]\s*)(?:either )?(?:the )?([a-z]+) or (?:the )?([a-z]+)"
+        r"(?= *(?:[-,.;!?)]|$))",
+        r"\1the \2 one or the \3 one",
         text,
         flags=re.I,
     )
@@ -915,11 +979,12 @@ def _spot_mentions(
                 and whole.object is not None
                 and whole.object.name == obj
                 and float(whole.score) >= NP_THRESHOLD
-                and _runner_up(m, obj, objects) is not None
                 and not any(w in vocabulary for w in words[e:b])
+                and (_runner_up(m, obj, objects) is not None or _is_noun(trailing[0], matcher))
             ):
                 # "the coat rack": "coat" alone is nearly the jacket too, but the whole
-                # phrase, whose last word is its noun, names the stand
+                # phrase, whose last word is its noun, names the stand; "the pill organiser":
+                # the whole phrase names the box "pill" names, and its noun is part of it
                 e, m = b, whole
             if words[a] in vocabulary and words[a] not in known and e == a + 1:
                 obj = None  # "have a look": a word of the phrases, not a name
@@ -1148,6 +1213,16 @@ def _options(
         said = " ".join(words[:a])
         found = tuple(n for n in found if not re.search(rf"\b{n.replace('_', ' ')}\b", said))
     return found if len(found) > 1 else ()
+
+
+def _is_noun(word: str, matcher: Any) -> bool:
+    """Whether the matcher's lexicon (WordNet) knows ``word`` as a noun ("organiser", with
+    its British spelling; not "earlier" or "used"); False without a lexicon."""
+    lexicon = getattr(matcher, "lexicon", None)
+    if lexicon is None:
+        return False
+    british = re.sub(r"is(er|ing)$", r"iz\1", word)
+    return any(lexicon.lemma(w) for w in dict.fromkeys((word, british)))
 
 
 def _name_words(objects: Sequence[TypedObject]) -> frozenset[str]:
@@ -1485,6 +1560,44 @@ def _everything_else(
                 listed.append(_Token("and" if i == len(rest) - 1 else ","))
             listed.append(_Token(name.replace("_", " "), name))
         return [*tokens[:k], *listed, *tokens[k + len(hit) :]]
+    return tokens
+
+
+_ALL_HELD = (
+    ("let", "go", "of", "everything"),
+    ("let", "go", "of", "anything"),
+    ("drop", "everything"),
+    ("release", "everything"),
+    ("put", "everything", "down"),
+    ("put", "down", "everything"),
+    ("set", "everything", "down"),
+    ("set", "down", "everything"),
+)
+
+
+def _everything_held(
+    tokens: list[_Token], objects: Sequence[TypedObject], domain: Domain
+) -> list[_Token]:
+    """ "Let go of everything", "put everything down" (and "with empty hands", which
+    :func:`_words` reads so): the letting go of every thing the robot could be holding, as a
+    list ("the book, the paper box and the bucket")."""
+    words = [t.word if not t.is_mention else "" for t in tokens]
+    item = _item_type(domain)
+    speaker = _speaker(objects)
+    for k in range(len(tokens)):
+        hit = next((p for p in _ALL_HELD if tuple(words[k : k + len(p)]) == p), None)
+        if hit is None:
+            continue
+        things = [o.name for o in objects if domain.is_subtype(o.type, item) and o.name != speaker]
+        if not things:
+            return tokens
+        at = k + hit.index(next(w for w in hit if w in ("everything", "anything")))
+        listed: list[_Token] = []
+        for i, name in enumerate(things):
+            if i:
+                listed.append(_Token("and" if i == len(things) - 1 else ","))
+            listed.append(_Token(name.replace("_", " "), name))
+        return [*tokens[:at], *listed, *tokens[at + 1 :]]
     return tokens
 
 
@@ -2080,7 +2193,7 @@ def read_instruction(
     tokens = _colon_list(_beside_place(tokens, state), vocabulary)
     for rewrite in (_its_place, _where_it_was, _the_one_under, _whatever_is_in, _located):
         tokens = _rewritten(tokens, state, rewrite)
-    tokens = _everything_else(tokens, objects, domain)
+    tokens = _everything_held(_everything_else(tokens, objects, domain), objects, domain)
     tokens = _same(tokens, objects, domain)
     known_objects = {m.object for m in mentions}
     made = [
@@ -2483,6 +2596,10 @@ def read_instruction(
                 pat = told.binding.get(PATIENT)
                 if pat is not None and pat.object is not None and pat.object != speaker:
                     patient = pat.object
+            elif told is None and len({t.object for t in things}) == 1 and things[0].object:
+                # "I left the drawer pulled out; could you slide it back in?": the one thing
+                # the report is about is what a later "it" means
+                patient = things[0].object
             continue
         best = _best(asks, resolved, states, admissible)
         borrowed: tuple[str, ...] = tuple(notes)
