@@ -47,6 +47,14 @@ def test_plural_and_irregular_forms_find_their_lemma(wordnet):
     assert wordnet.senses("qwertzuiop") == ()
 
 
+def test_kinds_below_a_concept_and_short_forms(wordnet):
+    assert wordnet.lemma("meds") == "medication"  # not WordNet's "MEd", a degree
+    assert "pill" in wordnet.narrower("meds")  # medication -> dose -> pill
+    assert "pill" not in wordnet.narrower("meds", depth=1)
+    assert {"pail", "bucket"} <= wordnet.narrower("vessel")
+    assert wordnet.narrower("qwertzuiop") == frozenset()
+
+
 def test_every_sense_of_a_common_word_reads(wordnet):
     for word in ("table", "book", "door", "drawer", "coat", "box", "hand", "shelf"):
         senses = wordnet.senses(word)
@@ -110,6 +118,9 @@ def test_the_step_can_be_turned_off_and_never_overrides_a_match():
         ("my windbreaker", "blue_jacket"),
         ("umbrella", None),
         ("fridge", None),
+        ("my meds", "pill_box"),  # medication -> dose -> pill: a kind one object's name has
+        ("the thing", None),  # too vague to look below
+        ("the cup", None),
     ],
 )
 def test_minilm_with_wordnet(minilm, wordnet, query, expected):  # noqa: F811

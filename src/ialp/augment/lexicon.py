@@ -24,12 +24,27 @@ from dataclasses import dataclass
 from functools import lru_cache
 from pathlib import Path
 
-__all__ = ["Sense", "WordNet", "default_lexicon"]
+__all__ = ["INFORMAL", "Sense", "WordNet", "default_lexicon"]
 
 log = logging.getLogger(__name__)
 
 #: How many senses of a noun are looked at (WordNet orders them by frequency of use).
 MAX_SENSES = 4
+#: Everyday short forms WordNet lacks or files as something else ("meds" is a Master of
+#: Education there), read as the word they shorten.
+INFORMAL = {
+    "meds": "medication",
+    "med": "medication",
+    "fridge": "refrigerator",
+    "telly": "television",
+    "specs": "spectacles",
+    "mic": "microphone",
+    "brolly": "umbrella",
+    "hanky": "handkerchief",
+    "hankie": "handkerchief",
+}
+#: How many concepts :meth:`WordNet.narrower` reads at most (a broad word has thousands).
+MAX_NARROWER = 3000
 _SUFFIXES = (("ses", "s"), ("xes", "x"), ("zes", "z"), ("ches", "ch"), ("shes", "sh"))
 _SUFFIXES += (("men", "man"), ("ies", "y"), ("s", ""))
 
@@ -78,9 +93,11 @@ class WordNet:
         return self._index
 
     def lemma(self, word: str) -> str | None:
-        """The form of ``word`` WordNet lists ("tablets" -> "tablet"), or None."""
+        """The form of ``word`` WordNet lists ("tablets" -> "tablet"; "meds" -> "medication",
+        see :data:`INFORMAL`), or None."""
         index = self._load()
         w = word.strip().lower().replace(" ", "_")
+        w = INFORMAL.get(w, w)
         if w in index:
             return w
         if w in self._exceptions and self._exceptions[w] in index:
@@ -96,6 +113,41 @@ class WordNet:
         if lemma is None:
             return ()
         return tuple(self._sense(o, lemma) for o in self._load()[lemma][:MAX_SENSES])
+
+    def narrower(self, word: str, depth: int = 2) -> frozenset[str]:
+        """The one-word names of the concepts up to ``depth`` levels below the first senses of
+        ``word`` ("medication" -> "dose" -> "pill"), at most :data:`MAX_NARROWER` concepts
+        read."""
+        lemma = self.lemma(word)
+        if lemma is None:
+            return frozenset()
+        out: set[str] = set()
+        frontier = list(self._load()[lemma][:MAX_SENSES])
+        seen = set(frontier)
+        for _ in range(depth):
+            below: list[int] = []
+            for offset in frontier:
+                for o in self._below(offset):
+                    if o in seen or len(seen) >= MAX_NARROWER:
+                        continue
+                    seen.add(o)
+                    below.append(o)
+                    out.update(w for w in self._synset(o)[0] if "_" not in w and w != lemma)
+            frontier = below
+        return frozenset(out)
+
+    @lru_cache(maxsize=4096)  # noqa: B019 - one instance per process (default_lexicon)
+    def _below(self, offset: int) -> tuple[int, ...]:
+        """The concepts directly below ``offset`` (hyponyms)."""
+        line = _find(self.folder / "data.noun", offset)
+        parts = line.partition(" | ")[0].split()
+        k = 4 + 2 * int(parts[3], 16)
+        found = []
+        for p in range(int(parts[k])):
+            symbol, target, pos = parts[k + 1 + 4 * p : k + 4 + 4 * p]
+            if symbol in ("~", "~i") and pos == "n":
+                found.append(int(target))
+        return tuple(found)
 
     @lru_cache(maxsize=4096)  # noqa: B019 - one instance per process (default_lexicon)
     def _synset(self, offset: int) -> tuple[tuple[str, ...], tuple[int, ...], str]:

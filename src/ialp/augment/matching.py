@@ -32,8 +32,14 @@ How a query is compared (in this order):
    gloss ("a box made of cardboard") be compared instead: it must
    reach the threshold plus :data:`GLOSS_MARGIN`, and its best object must have that head
    noun ("desk" -> *table* fails: its gloss, "a piece of furniture with a writing surface
-   ...", is closest to the drawer). A word WordNet lacks, or one none of whose words fits,
-   stays unmatched.
+   ...", is closest to the drawer).
+6. **narrower**: a query still unmatched whose head noun names a concept with a kind, one or
+   two levels below it, that is a word of exactly one object's name is that object, when the
+   query with that word as its head reaches the threshold ("my meds": *medication* -> *dose*
+   -> *pill*, "my pill" scores 0.77 with the pill box). Everyday short forms WordNet lacks
+   are read first as the word they shorten (:data:`ialp.augment.lexicon.INFORMAL`). Vague
+   words ("thing", "stuff") are not looked up this way. A word WordNet lacks, or one none of
+   whose words fits, stays unmatched.
 """
 
 from __future__ import annotations
@@ -322,7 +328,31 @@ class ObjectMatcher:
             need = self.threshold + (0.0 if shared else GLOSS_MARGIN)
             if score >= need and (best is None or score > best[1]):
                 best = (obj, score, said)
-        return best
+        return best if best is not None else self._narrower_match(words, objects)
+
+    def _narrower_match(
+        self, words: list[str], objects: list[TypedObject]
+    ) -> tuple[TypedObject, float, str] | None:
+        """Step 6 of the module docstring: a concept whose kinds (two levels down) include a
+        word of exactly one object's name ("meds" -> medication -> dose -> *pill*)."""
+        narrower = getattr(self.lexicon, "narrower", None)  # a lexicon may lack kinds
+        if narrower is None or words[-1] in _VAGUE:
+            return None
+        below = narrower(words[-1])
+        owners = {
+            o.name for o in objects if set((normalise_name(o.name) or o.name).split()) & below
+        }
+        if len(owners) != 1:
+            return None
+        obj = next(o for o in objects if o.name in owners)
+        word = next(w for w in (normalise_name(obj.name) or obj.name).split() if w in below)
+        said = " ".join([*words[:-1], word])
+        score = float(self._similarities([obj], [said])[0][0])
+        return (obj, score, said) if score >= self.threshold else None
+
+
+#: Words too vague for step 6 ("the thing" is no kind of pill box).
+_VAGUE = frozenset({"thing", "things", "stuff", "object", "objects", "item", "items", "one"})
 
 
 def task_objects(matches: Iterable[ObjectMatch]) -> tuple[TypedObject, ...]:
