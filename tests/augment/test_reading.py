@@ -1153,3 +1153,34 @@ def test_a_phrase_of_the_domain_does_not_hide_a_missing_thing():
     # cannot see, and the reading says so
     r, g = _goal("Water the plant by the window, please.")
     assert g.goal is None and "plant" in " ".join(r.missing)
+
+
+@pytest.mark.parametrize(
+    ("instruction", "gold", "add", "remove"),
+    [
+        ("PULL THE DRAWER OUT.", "(opened drawer)", [], []),
+        ("cmon over to me, and no carrying anything when you get here",
+         f"(and (at user) {_ALL_LET_GO})", [], []),
+        ("Position yourself next to either the door or me, I'm not picky.",
+         "(or (at door) (at user))", [], []),
+        ("Go hang around the bookshelf or the coat stand. Either is fine.",
+         "(or (at bookshelf) (at coat_stand))", [], []),
+        ("Set the book on the white table and then step back from that table.",
+         "(and (on book white_table) (not (at white_table)))", [], []),
+        ("paper box onto the black table. no opening the drawer or the door while youre at it",
+         "(and (on paper_box black_table) (not (opened drawer)) (not (opened door)))", [], []),
+        ("1) pill box onto the wooden table 2) book in your hand",
+         "(and (on pill_box wooden_table) (holding book))", [], []),
+        ("Open the door. After that, go eyeball the book on the black table, leaving it where "
+         "it is.", "(and (opened door) (detected book) (on book black_table))", [], []),
+        ("Drape the jacket over the white table, then give the door a look.",
+         "(and (on blue_jacket white_table) (detected door))", [], []),
+        ("Get the bucket up onto the wooden table beside the paper box, then pick up the book.",
+         "(and (on blue_bucket wooden_table) (on paper_box wooden_table) (holding book))", [], []),
+        ("Put the paper box beside the book on the black table and then come find me.",
+         "(and (on paper_box black_table) (on book black_table) (at user))", [], []),
+    ],
+)  # fmt: skip
+def test_shapes_from_blind23(instruction, gold, add, remove):
+    _, g = _goal(instruction, _state(add, remove))
+    assert _same(g, gold), (g.text, g.error)

@@ -265,6 +265,7 @@ _ASIDES = frozenset({"though", "however", "anyway", "actually", "please"})
 #: Chat spellings ("grab it n go", "in ur hand").
 _TEXTISMS = {
     "n": "and",
+    "cmon": "come",
     "u": "you",
     "ur": "your",
     "pls": "please",
@@ -636,6 +637,22 @@ def _words(text: str) -> list[str]:
         text,
         flags=re.IGNORECASE,
     )
+    # "1) pill box onto the table 2) book in your hand": a line of a note that holds a thing
+    text = re.sub(
+        r"(^|;\s*)([a-z][a-z' ]{0,30}?) in (?:your|my) (?:hand|hands|gripper|grip)\s*(?=;|\.|$)",
+        lambda m: (
+            m[0]
+            if len(m[2].split()) > 3
+            or re.search(
+                r"'|\b(?:is|are|was|were|stays?|got|have|has|had|keep|with|want|need)\b",
+                m[2],
+                flags=re.I,
+            )
+            else f"{m[1]}hold {m[2]}"
+        ),
+        text,
+        flags=re.I,
+    )
     text = _assignments(text)
     # "make sure it's shut": "it is", so that "it" is the thing spoken of
     text = re.sub(
@@ -725,9 +742,9 @@ def _words(text: str) -> list[str]:
     text = re.sub(
         r"[,;]?\s*\b(?:with (?:empty|free) hands|(?:your |both )?hands (?:empty|free)|"
         r"empty[- ]handed|with nothing in (?:your )?(?:hands?|gripper|grip|arms)|"
-        r"(?:without|not|(?:and )?don't|(?:and )?do not) (?:carrying|holding|carry|hold) "
+        r"(?:without|not|no|(?:and )?don't|(?:and )?do not) (?:carrying|holding|carry|hold) "
         r"anything(?: (?:there|with you|in your (?:hands?|gripper)))?)(?=\s*(?:[,.;!?]|$|and\b|"
-        r"then\b))",
+        r"then\b|when\b|once\b))",
         " ; let go of everything ; ",
         text,
         flags=re.I,
@@ -757,7 +774,29 @@ def _words(text: str) -> list[str]:
         r"\b(?:shut|locked|tucked|stashed|put) away (?=in|inside)\b", "", text, flags=re.I
     )
     # "hang around beside it": wait there
+    text = re.sub(
+        r"\b(?:hang|stick) (?:around|about|out)(?= (?:the|my|that|this)\b)",
+        "wait by",
+        text,
+        flags=re.I,
+    )
     text = re.sub(r"\b(?:hang|stick) (?:around|about|out)\b", "wait", text, flags=re.I)
+    # "no opening the drawer", "no carrying it": a "don't"
+    text = re.sub(
+        r"\bno (?=(?:opening|closing|touching|moving|shifting|lifting|picking|taking|putting|"
+        r"dropping|carrying|holding|bringing)\b)",
+        "don't ",
+        text,
+        flags=re.I,
+    )
+    # "give the door a look", "give the book a quick once-over": look at it
+    text = re.sub(
+        r"\bgive ((?:the|my|that|this) [a-z' ]{1,30}?) an? (?:quick |good |close |proper )?"
+        r"(?:look|glance|once-over|peek|check)\b",
+        r"look at \1",
+        text,
+        flags=re.I,
+    )
     # "shelve it along with the paper box": both
     text = re.sub(r"\b(?:along|together) with\b|\bas well as\b", "and", text, flags=re.I)
     # "don't move the paper box, it's fine on the wooden table", "bring me my book - it's on
@@ -854,7 +893,9 @@ def _words(text: str) -> list[str]:
     text = re.sub(
         r"\b(?:(?:i|we) (?:really )?(?:don't|dont|do not) (?:mind|care)"
         r"(?: which(?: one)?| either way| what)?|either(?:'s| is| one is)? (?:fine|ok|okay)"
-        r"|whichever(?:'s| is)?(?: easier| easiest| quicker| closer| best)?|either way)\b\s*,?",
+        r"|whichever(?:'s| is)?(?: easier| easiest| quicker| closer| best)?|either way"
+        r"|(?:i'm|i am|we're|we are) not (?:picky|fussy|bothered|particular)|not fussy(?: which)?"
+        r"|you decide|(?:it's )?your (?:call|pick|choice))\b\s*,?",
         " ; ",
         text,
         flags=re.IGNORECASE,
@@ -1875,8 +1916,9 @@ def _beside_place(tokens: list[_Token], state: State | None) -> list[_Token]:
             j < len(tokens)
             and tokens[j].object
             and _under(state, tokens[j].object) == t.object
-            and (end == len(tokens) or tokens[end].word in (".", "!", "?", ";"))
+            and (end == len(tokens) or tokens[end].word in _CLAUSE_BREAKS)
         ):
+            # (", then pick up the book" after it is a request of its own)
             out += [_Token(";"), _Token("leave"), tokens[j], _Token("where")]
             k = end
     return out
@@ -1935,6 +1977,19 @@ def _beside(
         return clause, []
     j = k + 2 if clause[k].word == "next" else k + 1
     tail = clause[j + 1 :]
+    if (
+        j < len(clause)
+        and clause[j].object
+        and len(tail) == 2
+        and not tail[0].is_mention
+        and tail[0].word in _PLACING
+        and tail[1].object
+        and _under(state, clause[j].object) == tail[1].object
+        and any(t.is_mention for t in clause[max(put, 0) : k])
+    ):
+        # "put the paper box beside the book on the black table": on the table, and the book
+        # (which is there) stays
+        return [*clause[:k], *tail], [clause[j].object]
     if j >= len(clause) or not clause[j].object or any(t.is_mention for t in tail):
         return clause, []
     other = clause[j].object
@@ -2560,7 +2615,13 @@ def read_instruction(
             clauses.append(Clause(tuple(t.word for t in clause), ("[swap]",)))
             requests.append(Request(ci, "[swap] switch {x} and {y}", swap[0], (swap[1],), 2.0))
             continue
+        said = resolved
         resolved, beside = _beside(resolved, nxt, state, split[ci - 1][1] if ci else ())
+        for a, b, c in zip(said, said[1:], said[2:], strict=False):
+            # "beside the book on the black table": what it says of the book still holds
+            if a.object in beside and not b.is_mention and b.word in ("on", "upon") and c.object:
+                reading = f"(on {a.object} {c.object})"
+                statements.append(Statement(ci, "{x} on|upon|atop {y}", (reading,), a.object))
         if not resolved:
             clauses.append(Clause(tuple(t.word for t in clause), ("[beside]",)))
             requests += [_left_where_it_is(ci, other) for other in beside]
