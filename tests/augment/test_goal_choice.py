@@ -33,6 +33,17 @@ def test_a_now_variable_that_nothing_satisfies_says_so():
     assert f is None and "nothing the robot believes" in why
 
 
+def test_a_now_literal_is_kept_as_the_robot_believes_it():
+    # "leave the door alone": shut in the scene, so kept shut; open, so kept open
+    space = GoalSpace(SCENE.domain, SCENE.objects, SCENE.init)
+    assert space.parse("(now (opened door))") == (_atom("(not (opened door))"), "")
+    opened = State.of(set(SCENE.init.atoms) | {_atom("(opened door)")})
+    kept = GoalSpace(SCENE.domain, SCENE.objects, opened)
+    assert kept.parse("(now (opened door))") == (_atom("(opened door)"), "")
+    f, why = space.parse("(now (opened book))")  # not a thing that opens: why not
+    assert f is None and why
+
+
 def test_an_any_variable_is_any_object_of_its_type():
     # "shelve the book" in the room: "(on ?x ?any_shelf)", the one shelf
     space = GoalSpace(SCENE.domain, SCENE.objects, SCENE.init)

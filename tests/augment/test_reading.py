@@ -1184,3 +1184,47 @@ def test_a_phrase_of_the_domain_does_not_hide_a_missing_thing():
 def test_shapes_from_blind23(instruction, gold, add, remove):
     _, g = _goal(instruction, _state(add, remove))
     assert _same(g, gold), (g.text, g.error)
+
+
+@pytest.mark.parametrize(
+    ("instruction", "gold", "add", "remove"),
+    [
+        # a door or drawer left alone stays as it is, shut or open
+        ("Open the drawer, then come to me. Don't touch the door.",
+         "(and (opened drawer) (at user) (not (opened door)))", [], []),
+        ("open the door, and leave the drawer as it is",
+         "(and (opened door) (opened drawer))", ["(opened drawer)"], []),
+        ("take the book, keep the jacket as it is",
+         "(and (holding book) (on blue_jacket coat_stand))", [], []),
+        ("open the drawer but leave the pill box inside",
+         "(and (opened drawer) (in pill_box drawer))", [], []),
+        # away from the speaker, and not to the place excepted
+        ("You're right next to me. Back off, anywhere but the door.",
+         "(and (not (at user)) (not (at door)))", [], []),
+        ("go anywhere except the door", "(not (at door))", [], []),
+        ("you're too close to me, step back please", "(not (at user))", [], []),
+        ("I'd like you to be holding the book when I get back.", "(holding book)", [], []),
+        ("take the book and place it anywhere but the white table",
+         "(and (not (holding book)) (not (on book white_table)))", [], []),
+        ("Grab the paper box, but don't bring it over to me.",
+         "(and (holding paper_box) (not (at user)))", [], []),
+        # a note with a choice of places, "into my hands"
+        ("The paper box: either onto the white table or into my hands, up to you.",
+         "(or (on paper_box white_table) (and (holding paper_box) (at user)))", [], []),
+        ("book on the bookshelf, the white table or the black table please",
+         "(or (on book bookshelf) (on book white_table) (on book black_table))", [], []),
+        ("Book on the bookshelf or the white table (you decide), and then hold the jacket.",
+         "(and (or (on book bookshelf) (on book white_table)) (holding blue_jacket))", [], []),
+        ("Bring me the book, the paper box or the jacket, any one of them will do.",
+         "(or (and (holding book) (at user)) (and (holding paper_box) (at user)) "
+         "(and (holding blue_jacket) (at user)))", [], []),
+        # where something lives is where it is; "the box" is the box spoken of
+        ("My pills live in the drawer. Fish the box out and hand it to me, would you?",
+         "(and (holding pill_box) (at user))", [], []),
+        ("Could the medicine box live on the bookshelf from now on?",
+         "(on pill_box bookshelf)", [], []),
+    ],
+)  # fmt: skip
+def test_shapes_from_blind23_second_pass(instruction, gold, add, remove):
+    _, g = _goal(instruction, _state(add, remove))
+    assert _same(g, gold), (g.text, g.error)

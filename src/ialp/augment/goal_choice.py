@@ -111,6 +111,12 @@ class GoalSpace:
         self._reached, self._deletable = self._relax()
 
     def parse(self, text: str) -> tuple[Formula | None, str]:
+        kept = re.fullmatch(r"\(\s*" + NOW + r"\s+(.*)\)\s*", text.strip(), flags=re.S)
+        if kept:  # "(now (opened ?x))": the literal as the robot believes it now, kept so
+            f, why = self.parse(kept.group(1))
+            if f is None:
+                return None, why
+            return (f if holds(f, self.state.atoms) else Not(f)), ""
         if "?" + ANY in text:
             return self._as_any(text)
         if "?" + NOW in text:

@@ -797,6 +797,21 @@ def _words(text: str) -> list[str]:
         text,
         flags=re.I,
     )
+    # "keep the jacket as it is", "leave the box inside": where it is
+    text = re.sub(
+        r"\b((?:leave|keep) (?:the |my |that |this )?[a-z' ]{1,30}?) as (it|they) "
+        r"(is|are|was|were)\b",
+        r"\1 where \2 \3",
+        text,
+        flags=re.I,
+    )
+    text = re.sub(
+        r"\b((?:leave|keep) (?:it|them|(?:the|my|that|this) [a-z' ]{1,30}?)) (?:inside|in there|"
+        r"where it belongs)(?=\s*(?:[,.;!?)]|$|\band\b|\bthen\b|\bbut\b))",
+        r"\1 where it is",
+        text,
+        flags=re.I,
+    )
     # "shelve it along with the paper box": both
     text = re.sub(r"\b(?:along|together) with\b|\bas well as\b", "and", text, flags=re.I)
     # "don't move the paper box, it's fine on the wooden table", "bring me my book - it's on
@@ -862,7 +877,57 @@ def _words(text: str) -> list[str]:
         text,
         flags=re.I,
     )
-    # "set it down anywhere you like except the white table": letting go, and where not
+    # "you're right next to me. back off": away from the speaker, when the speaker was the
+    # place spoken of before
+    text = re.sub(
+        r"\b(?:back|step|move) (?:off|away|back)\b(?!\s+(?:from|to|towards?|into|in|onto|on|"
+        r"out|over|here|there|up|down)\b)",
+        lambda m: (
+            "step back from me"
+            if re.search(r"\b(?:me|us)\b", text[: m.start()], flags=re.I)
+            else m[0]
+        ),
+        text,
+        flags=re.I,
+    )
+    # "go anywhere but the door", "back off, anywhere but the door": not there
+    text = re.sub(
+        r"(\b(?:go|move|head|drive|walk|wander|roam|park(?: yourself)?)|\bfrom (?:me|us|(?:the|my) "
+        r"[a-z]+(?: [a-z]+)?)\s*[,;]?(?: but)?) (?:any ?where|some ?where|any place)"
+        r"(?: you (?:like|want))? (?:but|except|other than)(?= (?:the|my)\b)",
+        lambda m: (m[1] + " ;" if m[1].lower().startswith("from") else "") + " don't go to",
+        text,
+        flags=re.I,
+    )
+    # "don't bring it over to me": carry it, and not there
+    text = re.sub(
+        r"\b(don't|dont|do not|never) (?:bring|carry|take|ferry|lug|haul) (?:it|them) "
+        r"(?:over |back |along |across )?to\b",
+        r"\1 come to",
+        text,
+        flags=re.I,
+    )
+    # "into my hands": to me
+    text = re.sub(r"\b(?:into|in|to) (?:my|our) (?:hands?|arms|grip)\b", "to me", text, flags=re.I)
+    # "the box onto the white table or to me": or bring it
+    text = re.sub(r"\bor (?:else |just )?to (me|us)\b", r"or bring it to \1", text, flags=re.I)
+    # "the paper box: either onto the white table or ...": a note of where it goes
+    text = re.sub(
+        r"((?:^|[.;!?]\s*)(?:the |my )?[a-z][a-z']*(?: [a-z][a-z']*)?)\s*:\s*(?:either )?"
+        r"(?=(?:on|onto|in|into|to)\b)",
+        r"\1 ",
+        text,
+        flags=re.I,
+    )
+    # "set it down anywhere you like except the white table", "place it anywhere but the
+    # white table": letting go, and where not
+    text = re.sub(
+        r"\b(?:put|place|set|drop|stick|pop|lay) (it|them|(?:the|my) [a-z' ]{1,30}?) "
+        r"(any ?where|some ?where|any place)(?= (?:you like |you want |at all )?except\b)",
+        r"put \1 down \2",
+        text,
+        flags=re.I,
+    )
     text = re.sub(
         r"\bdown (any ?where|some ?where|any place)(?: you like| you want| at all)? except\b",
         r"down, \1 except",
@@ -895,7 +960,9 @@ def _words(text: str) -> list[str]:
         r"(?: which(?: one)?| either way| what)?|either(?:'s| is| one is)? (?:fine|ok|okay)"
         r"|whichever(?:'s| is)?(?: easier| easiest| quicker| closer| best)?|either way"
         r"|(?:i'm|i am|we're|we are) not (?:picky|fussy|bothered|particular)|not fussy(?: which)?"
-        r"|you decide|(?:it's )?your (?:call|pick|choice))\b\s*,?",
+        r"|you decide|(?:it's )?(?:your (?:call|pick|choice)|up to you)"
+        r"|any(?: one| 1)?(?: of (?:them|those|these|the (?:two|three)))? (?:will do|would do|"
+        r"is fine|works))\b\s*,?",
         " ; ",
         text,
         flags=re.IGNORECASE,
@@ -1046,10 +1113,18 @@ def _spot_mentions(
             taken.update(range(a, e))
     # "take the pill box out ... carry the box to the door": a one-word phrase that is the
     # last word of an earlier mention names the same thing
+    # "my pills live in the drawer. fish the box out": a word that names more than one thing
+    # ("box": the pill box, the paper box) names the one of them spoken of before
+    sharing: dict[str, int] = {}
+    for o in objects:
+        for w in set(o.name.split("_")):
+            sharing[w] = sharing.get(w, 0) + 1
     for k, m in enumerate(out):
         if m.object is None or " " in m.text:
             continue
         earlier = [e for e in out[:k] if e.object and e.text.endswith(" " + m.text)]
+        if not earlier and sharing.get(m.text, 0) > 1:
+            earlier = [e for e in out[:k] if e.object and m.text in e.object.split("_")]
         if earlier and earlier[-1].object != m.object:
             out[k] = Mention(m.start, m.end, m.text, earlier[-1].object, m.score, "noun phrase")
     # the speaker and near-exact names outside noun phrases ("bring me", "to user")
@@ -3101,6 +3176,11 @@ def read_instruction(
                 # "once the book is back on the shelf, take my jacket": the condition is a
                 # state to bring about first, not a description of the room now
                 requests.append(Request(ci, "[condition] " + st[0], (), st[1], 1.0))
+                for readings in _or_places(split, ci, st[2], st[1]):
+                    # "book on the bookshelf or the white table": either place
+                    requests.append(
+                        Request(ci, "[condition] " + st[0], (), readings, 1.0, alternative=True)
+                    )
                 for _, readings in st[3]:  # "jacket on a table": any of them
                     requests.append(
                         Request(ci, "[condition] " + st[0], (), readings, 1.0, alternative=True)
@@ -3190,7 +3270,11 @@ def _noted(st: Statement, split: Sequence[tuple[str, list[_Token]]]) -> list[Req
     options the clauses after it name, or any option when they name none."""
     first = Request(st.clause, st.phrase, (), st.readings, 1.0)
     if not st.options:
-        return [first]
+        # "book on the bookshelf or the white table please": either place
+        return [first] + [
+            Request(st.clause, st.phrase, (), readings, 1.0, alternative=True)
+            for readings in _or_places(split, st.clause, st.subject, st.readings)
+        ]
     chosen = dict(st.options)
     named: list[str] = []
     for joint, clause in split[st.clause + 1 :]:
@@ -3211,6 +3295,33 @@ def _noted(st: Statement, split: Sequence[tuple[str, list[_Token]]]) -> list[Req
     for _, readings in keep:
         out.append(Request(st.clause, st.phrase, (), readings, 1.0, alternative=bool(out)))
     return out
+
+
+def _or_places(
+    split: Sequence[tuple[str, list[_Token]]], ci: int, subject: str, readings: Sequence[str]
+) -> list[tuple[str, ...]]:
+    """The readings of a statement of clause ``ci`` with its place replaced by each place the
+    clauses after it name, when they are joined by "or" and name only a thing each ("book
+    on the bookshelf, the white table or the black one")."""
+    if not subject or not readings:
+        return []
+    m = re.fullmatch(r"\(\S+ " + re.escape(subject) + r" (\S+)\)", readings[0])
+    if m is None:
+        return []
+    own, named, last = m[1], [], ""
+    for joint, clause in split[ci + 1 :]:
+        if joint not in (",", "or"):
+            break
+        things = [t for t in clause if t.is_mention]
+        rest = [t for t in clause if not t.is_mention and t.word not in _FILLERS | _ASIDES]
+        if len(things) != 1 or rest or things[0].object in (None, subject, own):
+            break
+        named.append(things[0].object)
+        last = joint
+    if last != "or":
+        return []
+    pattern = r"\b" + re.escape(own) + r"\b"
+    return [tuple(re.sub(pattern, o, r) for r in readings) for o in named]
 
 
 def _stated_object(st: Statement) -> str:

@@ -25,6 +25,8 @@ X to the table" reads as putting it there and "take X to the door" as carrying i
 The patient, the object a later "it" refers to, is the slot named ``x``. A variable that no slot
 binds and whose name starts with ``now`` (``?now``) is filled with the object that makes the atom
 true in what the robot believes now ("leave {x} where it is" means ``(on ?x ?now)``: as it is).
+A meaning ``(now F)`` is ``F`` if the robot believes it holds now and ``(not F)`` if not: "leave
+{x} alone" also means ``(now (opened ?x))``, a door kept shut if shut and open if open.
 An unbound variable named ``any_`` and a type of the domain (``?any_shelf``) stands for an
 object of that type, any of them ("shelve {x}" means ``(on ?x ?any_shelf)``: on a shelf).
 
