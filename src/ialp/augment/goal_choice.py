@@ -259,6 +259,10 @@ class GoalSpace:
         makers = 0
         for ga in self.sem.ground_actions:
             effs = self.sem.info(ga).effects
+            # effects whose condition holds in what the robot believes ("move" brings the robot
+            # to the door only when it carries the door: moving away from the user need not
+            # bring it to the door, while moving to the door does end being at the user)
+            effs = [e for e in effs if holds(e.cond, self.state.atoms)]
             if not any(_makes(e, a) for e in effs):
                 continue
             makers += 1

@@ -85,7 +85,8 @@ KINDS = ("paraphrase", "new-shape", "two-part", "missing", "steering")
 #: goals_blind21.toml was held out until its first run on 2026-12-23 and is dev since.
 #: goals_blind22.toml was held out until its first run on 2026-12-23 and is dev since.
 #: goals_blind23.toml was held out until its first run on 2026-12-23 and is dev since.
-#: The held-out set is goals_blind24.toml (written blind).
+#: goals_blind24.toml was held out until its first run on 2026-12-23 and is dev since.
+#: The held-out set is goals_blind25.toml (written blind).
 FILES = (
     ("goals.toml", None),
     ("goals_heldout.toml", "dev"),
@@ -112,7 +113,8 @@ FILES = (
     ("goals_blind21.toml", "dev"),
     ("goals_blind22.toml", "dev"),
     ("goals_blind23.toml", "dev"),
-    ("goals_blind24.toml", "held-out"),
+    ("goals_blind24.toml", "dev"),
+    ("goals_blind25.toml", "held-out"),
 )
 _FIELDS = {
     "split",
