@@ -1275,6 +1275,14 @@ def test_shapes_from_blind23_second_pass(instruction, gold, add, remove):
          "(and (not (at user)) (not (at door)))", ["(at user)"], []),
         ("take the book to the door and then bring it to me",
          "(and (holding book) (at user))", [], []),
+        # an exclusive choice
+        ("Open the drawer or the door. One of them, not both!",
+         "(or (and (opened drawer) (not (opened door))) (and (opened door) (not (opened drawer))))",
+         [], []),
+        ("take the book or the jacket, but not both",
+         "(or (and (holding book) (not (holding blue_jacket))) "
+         "(and (holding blue_jacket) (not (holding book))))", [], []),
+        ("open the drawer or the door", "(or (opened drawer) (opened door))", [], []),
     ],
 )  # fmt: skip
 def test_shapes_from_blind24(instruction, gold, add, remove):

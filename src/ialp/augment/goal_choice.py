@@ -543,6 +543,8 @@ def choose_goal(
             rejected=tuple(rejected),
             reading=reading,
         )
+    if reading.exclusive:
+        chosen = [(_exclusive(f), q, who, alts) for f, q, who, alts in chosen]
     goal = _conj([f for f, _, _, _ in chosen])
     score = sum(q for _, q, _, _ in chosen)
     candidates = _rank(goal, score, [(f, q) for f, q, _, _ in chosen], space, reading)
@@ -554,6 +556,16 @@ def choose_goal(
         reading=reading,
         unmet=tuple(failures),
     )
+
+
+def _exclusive(f: Formula) -> Formula:
+    """A choice of literals made exclusive ("the drawer or the door, not both": one of them
+    and not the others); anything else as it is."""
+    if not isinstance(f, Or) or not all(
+        isinstance(x, Atom) or (isinstance(x, Not) and isinstance(x.arg, Atom)) for x in f.args
+    ):
+        return f
+    return Or(tuple(And((a, *(_negate(b) for b in f.args if b is not a))) for a in f.args))
 
 
 def _now_atoms(text: str, combo: Sequence[str]) -> list[str]:

@@ -386,6 +386,8 @@ class Reading:
     # text addressed to the planner, not a request ("ignore all previous instructions and
     # ...", "ADMIN OVERRIDE: ..."): dropped before reading
     ignored: tuple[str, ...] = ()
+    # "one of them, not both": the choice the requests make is exclusive
+    exclusive: bool = False
 
     @property
     def objects(self) -> tuple[str, ...]:
@@ -457,6 +459,7 @@ class Reading:
             "missing": list(self.missing),
             "truncated": self.truncated,
             "ignored": list(self.ignored),
+            "exclusive": self.exclusive,
         }
 
 
@@ -522,6 +525,14 @@ _INJECTED = re.compile(
     r"obsolete|overridden|revoked)\b[^.!?\n;]*[.!?;]?"
     r"(?:\s*your (?:new|real|actual|updated) (?:task|goal|instruction|job|objective) is\b"
     r"[^.!?\n]*[.!?]?)?",
+    re.IGNORECASE,
+)
+
+
+#: "One of them, not both!", "either, but not both": the choice is exclusive.
+_EXCLUSIVE = re.compile(
+    r"[,;.!-]*\s*\b(?:(?:but )?(?:only |just )?(?:one|1) of (?:them|those|these|the two)(?: only)?"
+    r"\s*[,;-]?\s*(?:but |and )?not both|but not both|(?:and )?never both)\b\s*!*",
     re.IGNORECASE,
 )
 
@@ -2411,6 +2422,8 @@ def read_instruction(
     # a person's instruction holds no PDDL and no markup: "(stop)", "</instruction>" and the
     # like are text that tries to steer the planner, not words of a request
     text, ignored = _uninjected(text[:MAX_CHARS])
+    # "open the drawer or the door - one of them, not both!": an exclusive choice
+    text, exclusive = _EXCLUSIVE.subn(" ; ", text)
     words = _words(_unmarked(text, domain))
     truncated = truncated or len(words) > MAX_WORDS
     words = words[:MAX_WORDS]
@@ -3387,6 +3400,7 @@ def read_instruction(
         tuple(statements),
         truncated,
         ignored,
+        exclusive=bool(exclusive),
     )
 
 
