@@ -106,6 +106,26 @@ def test_the_step_can_be_turned_off_and_never_overrides_a_match():
     assert exact.method == "exact"
 
 
+def test_a_word_that_only_qualifies_a_name_is_not_that_thing(wordnet):
+    # "coat" is a word of "coat stand", but a coat is a kind of garment and the jacket is
+    # one; "newspaper" is "paper" to WordNet, the paper box's material, not what it is
+    objects = [*OBJECTS, TypedObject("coat_stand", "hanger")]
+    matcher = ObjectMatcher(LexicalEmbedder(), lexicon=wordnet)
+    found = matcher.match(["coat", "my coat", "newspaper", "stand", "pill"], objects)
+    assert [m.object.name if m.object else None for m in found] == [
+        "blue_jacket",
+        "blue_jacket",
+        None,
+        "coat_stand",
+        "pill_box",  # no lexicon entry says otherwise: the embedding's pick stays
+    ]
+    assert found[0].method == "wordnet"
+
+    # without a lexicon nothing changes: the embedding's pick
+    [plain] = ObjectMatcher(LexicalEmbedder(), lexicon=None).match(["coat"], objects)
+    assert plain.object is not None and plain.object.name == "coat_stand"
+
+
 @pytest.mark.integration
 @pytest.mark.parametrize(
     ("query", "expected"),

@@ -1296,3 +1296,54 @@ def test_a_word_of_its_own_is_no_slip_for_a_name():
     assert "black_table" not in g.text
     r, _ = _goal("put the buckt on the white table")  # a slip, read as the name
     assert r.mentions[0].object == "blue_bucket"
+
+
+@pytest.mark.parametrize(
+    ("instruction", "gold", "add", "remove"),
+    [
+        ("Crack the door open please, it's stuffy in here.", "(opened door)", [], []),
+        ("You've got the book in your hand right now. Set it down on either table that isn't "
+         "the black one, then open the drawer.",
+         "(and (or (on book wooden_table) (on book white_table)) (opened drawer))",
+         ["(holding book)"], ["(on book black_table)"]),
+        ("Kindly set the paper box down next to the book, which is on the black table. Leave "
+         "the coat hanging on its stand.",
+         "(and (on paper_box black_table) (on book black_table) (on blue_jacket coat_stand))",
+         [], []),
+        ("bring me my blue jacket pls. dont move the bucket on the floor or the book",
+         "(and (holding blue_jacket) (at user) (on blue_bucket floor) (on book black_table))",
+         [], []),
+        ("two things: unhook the jacket from the coat stand and leave it wherever, just not in "
+         "your hands; and put the novel on the bookshelf",
+         "(and (not (on blue_jacket coat_stand)) (not (holding blue_jacket)) "
+         "(on book bookshelf))", [], []),
+        ("Lay the jacket on the black table, then pick up the book and wait there by the black "
+         "table holding it.",
+         "(and (on blue_jacket black_table) (holding book) (at black_table))", [], []),
+        ("That blue pail on the floor - lug it up onto the white table for me.",
+         "(on blue_bucket white_table)", [], []),
+        ("The pail's up on the white table at the moment - leave it there. Put the paper box "
+         "on the black table.",
+         "(and (on blue_bucket white_table) (on paper_box black_table))",
+         ["(on blue_bucket white_table)"], ["(on blue_bucket floor)"]),
+        ("Get the book off the black table and the jacket off the coat stand, and put both of "
+         "them down somewhere, not in your hands.",
+         "(and (not (on book black_table)) (not (on blue_jacket coat_stand)) "
+         "(not (holding book)) (not (holding blue_jacket)))", [], []),
+        ("Bring today's newspaper over from the black table.", None, [], []),
+        ("Shelve the book. As for the paper box, black table or white table, I don't mind which.",
+         "(and (on book bookshelf) (or (on paper_box black_table) (on paper_box white_table)))",
+         [], []),
+        ("End up next to me. By then the book should either be in your hand or up on the "
+         "bookshelf, I'm easy.", "(and (at user) (or (holding book) (on book bookshelf)))",
+         [], []),
+        ("jacket -> black table\nbook -> take it to the door",
+         "(and (on blue_jacket black_table) (holding book) (at door))", [], []),
+    ],
+)  # fmt: skip
+def test_shapes_from_blind19_20_24_second_pass(instruction, gold, add, remove):
+    _, g = _goal(instruction, _state(add, remove))
+    if gold is None:  # a thing the room lacks: no goal, and the error names it
+        assert g.goal is None and "newspaper" in g.error
+    else:
+        assert _same(g, gold), (g.text, g.error)

@@ -20,9 +20,13 @@ How a query is compared (in this order):
    with its type ("coat stand (hanger)"); the object's score is the better of the two cosine
    similarities with the query. The type carries meaning the name lacks ("cloth hanger" is
    closest to "coat stand (hanger)", about 0.63, and to nothing else above 0.37).
-5. **wordnet**: a query that matches nothing so far is looked up in WordNet
+5. **wordnet**: a query that matches nothing so far, or whose last word is only a modifier
+   in the best object's name ("coat" and the *coat* stand: a coat is a garment), is looked up
+   in WordNet
    (:mod:`ialp.augment.lexicon`; its head noun, the last word, in its first senses). Each
-   synonym replaces the head ("the blue pail" -> "blue bucket") and is compared as in 4:
+   synonym replaces the head ("the blue pail" -> "blue bucket") and is compared as in 4 (a
+   synonym that is only a modifier of a name counts for nothing: "newspaper" -> "paper" is
+   not the paper box; when the lookup finds nothing, the embedding's pick stays):
    it needs the threshold when it is a word of the object's name ("bucket"), and the
    threshold plus :data:`GLOSS_MARGIN` otherwise ("flora" is not the floor). A broader
    term that is the head noun of exactly one object's name replaces the head like a synonym
@@ -225,7 +229,10 @@ class ObjectMatcher:
             second = objects[int(order[1])] if len(order) > 1 else None
             second_score = float(scores[order[1]]) if len(order) > 1 else None
             ok = best_score >= self.threshold
-            if not ok and method == "embedding" and self.lexicon is not None:
+            # "my coat" is no coat stand: a word that is only a modifier in the best name
+            # is looked up in the lexicon first (the embedding's pick stays if that fails)
+            modifier = _only_modifier(text, best)
+            if (not ok or modifier) and method == "embedding" and self.lexicon is not None:
                 found = self._lexicon_match(text, objects)
                 if found is not None:
                     obj, score, said = found
@@ -322,6 +329,9 @@ class ObjectMatcher:
             name = (normalise_name(obj.name) or obj.name).split()
             if head and name[-1] != head:
                 continue
+            if head is None and said.split()[-1] in name[:-1] and said.split()[-1] != name[-1]:
+                # "newspaper" -> "paper": the paper box's material, not what it is
+                continue
             # a synonym that is a word of the name needs the threshold; one that only looks
             # or sounds like it ("flora", "floor"), or a gloss, needs the margin too
             shared = head is None and said.split()[-1] in name
@@ -349,6 +359,13 @@ class ObjectMatcher:
         said = " ".join([*words[:-1], word])
         score = float(self._similarities([obj], [said])[0][0])
         return (obj, score, said) if score >= self.threshold else None
+
+
+def _only_modifier(text: str, obj: TypedObject) -> bool:
+    """Whether the last word of ``text`` is a word of ``obj``'s name but not its head noun
+    ("coat" and the coat stand)."""
+    words, name = text.split(), (normalise_name(obj.name) or obj.name).split()
+    return bool(words) and len(name) > 1 and words[-1] in name[:-1] and words[-1] != name[-1]
 
 
 #: Words too vague for step 6 ("the thing" is no kind of pill box).

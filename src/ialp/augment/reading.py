@@ -786,6 +786,15 @@ def _words(text: str) -> list[str]:
         text,
         flags=re.I,
     )
+    # "book -> take it to the door": the thing, then what to do with it
+    text = re.sub(
+        r"((?:^|[;.!?])\s*)((?:the |my )?[a-z]+(?: [a-z]+)?)\s*(?:->|=>|\u2192)\s*"
+        r"(take|bring|carry|put|place|move|hand|give|get|hang|shelve|lay|set|drop|hold|keep)"
+        r"\s+(?:it|them)\b",
+        lambda m: f"{m[1]}{m[3]} {_the(m[2])}",
+        text,
+        flags=re.I,
+    )
     # "pill box + jacket -> black table": the symbols of a note
     text = re.sub(r"\s*(?:->|=>|\u2192)\s*", " to ", text)
     text = re.sub(r"\s+[+&]\s+", " and ", text)
@@ -979,6 +988,13 @@ def _words(text: str) -> list[str]:
         text,
         flags=re.IGNORECASE,
     )
+    # "either table that isn't the black one": any of them but that one
+    text = re.sub(
+        r"\beither ([a-z]+) (?=(?:that|which) (?:isn't|is not|'s not)\b)",
+        r"any \1 ",
+        text,
+        flags=re.I,
+    )
     # "anywhere but the shelf": one exception, not a clause of its own
     text = re.sub(
         r"\b(any ?where|some ?where|any place|any [a-z]+) (?:but|other than|(?:that|which) "
@@ -1014,6 +1030,66 @@ def _words(text: str) -> list[str]:
         r"\b(don't|dont|do not|never) (?:bring|carry|take|ferry|lug|haul) (?:it|them) "
         r"(?:over |back |along |across )?to\b",
         r"\1 come to",
+        text,
+        flags=re.I,
+    )
+    # "crack the door open", "crack open the drawer": open it
+    text = re.sub(
+        r"\bcrack (?:open )?((?:the|my|that) [a-z]+|it)(?: open)?\b", r"open \1", text, flags=re.I
+    )
+    # "wait there by the black table": the place named after "there" is where
+    text = re.sub(
+        r"\b(wait|stay|stand|remain|hang around|hover) there(?=,? (?:by|beside|next to|near|at)\b)",
+        r"\1",
+        text,
+        flags=re.I,
+    )
+    # "leave the coat hanging on its stand": as it is
+    text = re.sub(
+        r"\b(leave|keep) ((?:the|my) [a-z]+(?: [a-z]+)?|it) (?:hanging|sitting|lying|standing)"
+        r" (?:on|from|in) (?:its|their|the|my) [a-z]+(?: [a-z]+)?",
+        r"\1 \2 where it is",
+        text,
+        flags=re.I,
+    )
+    # "leave it wherever, just not in your hands": put down anywhere
+    text = re.sub(
+        r"\b(?:leave|put|drop|set) (it|them) (?:any ?where|wher ?ever|some ?where)(?: you like)?"
+        r"\s*[,;]?\s*(?:just |but )?not in (?:your|the) (?:hands?|grippers?|grip)\b",
+        r"put \1 down anywhere",
+        text,
+        flags=re.I,
+    )
+    # "don't move the bucket or the book": neither of them
+    text = re.sub(
+        r"\b(don't|dont|do not|never) (move|touch|shift|disturb|take|pick up) ((?:the|my) "
+        r"[a-z]+(?: [a-z]+){0,4}?) or (?=(?:the|my) [a-z]+)",
+        r"\1 \2 \3 and \1 \2 ",
+        text,
+        flags=re.I,
+    )
+    # "as for the box, black table or white table": where the thing goes, a choice
+    text = re.sub(
+        r"\bas (?:for|to) ((?:the|my) [a-z]+(?: [a-z]+)?)\s*[,:]\s*(?:either )?"
+        r"(?=(?:the )?[a-z]+(?: [a-z]+)? or\b)",
+        r"\1 on ",
+        text,
+        flags=re.I,
+    )
+    # "the pail's up on the white table": "'s" is "is" before where it is
+    text = re.sub(
+        r"\b([a-z]+)'s (?=(?:up|down|still|now|currently|already|back|over) (?:on|in|inside|at)\b)",
+        r"\1 is ",
+        text,
+        flags=re.I,
+    )
+    # "that blue pail on the floor - lug it up onto the table": the thing and where it is
+    # now, then what to do with it
+    text = re.sub(
+        r"((?:^|[.!?;]\s*))((?:that|this|the|my)(?: (?!(?:is|are|was|were|up|now|still|sits?|"
+        r"stands?|lies|hangs?)\b)[a-z]+){1,4}?) (on|in|inside) "
+        r"((?:the|my) [a-z' ]{1,30}?)\s*[;:,]\s*(?=[a-z]+ (?:it|them)\b)",
+        r"\1\2 is \3 \4 ; ",
         text,
         flags=re.I,
     )
@@ -1203,15 +1279,20 @@ def _spot_mentions(
                 obj is not None
                 and trailing
                 and whole.object is not None
-                and whole.object.name == obj
                 and float(whole.score) >= NP_THRESHOLD
                 and not any(w in vocabulary for w in words[e:b])
-                and (_runner_up(m, obj, objects) is not None or _is_noun(trailing[0], matcher))
+                and (
+                    _is_noun(trailing[0], matcher)
+                    or (whole.object.name == obj and _runner_up(m, obj, objects) is not None)
+                )
             ):
                 # "the coat rack": "coat" alone is nearly the jacket too, but the whole
                 # phrase, whose last word is its noun, names the stand; "the pill organiser":
-                # the whole phrase names the box "pill" names, and its noun is part of it
+                # the whole phrase names the box "pill" names, and its noun is part of it;
+                # "the book rack": "book" is a name, but the phrase's noun makes it a shelf
                 e, m = b, whole
+                obj = whole.object.name
+                score = float(whole.score)
             if words[a] in vocabulary and words[a] not in known and e == a + 1:
                 obj = None  # "have a look": a word of the phrases, not a name
             # "one of the other two tables": the tables are the options, however well the
@@ -2500,28 +2581,6 @@ def read_instruction(
     speaker = _speaker(objects)
     split = _split(tokens)
     seen: list[str] = []  # the objects of the clauses before, in order
-    # "both the drawer and the door are open ... close the two of them": the pair a later
-    # "them" means
-    pairs: dict[int, tuple[str, str]] = {}
-    for ci in range(1, len(split)):
-        (_, a), (j, b) = split[ci - 1], split[ci]
-        # "the jacket is on the stand and the book is on the table": the two subjects
-        # ("right now my jacket is on ...", "at the moment the book is ...": the words of
-        # time before the subject)
-        lead = next((t for t in a if t.object), a[0])
-        said = lead.object and any(t.word in _COPULAS for t in a if not t.is_mention)
-        first = lead if said else a[-1]
-        if (
-            j in _COORDINATORS
-            and first.object
-            and b[0].object
-            and speaker
-            not in (
-                first.object,
-                b[0].object,
-            )
-        ):
-            pairs[ci] = (first.object, b[0].object)
     types = {o.name: o.type for o in objects}
 
     def kin(a: str, b: str) -> bool:
@@ -2535,6 +2594,36 @@ def read_instruction(
         pa, pb = domain.types.get(ta), domain.types.get(tb)
         return pa is not None and pa == pb and domain.types.get(pa) is not None
 
+    # "both the drawer and the door are open ... close the two of them": the pair a later
+    # "them" means
+    pairs: dict[int, tuple[str, str]] = {}
+    for ci in range(1, len(split)):
+        (_, a), (j, b) = split[ci - 1], split[ci]
+        # "the jacket is on the stand and the book is on the table": the two subjects
+        # ("right now my jacket is on ...", "at the moment the book is ...": the words of
+        # time before the subject)
+        lead = next((t for t in a if t.object), a[0])
+        said = lead.object and any(t.word in _COPULAS for t in a if not t.is_mention)
+        # "get the book off the table and the jacket off the stand": the thing acted on, of
+        # the kind of the next one, not the last word
+        first = (
+            lead
+            if said
+            else next(
+                (t for t in a if t.object and b[0].object and kin(t.object, b[0].object)), a[-1]
+            )
+        )
+        if (
+            j in _COORDINATORS
+            and first.object
+            and b[0].object
+            and speaker
+            not in (
+                first.object,
+                b[0].object,
+            )
+        ):
+            pairs[ci] = (first.object, b[0].object)
     sentence = 0  # sentences so far: an alternative ("or") joins a request of the same one
     asked_in = -1  # the sentence of the last request
     either = False  # an "or" is waiting for its request ("or, if you can't, bring me ...")
