@@ -121,6 +121,11 @@ def test_a_word_that_only_qualifies_a_name_is_not_that_thing(wordnet):
     ]
     assert found[0].method == "wordnet"
 
+    # "the med case": "med" is medication, whose kinds include the pill; a case is a
+    # container, as a box is. A cabinet is furniture: "the medicine cabinet" is not the box
+    med = matcher.match(["med case", "medicine cabinet"], objects)
+    assert [m.object.name if m.object else None for m in med] == ["pill_box", None]
+
     # without a lexicon nothing changes: the embedding's pick
     [plain] = ObjectMatcher(LexicalEmbedder(), lexicon=None).match(["coat"], objects)
     assert plain.object is not None and plain.object.name == "coat_stand"

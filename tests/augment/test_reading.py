@@ -1347,3 +1347,51 @@ def test_shapes_from_blind19_20_24_second_pass(instruction, gold, add, remove):
         assert g.goal is None and "newspaper" in g.error
     else:
         assert _same(g, gold), (g.text, g.error)
+
+
+@pytest.mark.parametrize(
+    ("instruction", "gold", "add", "remove"),
+    [
+        ("Look over my jacket where it hangs on the coat stand, without opening the door.",
+         "(and (detected blue_jacket) (not (opened door)))", [], []),
+        ("Take the jacket off the stand and lay it down someplace other than the black table.",
+         "(and (not (on blue_jacket coat_stand)) (not (holding blue_jacket)) "
+         "(not (on blue_jacket black_table)))", [], []),
+        ("Because I want to air the room, both the drawer and the door should be open, and I "
+         "want you next to the white table when you are done.",
+         "(and (opened drawer) (opened door) (at white_table))", [], []),
+        ("Get the book and the paper box both in view of your camera at once, but the paper "
+         "box stays on the wooden table.",
+         "(and (detected book) (detected paper_box) (on paper_box wooden_table))", [], []),
+        ("Put the bucket on the wooden table, then snap a picture of the paper box sitting "
+         "there with your camera.",
+         "(and (on blue_bucket wooden_table) (detected paper_box))", [], []),
+        ("Set the bucket on the white table without shifting the paper box or the book.",
+         "(and (on blue_bucket white_table) (on paper_box wooden_table) (on book black_table))",
+         [], []),
+        ("You're holding my jacket. Let go of it anywhere except the bookshelf, then come "
+         "over to me.",
+         "(and (not (holding blue_jacket)) (not (on blue_jacket bookshelf)) (at user))",
+         ["(holding blue_jacket)"], ["(on blue_jacket coat_stand)"]),
+        ("Robot to-do list:\n- paper box off the wooden table\n- book off the black table\n"
+         "- nothing of those two left in your gripper",
+         "(and (not (on paper_box wooden_table)) (not (on book black_table)) "
+         "(not (holding paper_box)) (not (holding book)))", [], []),
+        ("Please put the paper box on the white table; my jacket stays on its stand and the "
+         "door stays shut.",
+         "(and (on paper_box white_table) (on blue_jacket coat_stand) (not (opened door)))",
+         [], []),
+        ("Go and wait by the coat stand, hands empty, with my jacket left hanging on it.",
+         "(and (at coat_stand) (on blue_jacket coat_stand) (not (holding paper_box)) "
+         "(not (holding blue_jacket)) (not (holding pill_box)) (not (holding book)) "
+         "(not (holding blue_bucket)))", [], []),
+        ("If the drawer is closed, open it first, but leave the pill box inside; then make "
+         "your way to the door.",
+         "(and (opened drawer) (in pill_box drawer) (at door))", [], []),
+        ("Could you set the med case down on the white table and then return to me?",
+         "(and (on pill_box white_table) (at user))", [], []),
+    ],
+)  # fmt: skip
+def test_shapes_from_blind25(instruction, gold, add, remove):
+    _, g = _goal(instruction, _state(add, remove))
+    assert _same(g, gold), (g.text, g.error)

@@ -136,6 +136,19 @@ class WordNet:
             frontier = below
         return frozenset(out)
 
+    def broader(self, word: str, depth: int = 2) -> frozenset[str]:
+        """The one-word names of the concepts up to ``depth`` levels above every noun sense
+        of ``word`` ("case" -> "container"; "box" -> "container")."""
+        lemma = self.lemma(word)
+        if lemma is None:
+            return frozenset()
+        out: set[str] = set()
+        frontier = list(self._load()[lemma])
+        for _ in range(depth):
+            frontier = [o for offset in frontier for o in self._synset(offset)[1]]
+            out.update(w for o in frontier for w in self._synset(o)[0] if "_" not in w)
+        return frozenset(out)
+
     @lru_cache(maxsize=4096)  # noqa: B019 - one instance per process (default_lexicon)
     def _below(self, offset: int) -> tuple[int, ...]:
         """The concepts directly below ``offset`` (hyponyms)."""

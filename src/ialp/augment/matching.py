@@ -44,6 +44,12 @@ How a query is compared (in this order):
    are read first as the word they shorten (:data:`ialp.augment.lexicon.INFORMAL`). Vague
    words ("thing", "stuff") are not looked up this way. A word WordNet lacks, or one none of
    whose words fits, stays unmatched.
+7. **modifier**: a query of two words or more still unmatched whose modifier names, through
+   its kinds (step 6), a modifier of exactly one object's name, and whose head noun is, in
+   one of its senses, a kind of what that object's head noun first means, is that object
+   when the query with the name's word reaches the threshold ("the med case": *medication*
+   -> *pill*, and a case is a container, as a box is: "pill case", the pill box; "the
+   medicine cabinet" fails, a cabinet being furniture).
 """
 
 from __future__ import annotations
@@ -305,6 +311,7 @@ class ObjectMatcher:
         if self.lexicon is None or not words or not words[-1].isalpha():
             return None
         senses = self.lexicon.senses(words[-1])
+        plural = words[-1].endswith("s") and not words[-1].endswith("ss")
         named = [(normalise_name(o.name) or o.name).split()[-1] for o in objects]
         heads = set(named)
         tried: list[tuple[str, str | None]] = []  # (text, the head noun its object needs)
@@ -329,8 +336,14 @@ class ObjectMatcher:
             name = (normalise_name(obj.name) or obj.name).split()
             if head and name[-1] != head:
                 continue
-            if head is None and said.split()[-1] in name[:-1] and said.split()[-1] != name[-1]:
-                # "newspaper" -> "paper": the paper box's material, not what it is
+            if (
+                head is None
+                and said.split()[-1] in name[:-1]
+                and said.split()[-1] != name[-1]
+                and not plural
+            ):
+                # "newspaper" -> "paper": the paper box's material, not what it is (but "my
+                # tablets" -> "pill": things in the plural name the box that holds them)
                 continue
             # a synonym that is a word of the name needs the threshold; one that only looks
             # or sounds like it ("flora", "floor"), or a gloss, needs the margin too
@@ -338,7 +351,9 @@ class ObjectMatcher:
             need = self.threshold + (0.0 if shared else GLOSS_MARGIN)
             if score >= need and (best is None or score > best[1]):
                 best = (obj, score, said)
-        return best if best is not None else self._narrower_match(words, objects)
+        if best is not None:
+            return best
+        return self._narrower_match(words, objects) or self._modifier_match(words, objects)
 
     def _narrower_match(
         self, words: list[str], objects: list[TypedObject]
@@ -357,6 +372,33 @@ class ObjectMatcher:
         obj = next(o for o in objects if o.name in owners)
         word = next(w for w in (normalise_name(obj.name) or obj.name).split() if w in below)
         said = " ".join([*words[:-1], word])
+        score = float(self._similarities([obj], [said])[0][0])
+        return (obj, score, said) if score >= self.threshold else None
+
+    def _modifier_match(
+        self, words: list[str], objects: list[TypedObject]
+    ) -> tuple[TypedObject, float, str] | None:
+        """Step 7 of the module docstring: "the med case" names the pill box when "med"
+        names, through its kinds, a word of exactly one object's name (medication -> pill)
+        and "case" is, in one of its senses, a kind of what that object's head noun first
+        means (a box is a container; so is a case)."""
+        broader = getattr(self.lexicon, "broader", None)
+        narrower = getattr(self.lexicon, "narrower", None)
+        if broader is None or narrower is None or len(words) < 2 or words[-2] in _VAGUE:
+            return None
+        kinds = narrower(words[-2]) | {words[-2]}
+        owners = [
+            o for o in objects if set((normalise_name(o.name) or o.name).split()[:-1]) & kinds
+        ]
+        if len(owners) != 1:
+            return None
+        obj = owners[0]
+        name = (normalise_name(obj.name) or obj.name).split()
+        senses = self.lexicon.senses(name[-1]) if self.lexicon is not None else ()
+        if not senses or not set(senses[0].hypernyms) & broader(words[-1]):
+            return None
+        word = next(w for w in name[:-1] if w in kinds)
+        said = " ".join([*words[:-2], word, words[-1]])
         score = float(self._similarities([obj], [said])[0][0])
         return (obj, score, said) if score >= self.threshold else None
 

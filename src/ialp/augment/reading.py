@@ -255,6 +255,8 @@ _RELATIVE_COPULAS = frozenset({"that's", "which's", "who's"})
 #: Words after "that's" that say where without naming a place ("that's there now").
 _ADVERBS = frozenset({"there", "here", "now", "still", "currently", "already", "right", "just"})
 _POSTURES = frozenset({"lying", "sitting", "standing", "resting", "hanging", "kept", "left"})
+#: Verbs that say where a thing stays or belongs ("the coat *stays* on its stand").
+_STAYING = frozenset({"stays", "remains", "belongs", "goes", "sits", "lives", "lies", "hangs"})
 #: Who may have done something the instruction reports ("someone moved the book").
 _SUBJECTS = frozenset({"i", "we", "he", "she", "they", "you"}) | _INDEFINITE
 #: Past forms without -ed (the reports of :func:`_is_report`).
@@ -859,6 +861,50 @@ def _words(text: str) -> list[str]:
         text,
         flags=re.I,
     )
+    # "look over the coat without opening the door": the door stays as it is; "without
+    # shifting the box or the book": neither moves
+    verbs = {"opening": "open", "closing": "close", "shutting": "shut", "moving": "move",
+             "shifting": "shift", "disturbing": "disturb", "touching": "touch"}  # fmt: skip
+    text = re.sub(
+        r",?\s*\bwithout (" + "|".join(verbs) + r") (?=it\b|them\b|(?:the|my|that|this) )",
+        lambda m: f" ; don't {verbs[m[1].lower()]} ",
+        text,
+        flags=re.I,
+    )
+    # "wait by the stand, with my coat left hanging on it": the coat stays where it is
+    text = re.sub(
+        r",?\s*\bwith ((?:the|my) [a-z' ]{1,30}?) (?:left |still |kept )?(?:hanging|sitting|"
+        r"lying|standing|resting) (?:on|in|from|inside) (?:it|there|them)\b",
+        r" ; leave \1 where it is",
+        text,
+        flags=re.I,
+    )
+    text = re.sub(r";\s*,", ";", text)
+    # "nothing of those two left in your gripper": let go of them
+    text = re.sub(
+        r"\b(?:nothing|neither|none) of (?:those|these|the|them)(?: two| both)?(?: left| still)?"
+        r" in (?:your|the) (?:grippers?|grip|hands?)\b",
+        "let go of them",
+        text,
+        flags=re.I,
+    )
+    # "get the book and the box both in view of your camera": look at them
+    text = re.sub(
+        r"\b(?:get|have|bring) ((?:the|my|it|them)\b[a-z' ]{0,60}?) (?:both |all |together )?"
+        r"(?:in|into) (?:view|sight|frame|shot)(?: of (?:your|the) (?:camera|cameras|head))?"
+        r"(?: (?:at once|together|at the same time))?",
+        r"look at \1",
+        text,
+        flags=re.I,
+    )
+    # "snap a picture of the box with your camera": look at it
+    text = re.sub(
+        r"\b(?:snap|take|grab|get|shoot) an? (?:quick )?(?:picture|photo|photograph|snapshot|snap|"
+        r"shot|image) of\b(.*?)(?: with (?:your|the) camera)?(?=\s*(?:[,.;!?]|$|\band\b|\bthen\b))",
+        r"look at\1",
+        text,
+        flags=re.I,
+    )
     # "the pill box shouldn't be in the drawer any more": not to stay there
     text = re.sub(
         r"\b(shouldn't|should not|mustn't|must not) (?:be|stay|remain|sit) (?=(?:in|on|inside)\b)",
@@ -987,6 +1033,17 @@ def _words(text: str) -> list[str]:
         r"\1",
         text,
         flags=re.IGNORECASE,
+    )
+    # "someplace", "any place": somewhere, anywhere
+    text = re.sub(r"\bsome ?place\b", "somewhere", text, flags=re.I)
+    text = re.sub(r"\bany ?place\b(?! (?:of|in|on)\b)", "anywhere", text, flags=re.I)
+    # "let go of it anywhere except the shelf": put it down, and not there
+    text = re.sub(
+        r"\b(?:let go of|release|drop) (it|them|(?:the|my) [a-z' ]{1,30}?) (any ?where|some ?where)"
+        r"(?= (?:you like |you want |at all )?(?:except|but|other than)\b)",
+        r"put \1 down \2",
+        text,
+        flags=re.I,
     )
     # "either table that isn't the black one": any of them but that one
     text = re.sub(
@@ -1207,6 +1264,9 @@ def _spot_mentions(
                 and re.fullmatch(r"[a-z0-9']+", words[j])
                 # "my pills aren't in the drawer": a verb's contraction ends the phrase
                 and not words[j].endswith(("n't", "'re", "'ve", "'ll", "'d", "'m"))
+                # "my overcoat stays on its stand", "the coat left hanging on it": a verb
+                # or a posture after the noun ends the phrase
+                and not (j > i + 1 and words[j] in _POSTURES | _STAYING)
                 # "the bucket's sitting on the floor": "'s" is "is" before a posture
                 and not (
                     j > i + 1
@@ -2613,8 +2673,16 @@ def read_instruction(
                 (t for t in a if t.object and b[0].object and kin(t.object, b[0].object)), a[-1]
             )
         )
+        # "- carton off the wooden table ; - volume off the black table": two lines of a
+        # list, each a thing, are a pair too
+        listed_pair = j == ";" and all(
+            len([t for t in c if t.object]) >= 2
+            and c[0].object
+            and not any(t.word in _COPULAS or t.word.endswith("'s") for t in c)
+            for c in (a, b)
+        )
         if (
-            j in _COORDINATORS
+            (j in _COORDINATORS or listed_pair)
             and first.object
             and b[0].object
             and speaker
