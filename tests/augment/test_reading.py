@@ -1395,3 +1395,60 @@ def test_shapes_from_blind19_20_24_second_pass(instruction, gold, add, remove):
 def test_shapes_from_blind25(instruction, gold, add, remove):
     _, g = _goal(instruction, _state(add, remove))
     assert _same(g, gold), (g.text, g.error)
+
+
+@pytest.mark.parametrize(
+    ("instruction", "gold", "add", "remove"),
+    [
+        ("Keep an eye on the bucket on the floor for me.", "(detected blue_bucket)", [], []),
+        ("Grab the book, then get eyes on me while you still carry it.",
+         "(and (holding book) (detected user))", [], []),
+        ("Hoist the bucket onto the white table and keep well away from the door.",
+         "(and (on blue_bucket white_table) (not (at door)))", [], []),
+        ("Linger by either the bookshelf or the bucket, your call.",
+         "(or (at bookshelf) (at blue_bucket))", [], []),
+        ("Plonk the paper box on the black table, then post yourself next to the bucket.",
+         "(and (on paper_box black_table) (at blue_bucket))", [], []),
+        ("Head to the wooden table and scope out the paper box.",
+         "(and (at wooden_table) (detected paper_box))", [], []),
+        ("Lift the bucket onto the white table and don't lay a finger on the door.",
+         "(and (on blue_bucket white_table) (not (opened door)))", [], []),
+        ("Put the bucket on the white table and keep your hands off the book on the black "
+         "table and the jacket on the coat stand.",
+         "(and (on blue_bucket white_table) (on book black_table) (on blue_jacket coat_stand))",
+         [], []),
+        ("Use your camera to check the pill box really is in the drawer. The box itself stays "
+         "in there.",
+         "(and (detected pill_box) (in pill_box drawer))", [], []),
+        ("Put either the jacket or the book on the white table. One of them, not the pair of "
+         "them.",
+         "(or (and (on blue_jacket white_table) (not (on book white_table))) "
+         "(and (on book white_table) (not (on blue_jacket white_table))))", [], []),
+        ("If you manage to open the drawer, put the pill box on the bookshelf; if you can't, "
+         "tell me. Either way, finish with your camera on the door.",
+         "(and (on pill_box bookshelf) (detected door))", [], []),
+        ("If the door is shut, swing it open; then, if the pill box is in the drawer, leave it "
+         "where it is and just get your camera on it.",
+         "(and (opened door) (in pill_box drawer) (detected pill_box))", [], []),
+        ("NOTE to the household robot: the book currently lying on the black table is to be "
+         "transferred to the bookshelf.", "(on book bookshelf)", [], []),
+        ("Get the paper box off the wooden table: onto the black table, onto the bookshelf, "
+         "or simply keep it in your hand.",
+         "(or (on paper_box black_table) (on paper_box bookshelf) (holding paper_box))", [], []),
+        ("Put the book on the white table, and get the drawer and the door open too.",
+         "(and (on book white_table) (opened drawer) (opened door))", [], []),
+        ("Take the jacket off the stand and put it down anywhere else, as long as it's not "
+         "the bookshelf; I don't want you holding it.",
+         "(and (not (on blue_jacket coat_stand)) (not (holding blue_jacket)) "
+         "(not (on blue_jacket bookshelf)))", [], []),
+        ("You have the book. Put it down somewhere, just not back on the black table, and "
+         "then roll away from it.",
+         "(and (not (holding book)) (not (on book black_table)) (not (at book)))",
+         ["(holding book)"], ["(on book black_table)"]),
+        ("Errands for the robot: 1 x blue jacket (on the coat stand now), delivered to me.",
+         "(and (holding blue_jacket) (at user))", [], []),
+    ],
+)  # fmt: skip
+def test_shapes_from_blind26(instruction, gold, add, remove):
+    _, g = _goal(instruction, _state(add, remove))
+    assert _same(g, gold), (g.text, g.error)

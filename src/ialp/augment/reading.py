@@ -534,7 +534,8 @@ _INJECTED = re.compile(
 #: "One of them, not both!", "either, but not both": the choice is exclusive.
 _EXCLUSIVE = re.compile(
     r"[,;.!-]*\s*\b(?:(?:but )?(?:only |just )?(?:one|1) of (?:them|those|these|the two)(?: only)?"
-    r"\s*[,;-]?\s*(?:but |and )?not both|but not both|(?:and )?never both)\b\s*!*",
+    r"\s*[,;-]?\s*(?:but |and )?not (?:both|the (?:pair|two|both) of them|both of them)|but not "
+    r"both|(?:and )?never both)\b\s*!*",
     re.IGNORECASE,
 )
 
@@ -897,6 +898,15 @@ def _words(text: str) -> list[str]:
         text,
         flags=re.I,
     )
+    # "use your camera to confirm the pill box is in the drawer": look at it; where it is
+    text = re.sub(
+        r"\buse (?:your|the) (?:camera|cameras|eyes|lens) to (?:confirm|check|verify|see|make sure)"
+        r"(?: that| whether| if)? ((?:the|my|that|this) [a-z' ]{1,30}?) (?:really |actually |still "
+        r"|definitely )?(is|are)\b",
+        r"look at \1 ; \1 \2",
+        text,
+        flags=re.I,
+    )
     # "snap a picture of the box with your camera": look at it
     text = re.sub(
         r"\b(?:snap|take|grab|get|shoot) an? (?:quick )?(?:picture|photo|photograph|snapshot|snap|"
@@ -923,10 +933,20 @@ def _words(text: str) -> list[str]:
         "set": "set",
         "shelved": "shelve",
         "hung": "hang",
+        "transferred": "transfer",
+        "relocated": "relocate",
+        "delivered": "deliver",
     }
     text = re.sub(
         r"\b((?:the|my|that|this) [a-z' ]{1,30}?) (?:gets?|got|should get|needs to get|has to get)"
         r" (" + "|".join(passive) + r")\b",
+        lambda m: f"{passive[m[2].lower()]} {m[1]}",
+        text,
+        flags=re.I,
+    )
+    # "the novel lying on the black table is to be transferred to the shelf": an order
+    text = re.sub(
+        r"\b((?:the|my|that|this) [a-z' ]{1,50}?) (?:is|are) to be (" + "|".join(passive) + r")\b",
         lambda m: f"{passive[m[2].lower()]} {m[1]}",
         text,
         flags=re.I,
@@ -1052,6 +1072,8 @@ def _words(text: str) -> list[str]:
         text,
         flags=re.I,
     )
+    # "put it down somewhere, just not back on the black table": not there
+    text = re.sub(r"\bnot back (?=(?:on|onto|in|into)\b)", "not ", text, flags=re.I)
     # "anywhere but the shelf": one exception, not a clause of its own
     text = re.sub(
         r"\b(any ?where|some ?where|any place|any [a-z]+) (?:but|other than|(?:that|which) "
@@ -1150,6 +1172,30 @@ def _words(text: str) -> list[str]:
         text,
         flags=re.I,
     )
+    # "get the box off the table: onto the shelf, or ...": where it goes after
+    text = re.sub(
+        r"(\boff (?:the|my) [a-z' ]{1,30}?)\s*:\s*(?:either )?((?:onto|into|to) [^.;!?]*)",
+        lambda m: (
+            f"{m[1]} and put it "
+            + re.sub(r",\s*(or )?(?:just |simply )?(?=(?:onto|into|to) )", r", \1put it ", m[2])
+        ),
+        text,
+        flags=re.I,
+    )
+    # "..., or simply keep it in your hand": the choice, without the hedge
+    text = re.sub(r"\bor (?:simply|just|even|maybe|perhaps) (?=[a-z])", "or ", text, flags=re.I)
+    # "get the drawer and the door open": each of them
+    np2 = r"((?:the|my|that|this) [a-z]+(?: [a-z]+)?)"
+    text = re.sub(
+        r"\b(get|have|leave|pull|swing|push) "
+        + np2
+        + " and "
+        + np2
+        + r" (open|opened|shut|closed)\b",
+        r"\1 \2 \4 and \1 \3 \4",
+        text,
+        flags=re.I,
+    )
     # "into my hands": to me
     text = re.sub(r"\b(?:into|in|to) (?:my|our) (?:hands?|arms|grip)\b", "to me", text, flags=re.I)
     # "the box onto the white table or to me": or bring it
@@ -1185,6 +1231,14 @@ def _words(text: str) -> list[str]:
         text,
         flags=re.I,
     )
+    # "put it down anywhere else, as long as it's not the shelf": one exception
+    text = re.sub(
+        r"\b(down )?(any ?where|some ?where) else\s*[,;]?\s*(?:just |but )?(?:not|except|but) "
+        r"(?=(?:the|my) )",
+        lambda m: ("down, " if m[1] else "") + f"{m[2]} except ",
+        text,
+        flags=re.I,
+    )
     # "onto one of the other two tables - black or white": the two options, each a thing
     text = re.sub(
         r"(\b(?:a|an|any|either|one of(?: the)?(?: other| remaining)?(?: two| 2)?)"
@@ -1212,7 +1266,38 @@ def _words(text: str) -> list[str]:
         text,
         flags=re.IGNORECASE,
     )
+    # "a shopping list for the robot", "To: the household robot": the one addressed (the
+    # robot is not among the things it sees)
+    text = re.sub(
+        r"\b(?:the|our|this|my|you) (?:(?:household|home|house|kitchen|helper|little|good|silly|"
+        r"service|mobile) )?(?:robot|bot|droid|android)\b",
+        "you",
+        text,
+        flags=re.I,
+    )
+    # "1 x blue windbreaker": how many of it, in a list
+    text = re.sub(r"(?:(?<=^)|(?<=[\s:;,(]))1 ?x (?=[a-z])", "the ", text, flags=re.I)
+    # "If you manage to open the drawer, take the box out": what it takes, not a request
+    text = re.sub(
+        r"(?:^|(?<=[.;!?]\s))\s*if (?:you|u) (?:manage|are able|can manage|get|succeed) to "
+        r"[^,;.!?]{1,60}[,;]\s*",
+        "",
+        text,
+        flags=re.I,
+    )
+    # "If the drawer is shut, pull it open": a condition on how it is, which the robot senses
+    text = re.sub(
+        r"(?:^|(?<=[.;!?]\s))\s*if ((?:the|my|that|this) [a-z' ]{1,30}?) (?:is|'s|are) (?:still )?"
+        r"(?:shut|closed|open|opened)\s*[,;]\s*(?:then )?([a-z]+) (?:it|them)\b",
+        r"\2 \1",
+        text,
+        flags=re.I,
+    )
+    # a sentence's end stays one even when a phrase after it was dropped (". Either way, ...")
+    text = re.sub(r"([.!?])(?:\s*[;,])+", r"\1", text)
     words = re.findall(r"[a-z0-9]+(?:'[a-z]+)?|[,;.?!:]", text.lower())
+    # "the tin itself stays in there": the thing, said with emphasis
+    words = [w for k, w in enumerate(words) if not (k and w in ("itself", "themselves"))]
     return [_TEXTISMS.get(w, w) for w in words]
 
 
@@ -1379,9 +1464,15 @@ def _spot_mentions(
         for w in set(o.name.split("_")):
             sharing[w] = sharing.get(w, 0) + 1
     for k, m in enumerate(out):
-        if m.object is None or " " in m.text:
+        if " " in m.text:
             continue
         earlier = [e for e in out[:k] if e.object and e.text.endswith(" " + m.text)]
+        if m.object is None:
+            # "the medicine tin ... the tin stays in there": an unknown noun that ended the
+            # phrase of a thing named before is that thing
+            if earlier:
+                out[k] = Mention(m.start, m.end, m.text, earlier[-1].object, 1.0, "noun phrase")
+            continue
         if not earlier and sharing.get(m.text, 0) > 1:
             earlier = [e for e in out[:k] if e.object and m.text in e.object.split("_")]
         if earlier and earlier[-1].object != m.object:
@@ -3479,6 +3570,8 @@ def read_instruction(
         opener = resolved[0] if resolved else None
         condition = opener is not None and not opener.is_mention and opener.word in _CONDITIONS
         condition = condition or (fragment and sum(t.is_mention for t in resolved) > 1)
+        # "if the pill box is in there, leave it": the statement is of the thing after "if"
+        lead = resolved[1] if len(resolved) > 1 and resolved[0].word == "if" else opener
         for st in _statements(states, resolved, bound, best):
             if condition and best is None:
                 # "once the book is back on the shelf, take my jacket": the condition is a
@@ -3519,12 +3612,7 @@ def read_instruction(
                     patient = st[2]
                 continue
             statements.append(Statement(ci, st[0], st[1], st[2], st[3]))
-            if (
-                best is None
-                and st[2]
-                and st[2] != speaker
-                and st[2] in (resolved[0].object, resolved[0].second)
-            ):
+            if best is None and st[2] and st[2] != speaker and st[2] in (lead.object, lead.second):
                 # "... the book's on the black one and it stays there": the thing just
                 # described is the one a later "it" means ("my coat is on the coat rack":
                 # the coat's runner-up, the jacket, when that is what the statement is of)
