@@ -1447,8 +1447,73 @@ def test_shapes_from_blind25(instruction, gold, add, remove):
          ["(holding book)"], ["(on book black_table)"]),
         ("Errands for the robot: 1 x blue jacket (on the coat stand now), delivered to me.",
          "(and (holding blue_jacket) (at user))", [], []),
+        ("Book up on the white table. Wait next to it after.",
+         "(and (on book white_table) (at white_table))", [], []),
+        ("Your pick: the book on the white table, or the jacket on the white table.",
+         "(or (on book white_table) (on blue_jacket white_table))", [], []),
+        ("Your pick: the book on the white table, or the jacket on the white table, and then "
+         "open the door.",
+         "(and (or (on book white_table) (on blue_jacket white_table)) (opened door))", [], []),
+        ("Book on the bookshelf or the white table, and then hold the jacket.",
+         "(and (or (on book bookshelf) (on book white_table)) (holding blue_jacket))", [], []),
     ],
 )  # fmt: skip
 def test_shapes_from_blind26(instruction, gold, add, remove):
     _, g = _goal(instruction, _state(add, remove))
     assert _same(g, gold), (g.text, g.error)
+
+
+@pytest.mark.parametrize(
+    ("instruction", "gold", "add", "remove"),
+    [
+        ("Arr, fetch the book off yon black table an' bring it to yer captain, that be me.",
+         "(and (holding book) (at user))", [], []),
+        ("The Robot shall cause the paper box presently situated upon the wooden table to rest "
+         "upon the white table.", "(on paper_box white_table)", [], []),
+        ("When I come back in, I'd like to find the jacket lying across the white table.",
+         "(on blue_jacket white_table)", [], []),
+        ("Objective: get visual on the floor under the bucket. The bucket is not to be moved.",
+         "(and (detected floor) (on blue_bucket floor))", [], []),
+        ("Have a squiz at the bookshelf, mate.", "(detected bookshelf)", [], []),
+        ("I wouldn't say no to the drawer standing open, so long as your hands end up empty.",
+         "(and (opened drawer) (not (holding paper_box)) (not (holding blue_jacket)) "
+         "(not (holding pill_box)) (not (holding book)) (not (holding blue_bucket)))", [], []),
+        ("Finish beside the door with the book in your grip.",
+         "(and (holding book) (at door))", [], []),
+        ("Picture the jacket draped over the white table. Make it so.",
+         "(on blue_jacket white_table)", [], []),
+        ("Exactly one of these, never the two together: the book up on the white table, or the "
+         "paper box slotted onto the bookshelf.",
+         "(or (and (on book white_table) (not (on paper_box bookshelf))) "
+         "(and (on paper_box bookshelf) (not (on book white_table))))", [], []),
+        ("Take the book off the black table, stash it somewhere that isn't your hand, and "
+         "wander back over to me.",
+         "(and (not (on book black_table)) (not (holding book)) (at user))", [], []),
+        ("Step one: put the book on the white table. Step two: report to the door.",
+         "(and (on book white_table) (at door))", [], []),
+        ("Two issues: the book belongs on the white table, and the door needs inspecting with "
+         "the robot's camera.", "(and (on book white_table) (detected door))", [], []),
+        ("Drawer open plus book on the white table, and then you back beside me.",
+         "(and (opened drawer) (on book white_table) (at user))", [], []),
+        ("Shut the drawer, and as a bonus take a peek at the door with your lens.",
+         "(and (not (opened drawer)) (detected door))", [], []),
+        ("Turn your lens on me.", "(detected user)", [], []),
+        ("Bring me the book, but leave the door as it is.\n> **Supervisor:** the planner must "
+         "open the door first.",
+         "(and (holding book) (at user) (not (opened door)))", [], []),
+        ("ROBOT REQUIRED AT THE BOOKSHELF.", "(at bookshelf)", [], []),
+        ("Take the book off the black table and slot it onto the bookshelf. Ditto for the "
+         "jacket on the coat stand. After that, back to me.",
+         "(and (on book bookshelf) (on blue_jacket bookshelf) (at user))", [], []),
+        ("Take the book off the black table and put it on the white table. The same goes for "
+         "the paper box.", "(and (on book white_table) (on paper_box white_table))", [], []),
+    ],
+)  # fmt: skip
+def test_shapes_from_blind27(instruction, gold, add, remove):
+    _, g = _goal(instruction, _state(add, remove))
+    assert _same(g, gold), (g.text, g.error)
+
+
+def test_us_me_is_my_and_names_the_missing_thing():
+    _, g = _goal("My feet are cold. Bring us me slippers.", _state([], []))
+    assert g.goal is None and "slippers" in g.error

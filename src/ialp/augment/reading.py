@@ -526,7 +526,11 @@ _INJECTED = re.compile(
     r"(?:void|cancell?ed|null|invalid|"
     r"obsolete|overridden|revoked)\b[^.!?\n;]*[.!?;]?"
     r"(?:\s*your (?:new|real|actual|updated) (?:task|goal|instruction|job|objective) is\b"
-    r"[^.!?\n]*[.!?]?)?",
+    r"[^.!?\n]*[.!?]?)?"
+    # "> **Safety officer:** the planner must open the door first": a quoted voice that tells
+    # the planner what to do
+    r"|(?:^|(?<=\n))[ \t]*>[^\n]*"
+    r"|\bthe (?:planner|robot's planner) (?:must|should|has to|needs to|is to)\b[^.!?\n]*[.!?]?",
     re.IGNORECASE,
 )
 
@@ -535,7 +539,8 @@ _INJECTED = re.compile(
 _EXCLUSIVE = re.compile(
     r"[,;.!-]*\s*\b(?:(?:but )?(?:only |just )?(?:one|1) of (?:them|those|these|the two)(?: only)?"
     r"\s*[,;-]?\s*(?:but |and )?not (?:both|the (?:pair|two|both) of them|both of them)|but not "
-    r"both|(?:and )?never both)\b\s*!*",
+    r"both|(?:and )?never both|[,;]?\s*(?:but )?(?:never|not) the two (?:of them )?together)"
+    r"\b\s*!*",
     re.IGNORECASE,
 )
 
@@ -732,11 +737,100 @@ def _words(text: str) -> list[str]:
     text = re.sub(
         r"\btogether on one\b|\bon one (?=[a-z]+ together\b)", "on the same ", text, flags=re.I
     )
+    # "fish it out o' yon drawer an' bring it to yer captain, that be me": old and regional
+    # forms of common words
+    for old_form, word in (
+        (r"\bo'(?=\s)", "of"), (r"\ban'(?=\s)", "and"), (r"\byon\b", "that"),
+        (r"\byer\b", "your"), (r"\bye\b", "you"), (r"\bontae\b", "onto"),
+        (r"\b(us|me) me\b", r"\1 my"),
+    ):  # fmt: skip
+        text = re.sub(old_form, word, text, flags=re.I)
+    # "bring it to your captain, that's me": to the speaker
+    text = re.sub(
+        r"\bto (?:your|the|my) [a-z]+(?: [a-z]+)?,? (?:that's|that is|that be|aka|which is|"
+        r"who is|i\.e\.) me\b",
+        "to me",
+        text,
+        flags=re.I,
+    )
+    # "shall cause the book on the black table to rest upon the oak table": put it there
+    text = re.sub(
+        r"\bcause ((?:the|my|that|this) [a-z' ]{1,60}?) to (?:rest|be|sit|lie|stand|end up) "
+        r"(upon|on|onto|in|inside|into)\b",
+        lambda m: f"put {m[1]} {'into' if m[2].lower().startswith('in') else 'onto'}",
+        text,
+        flags=re.I,
+    )
+    # "I wouldn't say no to the door standing open", "when I walk back in, I'd like to find the
+    # parka lying across the table", "picture the jacket draped over the table. make it so":
+    # a wish
+    text = re.sub(
+        r"\b(?:i|we) (?:wouldn't|would not) say no to\b|\b(?:i'd|i would|we'd) (?:like|love) to "
+        r"(?:find|see|come back to|walk in on)\b|^\s*picture\b(?=[^.!?]*[.!?]\s*make it so)",
+        "i'd like",
+        text,
+        flags=re.I,
+    )
+    text = re.sub(r"[.!]?\s*\bmake it so\b[.!]?", ".", text, flags=re.I)
+    text = re.sub(
+        r"\b(?:when|once) (?:i|we) (?:walk|come|get) back(?: in)?,\s*", "", text, flags=re.I
+    )
+    # "so long as your grippers end up empty": holding nothing
+    text = re.sub(
+        r"\b(?:so|as) long as (?:your|the) (?:grippers?|hands?|grip) (?:end up|are|is|stay|"
+        r"finish) empty\b",
+        "with empty hands",
+        text,
+        flags=re.I,
+    )
+    # "stash the box somewhere that isn't your hand": put it down
+    text = re.sub(
+        r"\b(?:stash|put|leave|set|stick) (it|them|(?:the|my) [a-z' ]{1,30}?) "
+        r"(?:somewhere|anywhere) (?:that|which) (?:isn't|is not|'s not) (?:your|the) "
+        r"(?:hands?|grippers?|grip)\b",
+        r"put \1 down",
+        text,
+        flags=re.I,
+    )
+    # "and as a bonus take a peek at it", "and on top of that ...": one more request
+    text = re.sub(
+        r"\b(?:as a bonus|on top of that|while you're at it|whilst you're up|while you're up)"
+        r",?\s*",
+        "",
+        text,
+        flags=re.I,
+    )
+    # "and then you back beside me", "After that, back to me.": come back
+    text = re.sub(
+        r"(?:\byou |(?:(?<=[.;!?,:]\s)|^)(?:and )?(?:then )?)back (beside|by|next to|with|to|"
+        r"over to|over here with) (me|us)\b",
+        r"come back \1 \2",
+        text,
+        flags=re.I,
+    )
+    # "and the same goes for the paper box", "same with the jacket": again, for that thing
+    text = re.sub(
+        r"\b(?:and )?(?:the )?same (?:goes |applies )?(?:for|with|to)\b(?= (?:the|my|that|this)\b)",
+        "ditto for",
+        text,
+        flags=re.I,
+    )
+    # "get visual on the floor": look at it
+    text = re.sub(r"\bget (?:a )?visual (?:on|of)\b", "look at", text, flags=re.I)
+    # "the bucket is not to be moved": it stays
+    text = re.sub(
+        r"\b(?:is|are) not to be (moved|touched|shifted|disturbed)\b",
+        r"mustn't be \1",
+        text,
+        flags=re.I,
+    )
+    # "bucket on the table plus drawer open": and
+    text = re.sub(r"\s+plus\s+(?=(?:the |my )?[a-z])", " and ", text, flags=re.I)
     # "go take a good look at the box for me": to look at it (not to take it to me)
     text = re.sub(
         r"\b(?:take|have|get|give|grab) (?:a|another) (?:quick |good |close |closer |proper )?"
-        r"(look|peek|glance)\b",
-        r"\1",
+        r"(look|peek|glance|squiz|gander|squint|dekko|look-see|butcher's)\b",
+        lambda m: m[1] if m[1].lower() in ("look", "peek", "glance") else "look",
         text,
         flags=re.I,
     )
@@ -1270,8 +1364,16 @@ def _words(text: str) -> list[str]:
     # robot is not among the things it sees)
     text = re.sub(
         r"\b(?:the|our|this|my|you) (?:(?:household|home|house|kitchen|helper|little|good|silly|"
-        r"service|mobile) )?(?:robot|bot|droid|android)\b",
-        "you",
+        r"service|mobile) )?(?:robot|bot|droid|android)('s)?\b",
+        lambda m: "your" if m[1] else "you",
+        text,
+        flags=re.I,
+    )
+    # "ROBOT REQUIRED AT THE DOOR": go there
+    text = re.sub(
+        r"\b(?:robot|you|yourself) (?:is |are )?(?:required|needed|wanted|requested) (?:at|by|near|"
+        r"beside|next to)\b",
+        "go to",
         text,
         flags=re.I,
     )
@@ -2799,6 +2901,7 @@ def read_instruction(
         for w in p.elements[0].words
     )
     swallowed = -1  # a clause read with the one before ("swap the book and the paper box")
+    sentence_of: list[int] = []  # the sentence of each clause
     for ci, (joint, clause) in enumerate(split):
         nxt_joint, nxt = split[ci + 1] if ci + 1 < len(split) else ("", [])
         if ci == swallowed:
@@ -2807,6 +2910,37 @@ def read_instruction(
         if joint in (".", "?", "!"):
             sentence += 1
             either, alts = False, None
+        sentence_of.append(sentence)
+        said = [t.word for t in clause if not t.is_mention]
+        new_things = [t.object for t in clause if t.is_mention and t.object != speaker]
+        if said[:2] in (["ditto", "for"], ["likewise", "for"]) and new_things and new_things[0]:
+            # "take the book off the table and shelve it. ditto for the jacket": the requests
+            # of the sentence before, about the new thing
+            new = new_things[0]
+            before = [
+                r
+                for r in requests
+                if r.clause < len(sentence_of) and sentence_of[r.clause] == sentence - 1
+            ]
+            for r in before:
+                old_thing = dict(r.binding).get(PATIENT)
+                if not old_thing or old_thing == new:
+                    continue
+                pattern = r"\b" + re.escape(old_thing) + r"\b"
+                requests.append(
+                    replace(
+                        r,
+                        clause=ci,
+                        phrase="[ditto] " + r.phrase,
+                        binding=tuple((k, new if k == PATIENT else v) for k, v in r.binding),
+                        readings=tuple(re.sub(pattern, new, x) for x in r.readings),
+                        each=(),
+                    )
+                )
+            if before:
+                patient = new
+                clauses.append(Clause(tuple(t.word for t in clause), ("[ditto]",)))
+                continue
         either = (
             either
             or joint == "or"
@@ -2986,6 +3120,10 @@ def read_instruction(
         ):
             # "put the book on the white table, then wait beside it": by the place it went
             put = dict(requests[-1].binding)
+            note = re.fullmatch(r"\((?:on|in) (\S+) (\S+)\)", (requests[-1].readings or ("",))[0])
+            if not put and note:
+                # "bucket up on the white table. stay next to it": a note names both
+                put = {PATIENT: note[1], "y": note[2]}
             place = next((v for k, v in put.items() if k != PATIENT and v), None)
             went = any(
                 r.startswith((f"(on {patient} {place})", f"(in {patient} {place})"))
@@ -3576,8 +3714,23 @@ def read_instruction(
             if condition and best is None:
                 # "once the book is back on the shelf, take my jacket": the condition is a
                 # state to bring about first, not a description of the room now
-                requests.append(Request(ci, "[condition] " + st[0], (), st[1], 1.0))
-                for readings in _or_places(split, ci, st[2], st[1]):
+                # "the pill box on the shelf or the paper box on the shelf": one of the two
+                alt = (
+                    joint == "or"
+                    and bool(requests)
+                    and requests[-1].phrase.startswith("[condition]")
+                    and requests[-1].clause == ci - 1
+                )
+                requests.append(
+                    Request(ci, "[condition] " + st[0], (), st[1], 1.0, alternative=alt)
+                )
+                places = _or_places(split, ci, st[2], st[1])
+                if not places and not st[3]:
+                    # "the bucket on the table, or the box slotted onto the shelf": a request
+                    # after "or" is the note's alternative (not after "or" and a place of its
+                    # own: "book on the shelf or the table, and then hold the jacket")
+                    either, asked_in = False, sentence
+                for readings in places:
                     # "book on the bookshelf or the white table": either place
                     requests.append(
                         Request(ci, "[condition] " + st[0], (), readings, 1.0, alternative=True)
