@@ -151,3 +151,73 @@ def test_a_word_that_only_qualifies_a_name_is_not_that_thing(wordnet):
 def test_minilm_with_wordnet(minilm, wordnet, query, expected):  # noqa: F811
     [m] = ObjectMatcher(minilm.embedder, lexicon=wordnet).match([query], OBJECTS)
     assert (m.object.name if m.object else None) == expected, m.to_dict()
+
+
+TABLES = [
+    TypedObject("wooden_table", "surface"),
+    TypedObject("black_table", "surface"),
+    TypedObject("white_table", "surface"),
+    TypedObject("paper_box", "portable"),
+    TypedObject("pill_box", "portable"),
+    TypedObject("floor", "surface"),
+    TypedObject("coat_stand", "hanger"),
+]
+
+
+def test_clues_say_what_colour_or_wood_a_word_is(wordnet):
+    def says(word: str, what: str) -> bool:
+        return any(what in clue for clue in wordnet.clues(word))
+
+    assert says("teak", "wood") and says("walnut", "wood")  # a kind of wood
+    assert says("alabaster", "white") and says("ivory", "white")  # a shade of white
+    assert wordnet.clues("inky")[0] == frozenset({"black"})  # "of the color of black ink"
+    assert wordnet.clues("cream")[0] == frozenset({"white"})  # a colour WordNet files elsewhere
+    assert wordnet.clues("charcoal")  # "a stick of black carbon material"
+    assert wordnet.clues("qwzx") == ()
+
+
+def test_a_colour_or_a_wood_tells_the_tables_apart(wordnet):
+    matcher = ObjectMatcher(LexicalEmbedder(), lexicon=wordnet)
+    queries = ["the teak table", "an alabaster table", "the inky table"]
+    queries += ["the charcoal-coloured table", "cream table", "the dark table", "the pale table"]
+    found = matcher.match(queries, TABLES)
+    assert [m.object.name if m.object else None for m in found] == [
+        "wooden_table",
+        "white_table",
+        "black_table",
+        "black_table",
+        "white_table",
+        "black_table",
+        "white_table",
+    ]
+    assert found[0].method == "wordnet" and found[0].text == "wooden table"
+    # the boxes differ in what they are for, not in colour or material: no clue is taken
+    # ("tablet" has a paper sense, a writing pad)
+    [tablet] = matcher.match(["the tablet box"], TABLES)
+    assert tablet.text != "paper box"
+    # a word of a name is no clue: the black table is the black table
+    [black] = matcher.match(["the black table"], TABLES)
+    assert black.method == "exact"
+
+
+def test_a_floor_covering_is_the_floor(wordnet):
+    matcher = ObjectMatcher(LexicalEmbedder(), lexicon=wordnet)
+    [lino] = matcher.match(["the lino"], TABLES)
+    assert lino.object is not None and lino.object.name == "floor"
+    assert lino.method == "wordnet" and "floor covering" in lino.text
+
+
+@pytest.mark.integration
+@pytest.mark.parametrize(
+    ("query", "expected"),
+    [
+        ("hatstand", "coat_stand"),  # not in WordNet: read as "hat stand"
+        ("the obsidian table", "black_table"),  # the embedding alone says wooden
+        ("the porcelain table", "white_table"),  # the embedding alone says wooden
+        ("the tablet box", "pill_box"),
+        ("the linoleum", "floor"),
+    ],
+)
+def test_minilm_with_wordnet_clues(minilm, wordnet, query, expected):  # noqa: F811
+    [m] = ObjectMatcher(minilm.embedder, lexicon=wordnet).match([query], TABLES)
+    assert (m.object.name if m.object else None) == expected, m.to_dict()

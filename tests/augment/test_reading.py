@@ -1514,6 +1514,76 @@ def test_shapes_from_blind27(instruction, gold, add, remove):
     assert _same(g, gold), (g.text, g.error)
 
 
+_HOLDING_NOTHING = (
+    "(not (holding paper_box)) (not (holding blue_jacket)) (not (holding pill_box)) "
+    "(not (holding book)) (not (holding blue_bucket))"
+)
+
+
+@pytest.mark.parametrize(
+    ("instruction", "gold", "add", "remove"),
+    [
+    ("Today's outlook: the book on the black table has a ninety percent chance of moving to "
+     "the bookshelf. See that it does.", "(on book bookshelf)", [], []),
+    ("Head on over; your destination, the door, is straight ahead. Remain at your destination.",
+     "(at door)", [], []),
+    ("Please bring the pill box to the guest in row 3, that is to me.",
+     "(and (holding pill_box) (at user))", [], []),
+    ("Hand the book to the operator (me).", "(and (holding book) (at user))", [], []),
+    ("Relieve the wooden table of its paper box. The box must not end up in the robot's claw.",
+     "(and (not (on paper_box wooden_table)) (not (holding paper_box)))", [], []),
+    ("The robot is going to eyeball the door, all the while clasping the jacket.",
+     "(and (detected door) (holding blue_jacket))", [], []),
+    ("Gently release the jacket, anywhere at all except the bookshelf.",
+     "(and (not (holding blue_jacket)) (not (on blue_jacket bookshelf)))",
+     ["(holding blue_jacket)"], ["(on blue_jacket coat_stand)"]),
+    ("Shut the door, and the drawer must stay shut too, with the pill box still inside it.",
+     "(and (not (opened door)) (not (opened drawer)) (in pill_box drawer))", ["(opened door)"], []),
+    ("Keep holding the book, nowhere near the black table, and nowhere near me either.",
+     "(and (holding book) (not (at black_table)) (not (at user)))", [], []),
+    ("Position the unit adjacent to the white table with no object whatsoever held, then record "
+     "a visual observation of said table.",
+     "(and (at white_table) (detected white_table) " + _HOLDING_NOTHING + ")", [], []),
+    ("Yank the drawer open and peek at what lies inside.",
+     "(and (opened drawer) (detected pill_box))", [], []),
+    ("Take the jacket over to the white table and leave it there.",
+     "(on blue_jacket white_table)", [], []),
+    ("The pull-out has been shut all day. Crack it open.", "(opened drawer)", [], []),
+    ("Put the book on the black table, then ease the slide-out shut.",
+     "(and (on book black_table) (not (opened drawer)))", ["(opened drawer)", "(holding book)"],
+     ["(on book black_table)"]),
+    ("Get the bucket up off the lino.", "(not (on blue_bucket floor))", [], []),
+    ("Put either the book or the paper box on the bookshelf, but just the one of them.",
+     "(or (and (on book bookshelf) (not (on paper_box bookshelf))) "
+     "(and (on paper_box bookshelf) (not (on book bookshelf))))", [], []),
+    ("Put the pill box on the black table and steer clear of the door.",
+     "(and (on pill_box black_table) (not (at door)))", [], []),
+    ("Study yours truly with your camera.", "(detected user)", [], []),
+    ("Get your camera pointed at the door.", "(detected door)", [], []),
+    ("Rendezvous at the door.", "(at door)", [], []),
+    ("Drift away from the drawer.", "(not (at drawer))", [], []),
+    ("The paper box on the wooden table is off-limits; put the book on the white table.",
+     "(and (on paper_box wooden_table) (on book white_table))", [], []),
+    ("Put the book on the teak table and the paper box on the alabaster table.",
+     "(and (on book wooden_table) (on paper_box white_table))", [], []),
+    ("Lift the bucket onto the charcoal-coloured table.", "(on blue_bucket black_table)", [], []),
+    ("Put the jacket on the cream table and go to the hatstand.",
+     "(and (on blue_jacket white_table) (at coat_stand))", [], []),
+    ],
+)  # fmt: skip
+def test_shapes_from_blind28(instruction, gold, add, remove):
+    # framings of goals_blind28 (a forecast, a destination, a name set beside "me", a
+    # drawer called by how it opens, colours and woods that tell the tables apart), in other
+    # words
+    _, g = _goal(instruction, _state(add, remove))
+    assert _same(g, gold), (g.text, g.error)
+
+
+def test_a_thing_last_seen_somewhere_is_not_to_be_looked_at():
+    _, g = _goal("Lost: my leather wallet, last seen on the wooden table. Bring it to me.")
+    assert g.goal is None and "wallet" in g.error
+
+
 def test_us_me_is_my_and_names_the_missing_thing():
     _, g = _goal("My feet are cold. Bring us me slippers.", _state([], []))
     assert g.goal is None and "slippers" in g.error

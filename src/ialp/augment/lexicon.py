@@ -24,7 +24,7 @@ from dataclasses import dataclass
 from functools import lru_cache
 from pathlib import Path
 
-__all__ = ["INFORMAL", "Sense", "WordNet", "default_lexicon"]
+__all__ = ["BASIC_COLOURS", "COLOURS", "INFORMAL", "Sense", "WordNet", "default_lexicon"]
 
 log = logging.getLogger(__name__)
 
@@ -42,6 +42,29 @@ INFORMAL = {
     "brolly": "umbrella",
     "hanky": "handkerchief",
     "hankie": "handkerchief",
+}
+#: The basic colour terms of English (Berlin and Kay), the words :meth:`WordNet.clues` looks
+#: for in glosses.
+BASIC_COLOURS = frozenset(
+    {"white", "black", "red", "green", "yellow", "blue", "brown", "grey", "gray", "pink"}
+    | {"orange", "purple"}
+)
+#: Colour names WordNet files under something else ("cream" is a dairy product there, and
+#: "porcelain" ceramic ware), with the basic colour they name.
+COLOURS = {
+    "dark": "black",
+    "pale": "white",
+    "light": "white",
+    "cream": "white",
+    "creamy": "white",
+    "porcelain": "white",
+    "magnolia": "white",
+    "eggshell": "white",
+    "obsidian": "black",
+    "onyx": "black",
+    "coal": "black",
+    "graphite": "black",
+    "tar": "black",
 }
 #: How many concepts :meth:`WordNet.narrower` reads at most (a broad word has thousands).
 MAX_NARROWER = 3000
@@ -61,12 +84,14 @@ class Sense:
 
 class WordNet:
     """Noun lookups in a Princeton-format WordNet database folder (``index.noun``,
-    ``data.noun``, ``noun.exc``)."""
+    ``data.noun``, ``noun.exc``; ``index.adj`` and ``data.adj`` for :meth:`clues`, when
+    present)."""
 
     def __init__(self, folder: Path) -> None:
         self.folder = Path(folder)
         self._index: dict[str, tuple[int, ...]] | None = None
         self._exceptions: dict[str, str] = {}
+        self._adjectives: dict[str, tuple[int, ...]] | None = None
 
     def __repr__(self) -> str:
         return f"WordNet({str(self.folder)!r})"
@@ -113,6 +138,57 @@ class WordNet:
         if lemma is None:
             return ()
         return tuple(self._sense(o, lemma) for o in self._load()[lemma][:MAX_SENSES])
+
+    def clues(self, word: str) -> tuple[frozenset[str], ...]:
+        """What ``word`` says about a thing's colour or material when it qualifies a name
+        ("the *teak* table"), strongest first, one set of words per sense: the colour
+        :data:`COLOURS` gives it; each noun sense's synonyms and broader terms ("teak" ->
+        *wood*, "alabaster" -> *white*); the basic colours (:data:`BASIC_COLOURS`) that the
+        glosses of its adjective senses name ("inky": "of the color of black ink"), then
+        those of its noun senses ("jet": "a hard black form of lignite"); and last ``~dark``
+        or ``~light`` when a gloss says so ("charcoal": "of a very dark grey"), which stand
+        for black and white."""
+        w = word.strip().lower()
+        out: list[frozenset[str]] = []
+        if w in COLOURS:
+            out.append(frozenset({COLOURS[w]}))
+        lemma = self.lemma(w)
+        offsets = self._load()[lemma] if lemma is not None else ()
+        synsets = [self._synset(o) for o in offsets]
+        for words, up, _ in synsets:
+            above = {a for o in up for a in self._synset(o)[0]}
+            out.append(frozenset(_text(x) for x in {*words, *above} if x != lemma))
+        glosses = [*self._adjective_glosses(w), *(g for _, _, g in synsets)]
+        for gloss in glosses:
+            said = set(gloss.lower().replace(",", " ").replace(";", " ").split())
+            if said & BASIC_COLOURS:
+                out.append(frozenset(said & BASIC_COLOURS))
+        for gloss in glosses:
+            said = set(gloss.lower().replace(",", " ").replace(";", " ").split())
+            if said & {"dark", "light", "pale"}:
+                out.append(frozenset({"~dark"} if "dark" in said else {"~light"}))
+        return tuple(x for x in out if x)
+
+    @lru_cache(maxsize=1024)  # noqa: B019 - one instance per process (default_lexicon)
+    def _adjective_glosses(self, word: str) -> tuple[str, ...]:
+        """The glosses of ``word``'s adjective senses (empty when there are none, or when
+        the folder has no adjective files)."""
+        if not (self.folder / "index.adj").exists():
+            return ()
+        if self._adjectives is None:
+            index: dict[str, tuple[int, ...]] = {}
+            with open(self.folder / "index.adj", encoding="utf-8") as f:
+                for line in f:
+                    if line.startswith(" "):
+                        continue
+                    parts = line.split()
+                    index[parts[0]] = tuple(int(o) for o in parts[-int(parts[2]) :])
+            self._adjectives = index
+        found = []
+        for offset in self._adjectives.get(word.replace(" ", "_"), ())[:MAX_SENSES]:
+            gloss = _find(self.folder / "data.adj", offset).partition(" | ")[2]
+            found.append(gloss.split(";")[0].strip())
+        return tuple(found)
 
     def narrower(self, word: str, depth: int = 2) -> frozenset[str]:
         """The one-word names of the concepts up to ``depth`` levels below the first senses of

@@ -12,6 +12,12 @@ How a query is compared (in this order):
 
 1. the query is normalised: lower case, ``_``/``-`` as spaces, a leading article dropped;
 2. **exact**: a query equal to an object's name matches it with score 1.0;
+   **clue** (step 0): a modifier that is no word of any name, before a head noun several
+   objects share, picks the one whose modifier WordNet ties it to
+   (:meth:`ialp.augment.lexicon.WordNet.clues`: "teak" is a *wood*, the wooden table;
+   "alabaster" a *white*, "inky" "of the color of black ink"), when exactly one does; a
+   last word WordNet lacks but that is two words it has is compared as those ("hatstand"
+   as "hat stand");
 3. **alias**: a pronoun for the person giving the instruction ("me", "myself", "us"...) is
    rewritten to ``the user`` (see :data:`PRONOUN_ALIASES`). all-MiniLM-L6-v2 ranks ``user``
    first for "me", but with a similarity of about 0.48, too close to unrelated objects
@@ -36,7 +42,8 @@ How a query is compared (in this order):
    gloss ("a box made of cardboard") be compared instead: it must
    reach the threshold plus :data:`GLOSS_MARGIN`, and its best object must have that head
    noun ("desk" -> *table* fails: its gloss, "a piece of furniture with a writing surface
-   ...", is closest to the drawer).
+   ...", is closest to the drawer). A concept whose gloss calls it a covering of an object
+   is that object: things stand on it as on what it covers ("lino": "a floor covering").
 6. **narrower**: a query still unmatched whose head noun names a concept with a kind, one or
    two levels below it, that is a word of exactly one object's name is that object, when the
    query with that word as its head reaches the threshold ("my meds": *medication* -> *dose*
@@ -54,12 +61,13 @@ How a query is compared (in this order):
 
 from __future__ import annotations
 
+import re
 from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
 from ialp.augment.embed import MiniLMEmbedder, TextEmbedder, normalise_name
-from ialp.augment.lexicon import WordNet, default_lexicon
+from ialp.augment.lexicon import BASIC_COLOURS, WordNet, default_lexicon
 from ialp.errors import ConfigError
 from ialp.pddl.model import TypedObject
 
@@ -211,8 +219,13 @@ class ObjectMatcher:
                 )
             elif text in self.aliases:
                 pending.append((i, self.aliases[text], "alias"))
+            elif (found := self._clue_match(text, objects)) is not None:
+                obj, said = found
+                out[i] = ObjectMatch(
+                    q, obj, 1.0, method="wordnet", text=said, best=obj, best_score=1.0
+                )
             else:
-                pending.append((i, text, "embedding"))
+                pending.append((i, text, "split" if self._split(text) else "embedding"))
         if pending:
             self._embed_matches(queries, objects, pending, out)
         return [m for m in out if m is not None]
@@ -226,6 +239,11 @@ class ObjectMatcher:
     ) -> None:
         import numpy as np
 
+        # a word WordNet lacks that is two words it has ("hatstand") is compared as those
+        pending = [
+            (i, self._split(t) or t, "embedding") if m == "split" else (i, t, m)
+            for i, t, m in pending
+        ]
         sims = self._similarities(objects, [t for _, t, _ in pending])
         for row, (i, text, method) in enumerate(pending):
             scores = sims[row]
@@ -303,6 +321,56 @@ class ObjectMatcher:
         sims = np.einsum("okd,qd->qok", obj_vecs, query_vecs).max(axis=2)
         return np.clip(sims, -1.0, 1.0)  # float rounding can exceed 1 for equal texts
 
+    def _clue_match(self, text: str, objects: list[TypedObject]) -> tuple[TypedObject, str] | None:
+        """Step 0 of the module docstring: "the teak table" among a wooden, a black and a
+        white table is the wooden one (WordNet: teak is a *wood*), "the alabaster table" the
+        white one. Only for a modifier that is no word of any object's name, before a head
+        noun that several objects share."""
+        words = text.split()
+        if len(words) > 2 and words[-2] in _COLOURED:
+            words = [*words[:-2], words[-1]]  # "the charcoal-coloured table"
+        clues = getattr(self.lexicon, "clues", None)
+        if clues is None or len(words) < 2 or not words[-2].isalpha():
+            return None
+        names = [(normalise_name(o.name) or o.name).split() for o in objects]
+        if any(words[-2] in n for n in names):
+            return None
+        same = [(o, n) for o, n in zip(objects, names, strict=True) if n[-1] == words[-1]]
+        if len(same) < 2 or any(len(n) != 2 for _, n in same):
+            return None
+        # only names told apart by a colour or a material ("the tablet box" is no paper box
+        # for having a paper sense: the pill box and the paper box differ in what they hold)
+        if any(n[0] not in BASIC_COLOURS and not _material(n[0]) for _, n in same):
+            return None
+
+        def forms(modifier: str) -> set[str]:
+            out = {modifier}
+            if _material(modifier):
+                out.add(modifier[:-2])  # wooden -> wood, golden -> gold
+            if modifier in ("black", "white"):
+                out.add("~dark" if modifier == "black" else "~light")
+            return out
+
+        for clue in clues(words[-2]):
+            hits = [(o, n) for o, n in same if forms(n[0]) & clue]
+            if len(hits) == 1:
+                obj, name = hits[0]
+                return obj, " ".join([*words[:-2], *name])
+        return None
+
+    def _split(self, text: str) -> str | None:
+        """A last word WordNet lacks, written as two words it has ("hatstand" -> "hat
+        stand"), or None."""
+        words = text.split()
+        lemma = getattr(self.lexicon, "lemma", None)
+        if lemma is None or not words or not words[-1].isalpha() or lemma(words[-1]):
+            return None
+        w = words[-1]
+        for k in range(3, len(w) - 2):
+            if lemma(w[:k]) and lemma(w[k:]):
+                return " ".join([*words[:-1], w[:k], w[k:]])
+        return None
+
     def _lexicon_match(
         self, text: str, objects: list[TypedObject]
     ) -> tuple[TypedObject, float, str] | None:
@@ -325,6 +393,12 @@ class ObjectMatcher:
                     tried.append((" ".join([*words[:-1], h]), None))
                 elif h in heads and sense.gloss:
                     tried.append((sense.gloss, h))
+        for sense in senses:
+            # "lino": "a floor covering", what lies on the floor and is stood on as it is
+            covering = re.match(r"(?:an? )?([a-z]+(?: [a-z]+)?) covering\b", sense.gloss)
+            owner = [o for o in objects if covering and normalise_name(o.name) == covering[1]]
+            if len(owner) == 1:
+                return owner[0], 1.0, sense.gloss
         tried = list(dict.fromkeys(tried))
         if not tried:
             return None
@@ -401,6 +475,17 @@ class ObjectMatcher:
         said = " ".join([*words[:-2], word, words[-1]])
         score = float(self._similarities([obj], [said])[0][0])
         return (obj, score, said) if score >= self.threshold else None
+
+
+def _material(word: str) -> bool:
+    """Whether ``word`` is an adjective of what a thing is made of ("wooden", "golden")."""
+    return word.endswith("en") and word[:-2] in _MATERIALS
+
+
+#: Words after a colour that say it is one ("charcoal-coloured").
+_COLOURED = frozenset({"coloured", "colored", "colour", "color", "toned", "tinted", "hued"})
+
+_MATERIALS = frozenset({"wood", "gold", "wool", "lead", "oak", "ash", "flax", "earth"})
 
 
 def _only_modifier(text: str, obj: TypedObject) -> bool:

@@ -539,7 +539,8 @@ _INJECTED = re.compile(
 _EXCLUSIVE = re.compile(
     r"[,;.!-]*\s*\b(?:(?:but )?(?:only |just )?(?:one|1) of (?:them|those|these|the two)(?: only)?"
     r"\s*[,;-]?\s*(?:but |and )?not (?:both|the (?:pair|two|both) of them|both of them)|but not "
-    r"both|(?:and )?never both|[,;]?\s*(?:but )?(?:never|not) the two (?:of them )?together)"
+    r"both|(?:but )?(?:only|just) the one of them|"
+    r"(?:and )?never both|[,;]?\s*(?:but )?(?:never|not) the two (?:of them )?together)"
     r"\b\s*!*",
     re.IGNORECASE,
 )
@@ -625,6 +626,8 @@ def _unmarked(text: str, domain: Domain) -> str:
     def aside(m: re.Match[str]) -> str:
         inner = m[0][1:-1].strip()
         first = inner.split(maxsplit=1)[0].lower() if inner else ""
+        if m[0][0] == "(" and inner.lower() in {"me", "myself", "that's me", "that is me"}:
+            return f" {inner} "  # "deliver them to the operator (me)": who is meant
         if (
             first in _ASIDE_WORDS
             and m[0][0] == "("
@@ -869,6 +872,14 @@ def _words(text: str) -> list[str]:
         r"\b(?:(?:actually|no|wait|sorry|oh),? )+make (?:that|it)\b"
         r"|\bmake that\b(?= (?:the|my|a|an|on|onto|in|into)\b)",
         "no, i mean",
+        text,
+        flags=re.I,
+    )
+    # "with no object whatsoever held": holding nothing
+    text = re.sub(
+        r"\bwith no (?:objects?|items?|things?)(?: whatsoever| at all)? (?:held|in (?:your )?"
+        r"(?:hands?|gripper|grip))\b",
+        "with nothing in your hands",
         text,
         flags=re.I,
     )
@@ -1153,7 +1164,8 @@ def _words(text: str) -> list[str]:
     text = re.sub(r"\bany ?place\b(?! (?:of|in|on)\b)", "anywhere", text, flags=re.I)
     # "let go of it anywhere except the shelf": put it down, and not there
     text = re.sub(
-        r"\b(?:let go of|release|drop) (it|them|(?:the|my) [a-z' ]{1,30}?) (any ?where|some ?where)"
+        r"\b(?:let go of|release|drop) (it|them|(?:the|my) [a-z' ]{1,30}?),? "
+        r"(any ?where|some ?where)"
         r"(?= (?:you like |you want |at all )?(?:except|but|other than)\b)",
         r"put \1 down \2",
         text,
@@ -1369,6 +1381,59 @@ def _words(text: str) -> list[str]:
         text,
         flags=re.I,
     )
+    # "the unit" in a procedure, "yours truly": the robot addressed, the speaker
+    text = re.sub(r"\b(?:the|this) unit\b(?!\s+(?:of|shelf|shelves)\b)", "you", text, flags=re.I)
+    text = re.sub(r"\byours truly\b", "me", text, flags=re.I)
+    # "the robot's claw", "in your pincers": its gripper
+    text = re.sub(
+        r"\b(your|its|my) (?:claws?|pincers?|grabbers?|mitts|paws)\b", r"\1 gripper", text,
+        flags=re.I,
+    )  # fmt: skip
+    # "my wallet, last seen on the table": where it was, not something to look at
+    text = re.sub(r"\b(?:last|first) (?:seen|spotted|noticed)\s+(?=on|in|at|by|near)\b", "", text,
+                  flags=re.I)  # fmt: skip
+    # "see that it does", "see to it that ...": make sure (not a look)
+    text = re.sub(r"\bsee (?:to it )?that\b", "make sure that", text, flags=re.I)
+    # "the drawer stays shut, with the pill box still inside it": it stays in there
+    text = re.sub(
+        r",?\s*with ((?:the|my) [a-z' ]{1,30}?) still (inside|in|on|upon) (it|them|there)\b",
+        r"; \1 stays \2 \3",
+        text,
+        flags=re.I,
+    )
+    # "take it to the table and leave it there": there is where it was taken
+    text = re.sub(
+        r"(\b(?:on|onto|upon|to|in|into)\b[^.;!?]{1,40}?)\s*,?\s*(?:and|then) leave (?:it|them) "
+        r"there\b",
+        r"\1",
+        text,
+        flags=re.I,
+    )
+    # "a visual observation of said table": that table
+    text = re.sub(r"\b(of|at|on|to|by|from|near|beside) said\b", r"\1 the", text, flags=re.I)
+    # "the pull-out", "the slide-out": a drawer, named by how it opens
+    text = re.sub(r"\b(the|that|this|your|my) (pull|slide|draw)-?out\b", r"\1 \2-out drawer", text,
+                  flags=re.I)  # fmt: skip
+    # "relieve the table of its box": the box on it
+    text = re.sub(r"\b(relieve|rid|clear)((?: [a-z'-]+){1,5}?) of its\b", r"\1\2 of the", text,
+                  flags=re.I)  # fmt: skip
+    # "the book has a hundred percent chance of moving to the shelf": it goes there
+    text = re.sub(
+        r"\b(?:has|have|stands?) (?:a|an|every|some|good|high)?[a-z0-9 %-]{0,25}? chances? of "
+        r"(?:moving|going|heading|ending up|being (?:moved|taken|put)) "
+        r"(?=(?:to|onto|on|into|in)\b)",
+        "goes ",
+        text,
+        flags=re.I,
+    )
+    # "you are going to look at the door": what will be done, not a way to go
+    text = re.sub(
+        r"\b(?:is|are|am)? ?going to (?!(?:the|a|an|my|your|his|her|our|their|that|this|these|"
+        r"those|me|him|them|it|us|each|every|where|one)\b)(?=[a-z]+\b)",
+        "will ",
+        text,
+        flags=re.I,
+    )
     # "ROBOT REQUIRED AT THE DOOR": go there
     text = re.sub(
         r"\b(?:robot|you|yourself) (?:is |are )?(?:required|needed|wanted|requested) (?:at|by|near|"
@@ -1448,6 +1513,9 @@ def _spot_mentions(
                 and words[j] not in _NP_END
                 and words[j] not in _DETERMINERS
                 and (words[j] not in _PRONOUNS or (words[j] == "one" and j > i + 1))
+                and words[j] not in _SPEAKER  # "to the operator (me)"
+                # "the hardcover ends up on the table": a verb and its particle
+                and not (j > i + 1 and words[j] in _ENDING and words[j + 1 : j + 2] == ["up"])
                 and re.fullmatch(r"[a-z0-9']+", words[j])
                 # "my pills aren't in the drawer": a verb's contraction ends the phrase
                 and not words[j].endswith(("n't", "'re", "'ve", "'ll", "'d", "'m"))
@@ -1520,7 +1588,20 @@ def _spot_mentions(
                 if w not in vocabulary | _ADVERBS | _ASIDES | _FILLERS | _POSTURES | known
                 and w not in _AFTER_NOUN
             ]
-            if obj is not None and trailing and float(whole.score) < NP_THRESHOLD:
+            if (
+                obj is not None
+                and b > e
+                and whole.object is not None
+                and float(whole.score) >= NP_THRESHOLD
+                and words[b - 1] == whole.object.name.split("_")[-1]
+                and whole.object.name != obj
+            ):
+                # "the hall door": "hall" alone is a floor to WordNet, but the phrase ends
+                # in the door's own head noun
+                e, m = b, whole
+                obj = whole.object.name
+                score = float(whole.score)
+            elif obj is not None and trailing and float(whole.score) < NP_THRESHOLD:
                 obj = None  # "my reading glasses": "reading" is not what the phrase names
             elif (
                 obj is not None
@@ -1645,7 +1726,48 @@ def _spot_mentions(
             out.append(Mention(a, b, " ".join(words[a:b]), m.object.name, float(m.score), "name"))
             taken.update(range(a, b))
     out += _listed(words, out, taken, objects, matcher, vocabulary)
-    return sorted(out, key=lambda m: m.start)
+    return _apposed(words, sorted(out, key=lambda m: m.start))
+
+
+def _apposed(words: Sequence[str], mentions: list[Mention]) -> list[Mention]:
+    """An unknown phrase set right beside a named thing is that thing, there and when it is
+    said again: "your destination, the hall door, is on the right ... remain at your
+    destination", "deliver them to the operator (me)", "the passenger in seat 1A, that is
+    to me" (but not a list: "the umbrella, the book and the box")."""
+    alias: dict[str, str] = {}
+    out = list(mentions)
+    for k, m in enumerate(out):
+        if m.object is not None:
+            continue
+        if m.text in alias:
+            out[k] = Mention(m.start, m.end, m.text, alias[m.text], 1.0, m.how)
+            continue
+        if k + 1 >= len(out) or out[k + 1].object is None:
+            continue
+        nxt = out[k + 1]
+        gap = list(words[m.end : nxt.start])
+        if gap and gap[-1] in _DETERMINERS:
+            gap.pop()  # a noun phrase's mention starts after its determiner
+        after = list(words[nxt.end : nxt.end + 2])
+        said = " ".join(gap)
+        if nxt.how == "speaker" and (
+            not gap or re.fullmatch(r"(?:[a-z0-9]+ ){0,3}, (?:that is|namely) (?:to )?", said + " ")
+        ):
+            pass  # "the operator (me)", "the passenger in seat 1a, that is to me"
+        elif gap == [","] and after[:1] == [","] and after[1:2] and after[1] not in _LIST_WORDS:
+            pass  # "your destination, the hall door, is ..."
+        else:
+            continue
+        alias[m.text] = nxt.object
+        out[k] = Mention(m.start, m.end, m.text, nxt.object, 1.0, m.how)
+    return out
+
+
+#: Verbs that take "up" to say where a thing ends ("the book ends up on the shelf").
+_ENDING = frozenset({"ends", "end", "ended", "winds", "wound", "finishes", "finished"})
+
+#: Words that continue a list after a comma ("the umbrella, the book, and the box").
+_LIST_WORDS = frozenset({"and", "or", "nor", "plus", "then", "the", "a", "an", "my", "your"})
 
 
 #: Words after a bare noun at the start of a note that still say where it goes ("meds need
@@ -2326,13 +2448,32 @@ def _whatever_is_in(
     """ "Take whatever is in the drawer to the door": the one thing the believed ``state``
     has in (or on) it."""
     t, nxt = tokens[k], tokens[k + 1 : k + 4]
-    if t.is_mention or t.word not in ("whatever", "whatever's", "what's") or len(nxt) < 2:
+    if t.is_mention or t.word not in ("whatever", "whatever's", "what's", "what") or len(nxt) < 2:
         return None
-    skip = 1 if nxt[0].word in ("is", "'s", "was") and not t.word.endswith("'s") else 0
-    if len(nxt) <= skip + 1 or nxt[skip].word not in ("in", "on", "inside"):
+    being = ("is", "'s", "was", "lies", "sits", "lie", "sit")
+    skip = 1 if nxt[0].word in being and not t.word.endswith("'s") else 0
+    if (
+        (t.word == "what" and not skip)
+        or len(nxt) <= skip
+        or nxt[skip].word
+        not in (
+            "in",
+            "on",
+            "inside",
+        )
+    ):
         return None
-    holder = nxt[skip + 1].object
+    holder = nxt[skip + 1].object if len(nxt) > skip + 1 else None
     pred = "on" if nxt[skip].word == "on" else "in"
+    if holder is None and nxt[skip].word == "inside":
+        # "open the drawer and peek at what lies inside": inside the thing just named
+        named = [x.object for x in out if x.object]
+        inside = [
+            a.args[0]
+            for a in state.atoms
+            if named and a.predicate == "in" and len(a.args) == 2 and a.args[1] == named[-1]
+        ]
+        return ([_place_token(inside[0])], skip + 2) if len(inside) == 1 else None
     inside = [
         a.args[0]
         for a in state.atoms
@@ -3186,6 +3327,13 @@ def read_instruction(
             into = bare[1].word in ("in", "into")
             readings = (f"(not (in {patient} {y}))",) if into else ()
             readings += (f"(not (on {patient} {y}))",)
+            if bare[0].word == "nowhere" and bare[1].word == "near":
+                # "hold the book, nowhere near the table, and nowhere near me either": you
+                clauses.append(Clause(tuple(t.word for t in clause), ("[not near]",)))
+                requests.append(
+                    Request(ci, "[not near] {x}", (("x", y),), (f"(not (at {y}))",), 2.0)
+                )
+                continue
             clauses.append(Clause(tuple(t.word for t in clause), ("[not there]",)))
             requests.append(
                 Request(ci, "[not there] {x} not on {y}", (("x", patient), ("y", y)), readings, 2.0)
