@@ -1579,6 +1579,53 @@ def test_shapes_from_blind28(instruction, gold, add, remove):
     assert _same(g, gold), (g.text, g.error)
 
 
+@pytest.mark.parametrize(
+    ("instruction", "gold", "add", "remove"),
+    [
+    ("Kindly convey the paper box on the wooden table to my humble self.",
+     "(and (holding paper_box) (at user))", [], []),
+    ("Retrieve the pill box from the drawer and deliver it to the caller, that is, to me.",
+     "(and (holding pill_box) (at user))", [], []),
+    ("That door gets unlatched and flung wide, on the double!", "(opened door)", [], []),
+    ("Checklist. Door, currently open: SECURED SHUT. Pill box: IN HAND. Drawer: CLOSED.",
+     "(and (not (opened door)) (holding pill_box) (not (opened drawer)))", ["(opened door)"], []),
+    ("Wait by the coat stand or by the black table, as long as your claws are empty the whole "
+     "time.", "(and (or (at coat_stand) (at black_table)) " + _HOLDING_NOTHING + ")", [], []),
+    ("Get me in your camera's sights, and nothing is to be picked up, not one object.",
+     "(and (detected user) " + _HOLDING_NOTHING + ")", [], []),
+    ("Slam the door to, and when you're done, not a single thing is to be in those grippers of "
+     "yours.", "(and (not (opened door)) " + _HOLDING_NOTHING + ")", ["(opened door)"], []),
+    ("The paper box has to end up on the bookshelf, and then you have to get clear of the "
+     "bookshelf.", "(and (on paper_box bookshelf) (not (at bookshelf)))", [], []),
+    ("Lay eyes on the black table through your camera.", "(detected black_table)", [], []),
+    ("Set the paper box down on the wooden table again, then scoot away from that table "
+     "altogether.", "(and (on paper_box wooden_table) (not (at wooden_table)))",
+     ["(holding paper_box)"], ["(on paper_box wooden_table)"]),
+    ("Stand by the black table holding the book, with your camera on that table.",
+     "(and (holding book) (at black_table) (detected black_table))", [], []),
+    ("Throw the drawer open and keep a watchful lens on the pill box inside it.",
+     "(and (opened drawer) (detected pill_box))", [], []),
+    ("First, the jacket comes off the coat stand and lands on the white table. Second, you "
+     "retreat from the coat stand.", "(and (on blue_jacket white_table) (not (at coat_stand)))",
+     [], []),
+    ("Vacate the doorway and relocate to the coat stand, leaving the door ajar.",
+     "(and (not (at door)) (at coat_stand) (opened door))", ["(opened door)"], []),
+    ("Put the capsule case on the bookshelf.", "(on pill_box bookshelf)", [], []),
+    ("Seal the drawer and give me the once-over with your camera.",
+     "(and (not (opened drawer)) (detected user))", ["(opened drawer)"], []),
+    ("Take the book, but keep your distance from me.", "(and (holding book) (not (at user)))",
+     [], []),
+    ("The cobalt pail winched up onto the wooden table, please.",
+     "(on blue_bucket wooden_table)", [], []),
+    ],
+)  # fmt: skip
+def test_shapes_from_blind29(instruction, gold, add, remove):
+    # goals_blind29's framings (a letter, a phone menu, a drill sergeant, a checklist, an
+    # incident log …) and names (the capsule case, my humble self, the caller), in other words
+    _, g = _goal(instruction, _state(add, remove))
+    assert _same(g, gold), (g.text, g.error)
+
+
 def test_a_thing_last_seen_somewhere_is_not_to_be_looked_at():
     _, g = _goal("Lost: my leather wallet, last seen on the wooden table. Bring it to me.")
     assert g.goal is None and "wallet" in g.error

@@ -56,7 +56,8 @@ How a query is compared (in this order):
    one of its senses, a kind of what that object's head noun first means, is that object
    when the query with the name's word reaches the threshold ("the med case": *medication*
    -> *pill*, and a case is a container, as a box is: "pill case", the pill box; "the
-   medicine cabinet" fails, a cabinet being furniture).
+   medicine cabinet" fails, a cabinet being furniture); a modifier that is directly a kind of
+   a name's modifier counts too ("the capsule case": a capsule is a *pill*).
 """
 
 from __future__ import annotations
@@ -460,10 +461,21 @@ class ObjectMatcher:
         narrower = getattr(self.lexicon, "narrower", None)
         if broader is None or narrower is None or len(words) < 2 or words[-2] in _VAGUE:
             return None
-        kinds = narrower(words[-2]) | {words[-2]}
+        # its kinds, and what it is a kind of ("capsule" -> *pill*: "the capsule case")
+        kinds = narrower(words[-2]) | broader(words[-2], 1) | {words[-2]}
         owners = [
             o for o in objects if set((normalise_name(o.name) or o.name).split()[:-1]) & kinds
         ]
+        # "the tablet box": a writing tablet is *paper*, but "tablet" is also another word
+        # for a pill: a modifier whose synonyms name another object's modifier is no clue
+        senses = self.lexicon.senses(words[-2]) if self.lexicon is not None else ()
+        same = {w for sense in senses for w in sense.synonyms}
+        if any(
+            set((normalise_name(o.name) or o.name).split()[:-1]) & same
+            for o in objects
+            if o not in owners
+        ):
+            return None
         if len(owners) != 1:
             return None
         obj = owners[0]

@@ -162,6 +162,16 @@ _NP_END = frozenset(
         "shall",
         "can",
         "might",
+        "may",
+        "has",
+        "have",
+        "had",
+        "does",
+        "did",
+        "about",
+        "through",
+        "via",
+        "altogether",
         "shouldn't",
         "mustn't",
         "won't",
@@ -659,6 +669,26 @@ def _the(phrase: str) -> str:
 def _words(text: str) -> list[str]:
     """Lower-case words and clause punctuation (``,`` ``;`` ``.`` ``?`` ``!`` ``:``; a dash
     between words ends a clause too)."""
+    # "the robot's claw", "in your pincers": its gripper
+    text = re.sub(
+        r"\b(your|its|my|the robot's|the bot's) (?:claws?|pincers?|grabbers?|mitts|paws)\b",
+        lambda m: ("your" if "'" in m[1] else m[1]) + " gripper",
+        text,
+        flags=re.I,
+    )
+    # a checklist line: "Slide-out: CLOSED.", "Capsule case: IN HAND.", "Doorway, currently
+    # open: SECURED SHUT."
+    text = re.sub(
+        r"(?:^|(?<=[.;!?]\s))\s*([a-z][a-z' -]{1,30}?)(?:,\s*currently\s+[a-z]+)?:\s*"
+        r"(?:secured\s+|left\s+|kept\s+)?(shut|closed|open|opened|in hand)\s*(?=[.;!?]|$)",
+        lambda m: (
+            f"; the {m[1]} in your hand ; "
+            if m[2].lower() == "in hand"
+            else f"; the {m[1]} {m[2]} ; "
+        ),
+        text,
+        flags=re.I | re.M,
+    )
     # "jacket: coat stand -> white table": a note of a move, from one place to another
     # (before the lines of a list become notes)
     text = re.sub(
@@ -879,6 +909,43 @@ def _words(text: str) -> list[str]:
     text = re.sub(
         r"\bwith no (?:objects?|items?|things?)(?: whatsoever| at all)? (?:held|in (?:your )?"
         r"(?:hands?|gripper|grip))\b",
+        "with nothing in your hands",
+        text,
+        flags=re.I,
+    )
+    # "stand by the table with your camera on it", "keep a watchful lens on the box": a look
+    # of its own (one clause holds one request about a thing)
+    text = re.sub(
+        r"\s*,?\s*\bwith (?:your|its) (camera|cameras|lens|eyes) (?:fixed |trained |pointed |"
+        r"locked |firmly |kept )?(?:on|upon|at)\b",
+        r" ; and keep your \1 on",
+        text,
+        flags=re.I,
+    )
+    text = re.sub(r"\bkeep a (?:watchful|close|careful) (?:eye|lens|camera) on\b", "watch", text,
+                  flags=re.I)  # fmt: skip
+    # "the jacket comes off the stand and lands on the table": it lands there
+    text = re.sub(
+        r"\b(comes?|came|goes|gets?) off ([a-z' -]{1,40}?) and (lands?|ends? up|winds? up) "
+        r"(?=on|onto|upon)\b",
+        r"\1 off \2 and it \3 ",
+        text,
+        flags=re.I,
+    )
+    # "my humble self", "the undersigned": the one writing
+    text = re.sub(r"\b(?:my humble self|the undersigned|your humble servant)\b", "me", text,
+                  flags=re.I)  # fmt: skip
+    # idioms that name no thing: "on the double", "hold your peace", "the once-over"
+    text = re.sub(r",?\s*\bon the double\b", "", text, flags=re.I)
+    text = re.sub(r"\b(?:for |during )?the (?:whole|entire) (?:time|while)\b", "", text, flags=re.I)
+    text = re.sub(r"\b(?:or )?(?:forever )?hold your peace\b", "", text, flags=re.I)
+    text = re.sub(r"\bgive (me|us|it|them|(?:the|my|that|this) [a-z' -]{1,30}?) the once[- ]over\b",
+                  r"look at \1", text, flags=re.I)  # fmt: skip
+    # "nothing is to be picked up", "not a single thing is to be in those grippers of yours"
+    text = re.sub(
+        r"\b(?:nothing|not (?:a single|one) (?:thing|object|item)) (?:is|gets?) to be (?:picked up|"
+        r"held|carried|in (?:those|your|the) (?:grippers?|hands?)(?: of yours)?)(?:,? not one "
+        r"(?:object|thing|item))?",
         "with nothing in your hands",
         text,
         flags=re.I,
@@ -1384,11 +1451,6 @@ def _words(text: str) -> list[str]:
     # "the unit" in a procedure, "yours truly": the robot addressed, the speaker
     text = re.sub(r"\b(?:the|this) unit\b(?!\s+(?:of|shelf|shelves)\b)", "you", text, flags=re.I)
     text = re.sub(r"\byours truly\b", "me", text, flags=re.I)
-    # "the robot's claw", "in your pincers": its gripper
-    text = re.sub(
-        r"\b(your|its|my) (?:claws?|pincers?|grabbers?|mitts|paws)\b", r"\1 gripper", text,
-        flags=re.I,
-    )  # fmt: skip
     # "my wallet, last seen on the table": where it was, not something to look at
     text = re.sub(r"\b(?:last|first) (?:seen|spotted|noticed)\s+(?=on|in|at|by|near)\b", "", text,
                   flags=re.I)  # fmt: skip
@@ -1499,6 +1561,7 @@ def _spot_mentions(
     unmatched phrase that starts with a word of the domain's phrases ("have *a look* at")
     stays words."""
     names = {o.name: o for o in objects}
+    name_words = _name_words(objects)
     out: list[Mention] = []
     taken: set[int] = set()
     # noun phrases: determiner + up to four words before a phrase-ending word or punctuation
@@ -1514,6 +1577,15 @@ def _spot_mentions(
                 and words[j] not in _DETERMINERS
                 and (words[j] not in _PRONOUNS or (words[j] == "one" and j > i + 1))
                 and words[j] not in _SPEAKER  # "to the operator (me)"
+                # "the pail winched up onto the table": a participle after the noun
+                and not (
+                    j > i + 1
+                    and words[j].endswith("ed")
+                    and len(words[j]) > 4
+                    and words[j + 1 : j + 2] != []
+                    and words[j + 1] not in name_words  # "the charcoal-coloured table"
+                    and not _is_noun(words[j], matcher)
+                )
                 # "the hardcover ends up on the table": a verb and its particle
                 and not (j > i + 1 and words[j] in _ENDING and words[j + 1 : j + 2] == ["up"])
                 and re.fullmatch(r"[a-z0-9']+", words[j])
@@ -1715,6 +1787,16 @@ def _spot_mentions(
             out.append(Mention(a, b, w, next(iter(tails)), 1.0, "name"))
             taken.add(a)
     loose = [(a, b) for a, b in loose if not any(s in taken for s in range(a, b))]
+    # "the jacket lands on the table": a verb of the domain's phrases, inflected, is no name
+    # ("land" is ground to WordNet), unless it is a word of one
+    loose = [
+        (a, b)
+        for a, b in loose
+        if b > a + 1
+        or words[a] in known
+        or words[b : b + 1] not in (["on"], ["onto"], ["upon"], ["in"], ["into"], ["down"])
+        or not any(words[a][: -len(end)] in vocabulary for end in ("s", "es", "ed", "ing", "d"))
+    ]
     if loose and objects:
         found = matcher.match([" ".join(spelled[a:b]) for a, b in loose], objects)
         ranked = sorted(zip(loose, found, strict=True), key=lambda p: -float(p[1].score))
@@ -1751,7 +1833,8 @@ def _apposed(words: Sequence[str], mentions: list[Mention]) -> list[Mention]:
         after = list(words[nxt.end : nxt.end + 2])
         said = " ".join(gap)
         if nxt.how == "speaker" and (
-            not gap or re.fullmatch(r"(?:[a-z0-9]+ ){0,3}, (?:that is|namely) (?:to )?", said + " ")
+            not gap
+            or re.fullmatch(r"(?:[a-z0-9]+ ){0,3}, (?:that is|namely) (?:, )?(?:to )?", said + " ")
         ):
             pass  # "the operator (me)", "the passenger in seat 1a, that is to me"
         elif gap == [","] and after[:1] == [","] and after[1:2] and after[1] not in _LIST_WORDS:
