@@ -1617,6 +1617,22 @@ def test_shapes_from_blind28(instruction, gold, add, remove):
      [], []),
     ("The cobalt pail winched up onto the wooden table, please.",
      "(on blue_bucket wooden_table)", [], []),
+    ("Either the paper box or the pill box may be stood upon the bookshelf, but I won't have "
+     "the two of them up there together.",
+     "(or (and (on paper_box bookshelf) (not (on pill_box bookshelf))) "
+     "(and (on pill_box bookshelf) (not (on paper_box bookshelf))))", [], []),
+    ("Shelve the book, then fall in beside me.", "(and (on book bookshelf) (at user))", [], []),
+    ("Drop the jacket on the wooden table, then shoo, away from that table.",
+     "(and (on blue_jacket wooden_table) (not (at wooden_table)))", ["(holding blue_jacket)"],
+     ["(on blue_jacket coat_stand)"]),
+    ("Set the pill box on the wooden table next to the paper box, which is to remain there.",
+     "(and (on pill_box wooden_table) (on paper_box wooden_table))", [], []),
+    ("Move away from the drawer, and leave the drawer just as it is, open, and the door just as "
+     "it is, shut.", "(and (not (at drawer)) (opened drawer) (not (opened door)))",
+     ["(opened drawer)", "(at drawer)"], []),
+    ("Make sure the book is no longer on the black table, and that it's sitting neither in your "
+     "claw nor on the white table.",
+     "(and (not (on book black_table)) (not (holding book)) (not (on book white_table)))", [], []),
     ],
 )  # fmt: skip
 def test_shapes_from_blind29(instruction, gold, add, remove):

@@ -550,7 +550,9 @@ _EXCLUSIVE = re.compile(
     r"[,;.!-]*\s*\b(?:(?:but )?(?:only |just )?(?:one|1) of (?:them|those|these|the two)(?: only)?"
     r"\s*[,;-]?\s*(?:but |and )?not (?:both|the (?:pair|two|both) of them|both of them)|but not "
     r"both|(?:but )?(?:only|just) the one of them|"
-    r"(?:and )?never both|[,;]?\s*(?:but )?(?:never|not) the two (?:of them )?together)"
+    r"(?:and )?never both|[,;]?\s*(?:but )?(?:never|not) the two (?:of them )?together|"
+    r"[,;]?\s*(?:but )?i (?:shall|will|won't|can't|cannot|do not|don't) (?:not )?(?:have|want|"
+    r"stand) (?:the two|both) of them (?:up )?(?:there )?(?:side by side|together))"
     r"\b\s*!*",
     re.IGNORECASE,
 )
@@ -932,6 +934,33 @@ def _words(text: str) -> list[str]:
         text,
         flags=re.I,
     )
+    # "next to the box, which is to remain there": the box stays where it is
+    text = re.sub(
+        r"\b((?:the|my) [a-z' -]{1,30}?),? which (?:is|are) to (?:remain|stay)"
+        r"(?: there| put| where (?:it|they) (?:is|are))?\b",
+        r"\1 ; \1 stays there ;",
+        text,
+        flags=re.I,
+    )
+    # "leave the drawer just as it is, pulled open, and the door just as it is, shut": leave both
+    text = re.sub(
+        r"(\b(?:leave|keep)\b[^.;!?]{3,80}?\bjust as (?:it|they) (?:is|are|was)\b"
+        r"[^.;!?]{0,30}?,?\s*and )((?:the|that|this|my) [a-z' -]{1,30}? just as (?:it|they) "
+        r"(?:is|are|was))",
+        r"\1leave \2",
+        text,
+        flags=re.I,
+    )
+    # "it's sitting neither in your gripper nor on the table": not held, and not there
+    text = re.sub(
+        r"\b(?:it(?:'s| is) |they(?:'re| are) )?(?:sitting |lying |resting )?neither in "
+        r"(?:your|the) (?:grippers?|hands?|grip) nor (on|in|upon)\b",
+        r"you don't keep holding it ; and not \1",
+        text,
+        flags=re.I,
+    )
+    # "then shoo, away from that table": move away
+    text = re.sub(r"\bshoo,? (?=away from\b)", "move ", text, flags=re.I)
     # "my humble self", "the undersigned": the one writing
     text = re.sub(r"\b(?:my humble self|the undersigned|your humble servant)\b", "me", text,
                   flags=re.I)  # fmt: skip
