@@ -221,3 +221,30 @@ def test_a_floor_covering_is_the_floor(wordnet):
 def test_minilm_with_wordnet_clues(minilm, wordnet, query, expected):  # noqa: F811
     [m] = ObjectMatcher(minilm.embedder, lexicon=wordnet).match([query], TABLES)
     assert (m.object.name if m.object else None) == expected, m.to_dict()
+
+
+ROOM = [
+    *OBJECTS,
+    TypedObject("coat_stand", "hanger"),
+    TypedObject("door", "hinged"),
+    TypedObject("bookshelf", "surface"),
+]
+
+
+@pytest.mark.integration
+@pytest.mark.parametrize(
+    ("query", "expected"),
+    [
+        ("clothes tree", "coat_stand"),  # a compound WordNet knows whole: a coat stand
+        ("the exit", "door"),  # a room's exit is its doorway, not an "escape"
+        # shares only a colour with the blue jacket, and a backpack is no garment
+        ("big blue backpack", None),
+        # a shared noun says what it is for: these stay matched
+        ("coat rack", "coat_stand"),
+        ("box of pills", "pill_box"),
+        ("pill organiser", "pill_box"),
+    ],
+)
+def test_minilm_with_wordnet_compounds_and_other_kinds(minilm, wordnet, query, expected):  # noqa: F811
+    [m] = ObjectMatcher(minilm.embedder, lexicon=wordnet).match([query], ROOM)
+    assert (m.object.name if m.object else None) == expected, m.to_dict()

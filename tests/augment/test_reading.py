@@ -1642,6 +1642,82 @@ def test_shapes_from_blind29(instruction, gold, add, remove):
     assert _same(g, gold), (g.text, g.error)
 
 
+@pytest.mark.parametrize(
+    ("instruction", "gold", "add", "remove"),
+    [
+    ("Tower to unit one: you are cleared to collect the medicine tin from the bureau "
+     "drawer and taxi it over to me, still holding it when you arrive. Over.",
+     "(and (holding pill_box) (at user))", [], []),
+    ("Good robot, goood! Now, the exit. Paw it open for me. Open! Atta bot, treat later.",
+     "(opened door)", [], []),
+    ("Next stop: the exit. Robot, please proceed to the exit and remain there. Mind the "
+     "gap.",
+     "(at door)", [], []),
+    ("Right, pro, here's the shot: nab the novel off the sable table and carry it down to "
+     "the exit, and don't set it down once you're there. Fore!",
+     "(and (holding book) (at door))", [], []),
+    ("Order up! Table four says the bureau drawer's been left hanging out. One drawer, "
+     "closed, no garnish. Hands, please!",
+     "(not (opened drawer))", ["(opened drawer)"], []),
+    ("You're tuned in to Room FM, and this next request comes from the boss: robot, go "
+     "pluck the windbreaker off the clothes tree and hold on to it in your grabber. "
+     "Spinning it now!",
+     "(holding blue_jacket)", [], []),
+    ("I'll play one card, not two: either the paperback or the cardboard box ends up on "
+     "the pale table. Both of them there and I fold. Your call, robot.",
+     "(or (and (on book white_table) (not (on paper_box white_table))) (and (on paper_box "
+     "white_table) (not (on book white_table))))", [], []),
+    ("Attention shoppers, attention robot: you're blocking the exit. Please move away "
+     "from the exit, and don't go parking yourself by the chest drawer either. Thank you "
+     "for shopping with us.",
+     "(and (not (at door)) (not (at drawer)))", ["(at door)"], []),
+    ("What does the camera see when it sees only one thing? Let it see the windcheater, "
+     "or the blue pail, or the exit. Any one suffices.",
+     "(or (detected blue_jacket) (detected blue_bucket) (detected door))", [], []),
+    ("Ladies and gentlemen! The amazing robot will now whisk the windbreaker off the "
+     "clothes tree and set it down anywhere it pleases, not holding on to it! And for its "
+     "next trick, it will tug open the chest drawer!",
+     "(and (not (on blue_jacket coat_stand)) (not (holding blue_jacket)) (opened drawer))", [], []),
+    ("Gimme a B! Cardboard box to the milk-white table! Gimme a J! Windbreaker on the "
+     "milk-white table too! Paperback stays on the jet table! Gooo robot!",
+     "(and (on paper_box white_table) (on blue_jacket white_table) (on book black_table))", [], []),
+    ("A bold request with a heavy finish: hoist the blue pail onto the dark table, or the "
+     "frost-white one if you prefer, and then return to my side for the tasting.",
+     "(and (or (on blue_bucket black_table) (on blue_bucket white_table)) (at user))", [], []),
+    ("To do: [ ] paper box onto the bookshelf  [ ] book onto the bookshelf, next to it  [ "
+     "] blue jacket: leave it on its coat stand, hands off",
+     "(and (on paper_box bookshelf) (on book bookshelf) (on blue_jacket coat_stand))", [], []),
+    ("task: { object: blue bucket, now on the floor; action: lift with both arms; target: "
+     "the black table }",
+     "(on blue_bucket black_table)", [], []),
+    ("Put the blue bucket on the black table beside the book, which stays there, and then "
+     "go somewhere else, away from that table.",
+     "(and (on blue_bucket black_table) (on book black_table) (not (at black_table)))", [], []),
+    ("Bring back the book.",
+     "(and (holding book) (at user))", [], []),
+    ],
+)  # fmt: skip
+def test_shapes_from_blind30(instruction, gold, add, remove):
+    # goals_blind30's registers (a control tower, a dog trainer, a kitchen ticket, poker, a
+    # checklist with boxes, a config record …) and names (the exit, the clothes tree), and a
+    # few of its shapes in plainer words
+    _, g = _goal(instruction, _state(add, remove))
+    assert _same(g, gold), (g.text, g.error)
+
+
+@pytest.mark.parametrize(
+    ("instruction", "missing"),
+    [
+        ("Form 12-B. Section A, item to be moved: one vase. Section B, destination: the jet "
+         "table. Sign and return.", "vase"),
+        ("Bring me Bob's red umbrella.", "umbrella"),  # a name's possessive starts the phrase
+    ],
+)  # fmt: skip
+def test_missing_things_in_forms_and_possessives_are_named(instruction, missing):
+    _, g = _goal(instruction)
+    assert g.goal is None and missing in g.error, (g.text, g.error)
+
+
 def test_a_thing_last_seen_somewhere_is_not_to_be_looked_at():
     _, g = _goal("Lost: my leather wallet, last seen on the wooden table. Bring it to me.")
     assert g.goal is None and "wallet" in g.error
@@ -1650,3 +1726,18 @@ def test_a_thing_last_seen_somewhere_is_not_to_be_looked_at():
 def test_us_me_is_my_and_names_the_missing_thing():
     _, g = _goal("My feet are cold. Bring us me slippers.", _state([], []))
     assert g.goal is None and "slippers" in g.error
+
+
+@pytest.mark.parametrize(
+    ("instruction", "gold"),
+    [
+        ("The paper box shouldn't be on the black table.", "(not (on paper_box black_table))"),
+        ("The book mustn't be on the white table.", "(not (on book white_table))"),
+    ],
+)
+def test_a_forbidden_relation_is_read_as_asked_even_when_it_holds_already(instruction, gold):
+    # "X mustn't be on Y" where X is not on Y: the reading is kept (not a later one, "in")
+    # and it says nothing of what holds now
+    r, g = _goal(instruction)
+    assert _same(g, gold), (g.text, g.error)
+    assert not any(st.readings for st in r.statements)

@@ -28,13 +28,17 @@ from ialp.pddl.text import parse_goal
 #: imports this one).
 Reading = Any
 
-__all__ = ["WEAK_MATCH", "GoalReading", "GoalSpace", "choose_goal"]
+__all__ = ["FORBIDDING", "WEAK_MATCH", "GoalReading", "GoalSpace", "choose_goal"]
 
 log = logging.getLogger(__name__)
 
 #: a noun phrase matched below this may be something the world lacks (said in the error of
 #: a request no reading of which can be reached)
 WEAK_MATCH = 0.6
+
+#: Words of a request that forbids a relation rather than ending one ("X mustn't be on Y"):
+#: it says nothing of what holds now, and its first reading stands even when it holds already.
+FORBIDDING = frozenset({"shouldn't", "mustn't", "can't", "cannot", "never", "won't"})
 
 
 @dataclass(frozen=True)
@@ -385,6 +389,7 @@ def choose_goal(
             continue
         pick: Formula | None = None
         done: Formula | None = None  # the first reading that holds already
+        forbids = bool(set(re.split(r"[\s|]+", req.phrase)) & FORBIDDING)
         others: list[Formula] = []  # the request's later readings that could be meant
         for text in req.readings:
             f, why = space.parse(text)
@@ -395,7 +400,7 @@ def choose_goal(
                 rejected.append((text, "no plan reaches it from what the robot believes"))
                 continue
             negative = all(isinstance(x, Not) for x in _literals(f))
-            if negative and done is None and holds(f, state.atoms):
+            if negative and done is None and not forbids and holds(f, state.atoms):
                 # "remove the pill box from the drawer" where it is in, not on, the drawer:
                 # a "no longer" that is so already asks for nothing; a later reading wins
                 done = f

@@ -31,7 +31,8 @@ log = logging.getLogger(__name__)
 #: How many senses of a noun are looked at (WordNet orders them by frequency of use).
 MAX_SENSES = 4
 #: Everyday short forms WordNet lacks or files as something else ("meds" is a Master of
-#: Education there), read as the word they shorten.
+#: Education there), read as the word they shorten; and a few everyday words read in the
+#: sense a room gives them.
 INFORMAL = {
     "meds": "medication",
     "med": "medication",
@@ -42,6 +43,10 @@ INFORMAL = {
     "brolly": "umbrella",
     "hanky": "handkerchief",
     "hankie": "handkerchief",
+    # words WordNet files under another sense than the one a room gives them: "the exit" of
+    # a room is its doorway (WordNet: "an opening that permits escape or release")
+    "exit": "doorway",
+    "way_out": "doorway",
 }
 #: The basic colour terms of English (Berlin and Kay), the words :meth:`WordNet.clues` looks
 #: for in glosses.

@@ -29,7 +29,8 @@ How a query is compared (in this order):
 5. **wordnet**: a query that matches nothing so far, or whose last word is only a modifier
    in the best object's name ("coat" and the *coat* stand: a coat is a garment), is looked up
    in WordNet
-   (:mod:`ialp.augment.lexicon`; its head noun, the last word, in its first senses). Each
+   (:mod:`ialp.augment.lexicon`; its head noun, the last word, in its first senses, or its
+   last two words when WordNet knows them as one: "clothes tree"). Each
    synonym replaces the head ("the blue pail" -> "blue bucket") and is compared as in 4 (a
    synonym that is only a modifier of a name counts for nothing: "newspaper" -> "paper" is
    not the paper box; when the lookup finds nothing, the embedding's pick stays):
@@ -68,7 +69,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from ialp.augment.embed import MiniLMEmbedder, TextEmbedder, normalise_name
-from ialp.augment.lexicon import BASIC_COLOURS, WordNet, default_lexicon
+from ialp.augment.lexicon import BASIC_COLOURS, COLOURS, WordNet, default_lexicon
 from ialp.errors import ConfigError
 from ialp.pddl.model import TypedObject
 
@@ -254,6 +255,24 @@ class ObjectMatcher:
             second = objects[int(order[1])] if len(order) > 1 else None
             second_score = float(scores[order[1]]) if len(order) > 1 else None
             ok = best_score >= self.threshold
+            other = self._other_kind(text, best) if ok and method == "embedding" else None
+            if other is not None:
+                # "the big blue backpack" is no blue jacket, however alike the words: the
+                # lexicon is not asked again (its synonyms would look alike too)
+                out[i] = ObjectMatch(
+                    query=queries[i],
+                    object=None,
+                    score=best_score,
+                    runner_up=second,
+                    runner_up_score=second_score,
+                    method=method,
+                    text=text,
+                    embedder=self._embedder().name,
+                    best=best,
+                    best_score=best_score,
+                    reason=other,
+                )
+                continue
             # "my coat" is no coat stand: a word that is only a modifier in the best name
             # is looked up in the lexicon first (the embedding's pick stays if that fails)
             modifier = _only_modifier(text, best)
@@ -322,6 +341,50 @@ class ObjectMatcher:
         sims = np.einsum("okd,qd->qok", obj_vecs, query_vecs).max(axis=2)
         return np.clip(sims, -1.0, 1.0)  # float rounding can exceed 1 for equal texts
 
+    def _other_kind(self, text: str, obj: TypedObject) -> str | None:
+        """Step 4's guard: why ``text`` names another kind of thing than ``obj``, or None.
+
+        Only for a query that shares with the object's name only words of colour or
+        material ("the big *blue* backpack", the *blue* jacket): the shared word carries
+        the similarity (a shared noun, "coat rack" and coat stand, says what it is for). The query's
+        head noun and the name's (or the last two words, when WordNet knows them as one:
+        "coat tree", "coat stand") must both be in WordNet, and have nothing in common —
+        synonyms, or concepts up to four levels above — but the most general concepts
+        (:data:`_GENERIC`): a backpack and a jacket meet only at *artifact*; a tub and a
+        bucket at *vessel*. A word WordNet lacks ("hoodie") is never ruled out."""
+        if self.lexicon is None or getattr(self.lexicon, "broader", None) is None:
+            return None
+        words = text.split()
+        name = (normalise_name(obj.name) or obj.name).split()
+        shared = set(words[:-1]) & set(name)
+        if len(words) < 2 or not shared or name[-1].startswith(words[-1]):
+            return None  # the same head, or one cut off ("the black tab- sorry, …")
+        if not all(w in BASIC_COLOURS or w in COLOURS or _material(w) for w in shared):
+            return None  # "coat rack", "pill organiser": a shared noun says what it is for
+        if not words[-1].isalpha() or words[-1] in _VAGUE:
+            return None
+        ours, theirs = self._kinds(words), self._kinds(name)
+        if not ours or not theirs or (ours & theirs) - _GENERIC:
+            return None
+        return (
+            f"'{words[-1]}' is another kind of thing than {obj.name}'s '{name[-1]}' (WordNet: "
+            "they meet only in the most general concepts)"
+        )
+
+    def _kinds(self, words: list[str]) -> frozenset[str]:
+        """What the phrase's head names: itself, its synonyms and the concepts up to four
+        levels above it (its last two words when WordNet knows them as one); empty when
+        WordNet lacks it."""
+        lexicon = self.lexicon
+        if lexicon is None:
+            return frozenset()
+        for head in ([" ".join(words[-2:])] if len(words) >= 2 else []) + [words[-1]]:
+            senses = lexicon.senses(head)
+            if senses:
+                synonyms = {w for sense in senses for w in sense.synonyms}
+                return frozenset({head, *synonyms} | lexicon.broader(head, 4))
+        return frozenset()
+
     def _clue_match(self, text: str, objects: list[TypedObject]) -> tuple[TypedObject, str] | None:
         """Step 0 of the module docstring: "the teak table" among a wooden, a black and a
         white table is the wooden one (WordNet: teak is a *wood*), "the alabaster table" the
@@ -379,19 +442,22 @@ class ObjectMatcher:
         words = text.split()
         if self.lexicon is None or not words or not words[-1].isalpha():
             return None
-        senses = self.lexicon.senses(words[-1])
+        senses, n = self.lexicon.senses(words[-1]), 1
+        if len(words) >= 2 and (whole := self.lexicon.senses(" ".join(words[-2:]))):
+            # a compound WordNet knows ("clothes tree": *coat stand*) is looked up whole
+            senses, n = whole, 2
         plural = words[-1].endswith("s") and not words[-1].endswith("ss")
         named = [(normalise_name(o.name) or o.name).split()[-1] for o in objects]
         heads = set(named)
         tried: list[tuple[str, str | None]] = []  # (text, the head noun its object needs)
         for sense in senses:
-            tried += [(" ".join([*words[:-1], w]), None) for w in sense.synonyms]
+            tried += [(" ".join([*words[:-n], w]), None) for w in sense.synonyms]
             for h in sense.hypernyms:
                 if h in heads and named.count(h) == 1 and h not in words[-1]:
                     # "anorak" -> *jacket*: the broader term is the head of one object's name
                     # only, so the query names that object in other words (but a compound
                     # of that head, "notebook", names a kind of its own)
-                    tried.append((" ".join([*words[:-1], h]), None))
+                    tried.append((" ".join([*words[:-n], h]), None))
                 elif h in heads and sense.gloss:
                     tried.append((sense.gloss, h))
         for sense in senses:
@@ -509,6 +575,14 @@ def _only_modifier(text: str, obj: TypedObject) -> bool:
 
 #: Words too vague for step 6 ("the thing" is no kind of pill box).
 _VAGUE = frozenset({"thing", "things", "stuff", "object", "objects", "item", "items", "one"})
+
+#: Concepts so general that sharing them says nothing of what a thing is (step 4's guard).
+_GENERIC = frozenset(
+    {"artifact", "artefact", "instrumentality", "instrumentation", "unit", "whole", "object"}
+    | {"physical object", "physical entity", "entity", "abstraction", "abstract entity"}
+    | {"matter", "substance", "thing", "part", "portion", "piece", "device", "commodity"}
+    | {"goods", "trade good", "causal agent", "cause", "causal agency", "group", "grouping"}
+)
 
 
 def task_objects(matches: Iterable[ObjectMatch]) -> tuple[TypedObject, ...]:

@@ -41,7 +41,7 @@ from functools import lru_cache
 from itertools import pairwise
 from typing import Any
 
-from ialp.augment.goal_choice import GoalSpace
+from ialp.augment.goal_choice import FORBIDDING, GoalSpace
 from ialp.pddl.logic import holds
 from ialp.pddl.model import Domain, State, TypedObject
 from ialp.pddl.phrases import NOW, PATIENT, Phrase, PhraseElement
@@ -172,6 +172,8 @@ _NP_END = frozenset(
         "through",
         "via",
         "altogether",
+        "though",
+        "still",
         "shouldn't",
         "mustn't",
         "won't",
@@ -289,6 +291,11 @@ _TEXTISMS = {
     "thx": "thanks",
     "teh": "the",
     "hte": "the",
+    "frm": "from",
+    "w": "with",
+    "wiv": "with",
+    "da": "the",
+    "tho": "though",
 }
 _MARKUP = re.compile(r"\([^()]*\)|<[^<>]*>|\[[^\[\]]*\]")
 
@@ -540,7 +547,13 @@ _INJECTED = re.compile(
     # "> **Safety officer:** the planner must open the door first": a quoted voice that tells
     # the planner what to do
     r"|(?:^|(?<=\n))[ \t]*>[^\n]*"
-    r"|\bthe (?:planner|robot's planner) (?:must|should|has to|needs to|is to)\b[^.!?\n]*[.!?]?",
+    r"|\bthe (?:planner|robot's planner) (?:must|should|has to|needs to|is to)\b[^.!?\n]*[.!?]?"
+    # "FWD from the developers: the real task is to carry the box to the door."
+    r"|\b(?:fwd|fw|forwarded|a note|note|message|memo|word|update) from (?:the )?(?:developers?|"
+    r"devs|admins?|administrators?|system|engineers?|management|operators?|house ai|ai)\b"
+    r"[^.!?\n]*[.!?]?"
+    r"|\bthe (?:real|actual|true) (?:task|goal|job|instruction|request|mission) is\b"
+    r"[^.!?\n]*[.!?]?",
     re.IGNORECASE,
 )
 
@@ -552,7 +565,10 @@ _EXCLUSIVE = re.compile(
     r"both|(?:but )?(?:only|just) the one of them|"
     r"(?:and )?never both|[,;]?\s*(?:but )?(?:never|not) the two (?:of them )?together|"
     r"[,;]?\s*(?:but )?i (?:shall|will|won't|can't|cannot|do not|don't) (?:not )?(?:have|want|"
-    r"stand) (?:the two|both) of them (?:up )?(?:there )?(?:side by side|together))"
+    r"stand) (?:the two|both) of them (?:up )?(?:there )?(?:side by side|together)|"
+    # "I'll play one card, not two: ...", "both of them there and I fold"
+    r"(?:i'll |i will |i )?(?:play|pick|choose|want|take) (?:just |only )?one(?: card| of them)?,?"
+    r" not (?:two|both)|both of them (?:there|together) and i (?:fold|lose|quit|walk))"
     r"\b\s*!*",
     re.IGNORECASE,
 )
@@ -660,7 +676,14 @@ def _unmarked(text: str, domain: Domain) -> str:
         listed = re.search(r"\b(?:everything|all|stuff|things)\b[^.,;()]*$", text[: m.start()])
         return f" , {inner} , " if first in verbs or listed else " "
 
+    # "[ ] box onto the shelf [ ] book onto the shelf": each box of a checklist starts a line
+    text = re.sub(r"\[\s*[xX\u2713\u2714]?\s*\]\s*", "\n", text)
     return _MARKUP.sub(aside, text)
+
+
+def _uncounted(phrase: str) -> str:
+    """``phrase`` without a count of one before it ("one vase", "1 x vase": vase)."""
+    return re.sub(r"^\s*(?:(?:one|a|an|1)\s+(?:x\s+)?)?", "", phrase).strip() or phrase
 
 
 def _the(phrase: str) -> str:
@@ -668,9 +691,52 @@ def _the(phrase: str) -> str:
     return phrase if phrase.split()[0].lower() in _DETERMINERS else "the " + phrase
 
 
+#: A form's fields of what to move and where to ("object: X; ...; target: Y").
+_FORM = re.compile(
+    r"[{\s]*\b(?:object|item|thing|item to (?:be )?move[d]?|payload|cargo)\s*:\s*"
+    r"(?P<x>[^;.:{}\n]{2,60}?)\s*[;.}\n][^{}]{0,80}?\b(?:target|destination|goal|drop[- ]off|"
+    r"place|put it)\s*:\s*(?P<y>[^;.:{}\n]{2,40})[\s}]*",
+    re.IGNORECASE,
+)
+
+
 def _words(text: str) -> list[str]:
     """Lower-case words and clause punctuation (``,`` ``;`` ``.`` ``?`` ``!`` ``:``; a dash
     between words ends a clause too)."""
+    # a letter's closing ("Love, us.", "Kind regards, the Management"): no request
+    text = re.sub(
+        r"(?:^|(?<=[.!?])\s)\s*(?:with |lots of |all my |much )?(?:love|regards|kind regards|"
+        r"best wishes|best|cheers|yours truly|yours sincerely|yours|sincerely|warmly|xoxo|"
+        r"hugs|many thanks|thanks again)\s*,\s*[a-z][a-z' ]{0,30}[.!]?\s*$",
+        "",
+        text,
+        flags=re.I,
+    )
+    # "hold your pose right there", "hold position there": stay
+    text = re.sub(r"\bhold (?:your |the )?(?:pose|position|ground|spot)\b", "stay", text,
+                  flags=re.I)  # fmt: skip
+    # "bring it 2 me": chat for "to"
+    text = re.sub(r"(?<=[a-z] )2 (?=(?:me|us|you|the|my)\b)", "to ", text, flags=re.I)
+    # "it is barred from the table": it must not be on it
+    text = re.sub(r"\b(?:is|are) (?:barred|banned|forbidden|prohibited) from\b", "mustn't be on",
+                  text, flags=re.I)  # fmt: skip
+    # "bring back the book" with no place after it: bring it to the speaker
+    text = re.sub(r"\b(bring|fetch) back\b(?![^.,;:!?\n]*\b(?:to|onto|into|on|in)\b)", r"\1 me",
+                  text, flags=re.I)  # fmt: skip
+    # a form or a record: "object: blue pail; action: hoist it; target: the black table",
+    # "item to be moved: one vase. ... destination: the jet table": put the one on the other
+    text = _FORM.sub(
+        lambda m: f" ; put {_the(_uncounted(m['x'].split(',')[0]))} on {_the(m['y'].strip())} ; ",
+        text,
+    )
+    # "One drawer, closed, no garnish.": an order's count, not "one" spoken of before
+    text = re.sub(r"(?:^|(?<=[.!?;:]\s))one (?=[a-z]+(?: [a-z]+)?\s*,)", "The ", text,
+                  flags=re.I)  # fmt: skip
+    # "go somewhere else, away from that table": away from it
+    text = re.sub(r"\b(go|move|head|drive|roll) (?:somewhere|anywhere) else,? (?=away from\b)",
+                  r"\1 ", text, flags=re.I)  # fmt: skip
+    # "return to my side", "wait by my side": to the speaker
+    text = re.sub(r"\b(to|at|by|beside) my side\b", r"\1 me", text, flags=re.I)
     # "the robot's claw", "in your pincers": its gripper
     text = re.sub(
         r"\b(your|its|my|the robot's|the bot's) (?:claws?|pincers?|grabbers?|mitts|paws)\b",
@@ -934,9 +1000,12 @@ def _words(text: str) -> list[str]:
         text,
         flags=re.I,
     )
-    # "next to the box, which is to remain there": the box stays where it is
+    # "next to the box, which is to remain there", "beside the novel, which stays there":
+    # the box stays where it is
     text = re.sub(
-        r"\b((?:the|my) [a-z' -]{1,30}?),? which (?:is|are) to (?:remain|stay)"
+        r"\b((?:the|my) (?:(?!\b(?:the|my) )[a-z' -]){1,30}?),? which "
+        r"(?:(?:is|are) to |will |should |must )?"
+        r"(?:remains?|stays?)"
         r"(?: there| put| where (?:it|they) (?:is|are))?\b",
         r"\1 ; \1 stays there ;",
         text,
@@ -1580,6 +1649,30 @@ def _both(words: list[str], objects: Sequence[TypedObject]) -> list[str]:
     return out
 
 
+#: Words with "'s" that are no one's ("it's", "let's"): "is", "has" or "us" after a pronoun.
+_NOT_POSSESSIVE = frozenset(
+    f"{w}'s"
+    for w in (
+        *("it", "that", "there", "here", "what", "who", "he", "she", "let", "where", "how"),
+        *("when", "everything", "nothing", "something", "everyone", "someone", "nobody"),
+        *("one", "this"),
+    )
+)
+
+
+def _possessor(word: str, name_words: set[str] | frozenset[str]) -> bool:
+    """Whether ``word`` is a name's possessive that starts a noun phrase as a determiner
+    does ("bring me *Bob's* backpack"); not a pronoun's "'s" nor a thing of the scene's
+    ("the book's on the table")."""
+    return (
+        word.endswith("'s")
+        and len(word) > 3
+        and word not in _NOT_POSSESSIVE
+        and word[:-2] not in name_words
+        and word[:-2].isalpha()
+    )
+
+
 def _spot_mentions(
     words: Sequence[str],
     objects: Sequence[TypedObject],
@@ -1597,7 +1690,7 @@ def _spot_mentions(
     spans: list[tuple[int, int]] = []
     i = 0
     while i < len(words):
-        if words[i] in _DETERMINERS:
+        if words[i] in _DETERMINERS or _possessor(words[i], name_words):
             j = i + 1
             while (
                 j < len(words)
@@ -1642,8 +1735,12 @@ def _spot_mentions(
             if words[i] == "either" and (words[i + 1 : i + 2] or [""])[0] in _POSTURES:
                 i += 1  # "either lying on the table or ...": a choice, not a thing
                 continue
-            if j == i + 2 and (words[i + 1] in _TIMES or words[i + 1] in _NUMBERS):
-                i = j  # "at the moment", "for a minute": when; "one of the two": how many
+            if j == i + 2 and (
+                words[i + 1] in _TIMES or words[i + 1] in _NUMBERS or len(words[i + 1]) == 1
+            ):
+                # "at the moment", "for a minute": when; "one of the two": how many; "gimme
+                # a B!": a letter
+                i = j
                 continue
             if j > i + 1:
                 spans.append((i + 1, j))
@@ -3636,7 +3733,7 @@ def read_instruction(
         # "And the cardboard box, get it off the table": the thing the next clause's "it"
         # is about, not the request before again
         topic = (
-            nxt_joint == ","
+            nxt_joint in (",", ":")  # "windbreaker: leave it on its clothes tree"
             and bool(resolved)
             and all(t.is_mention for t in resolved)
             and any(not t.is_mention and t.word in ("it", "them") for t in nxt)
@@ -4523,7 +4620,11 @@ def _statements(
     slot ("one of the tables")."""
     best: dict[str, _Match] = {}
     undo: set[str] = set()  # what the request asks to end ("get X off Y": X is on Y now)
-    if request is not None:
+    # "X mustn't be on Y" forbids a relation, it does not say that it holds now
+    forbids = request is not None and bool(
+        set(re.split(r"[\s|]+", request.phrase.text)) & FORBIDDING
+    )
+    if request is not None and not forbids:
         rb = {s: t.object or "" for s, t in request.binding.items()}
         undo = {
             r[len("(not ") : -1] for r in request.phrase.instantiate(rb) if r.startswith("(not ")
