@@ -237,6 +237,10 @@ ROOM = [
     [
         ("clothes tree", "coat_stand"),  # a compound WordNet knows whole: a coat stand
         ("the exit", "door"),  # a room's exit is its doorway, not an "escape"
+        ("the portal", "door"),
+        ("hatch", "door"),
+        # refused as the blue bucket (only the colour is shared), and a doublet is a jacket
+        ("the blue doublet", "blue_jacket"),
         # shares only a colour with the blue jacket, and a backpack is no garment
         ("big blue backpack", None),
         # a shared noun says what it is for: these stay matched

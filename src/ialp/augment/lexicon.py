@@ -47,6 +47,10 @@ INFORMAL = {
     # a room is its doorway (WordNet: "an opening that permits escape or release")
     "exit": "doorway",
     "way_out": "doorway",
+    # a "portal" is a grand entrance and a "hatch" one of a ship's deck to WordNet; in a
+    # room, both are its door
+    "portal": "doorway",
+    "hatch": "doorway",
 }
 #: The basic colour terms of English (Berlin and Kay), the words :meth:`WordNet.clues` looks
 #: for in glosses.

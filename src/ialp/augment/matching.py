@@ -256,9 +256,25 @@ class ObjectMatcher:
             second_score = float(scores[order[1]]) if len(order) > 1 else None
             ok = best_score >= self.threshold
             other = self._other_kind(text, best) if ok and method == "embedding" else None
+            kind = self._kind_of_name(text, objects) if other is not None else None
+            if kind is not None:
+                # "the blue doublet" is no blue bucket, but a doublet is a *jacket*, and one
+                # object's name has that head
+                out[i] = ObjectMatch(
+                    query=queries[i],
+                    object=kind,
+                    score=best_score,
+                    method="wordnet",
+                    text=" ".join([*text.split()[:-1], _head(kind)]),
+                    embedder=self._embedder().name,
+                    best=kind,
+                    best_score=best_score,
+                )
+                continue
             if other is not None:
                 # "the big blue backpack" is no blue jacket, however alike the words: the
-                # lexicon is not asked again (its synonyms would look alike too)
+                # lexicon's synonyms are not tried (they would look alike too), only what
+                # the head is a kind of (above)
                 out[i] = ObjectMatch(
                     query=queries[i],
                     object=None,
@@ -370,6 +386,17 @@ class ObjectMatcher:
             f"'{words[-1]}' is another kind of thing than {obj.name}'s '{name[-1]}' (WordNet: "
             "they meet only in the most general concepts)"
         )
+
+    def _kind_of_name(self, text: str, objects: list[TypedObject]) -> TypedObject | None:
+        """The one object whose name's head is what the query's head noun is a kind of, two
+        levels up at most in WordNet ("doublet" -> *jacket*: the blue jacket), or None."""
+        lexicon = self.lexicon
+        words = text.split()
+        if lexicon is None or not words or not words[-1].isalpha():
+            return None
+        above = lexicon.broader(words[-1], 2)
+        heads = [o for o in objects if _head(o) in above]
+        return heads[0] if len(heads) == 1 else None
 
     def _kinds(self, words: list[str]) -> frozenset[str]:
         """What the phrase's head names: itself, its synonyms and the concepts up to four
@@ -571,6 +598,11 @@ def _only_modifier(text: str, obj: TypedObject) -> bool:
     ("coat" and the coat stand)."""
     words, name = text.split(), (normalise_name(obj.name) or obj.name).split()
     return bool(words) and len(name) > 1 and words[-1] in name[:-1] and words[-1] != name[-1]
+
+
+def _head(obj: TypedObject) -> str:
+    """The last word of ``obj``'s name ("blue_jacket": jacket)."""
+    return (normalise_name(obj.name) or obj.name).split()[-1]
 
 
 #: Words too vague for step 6 ("the thing" is no kind of pill box).

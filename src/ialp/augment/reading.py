@@ -174,6 +174,12 @@ _NP_END = frozenset(
         "altogether",
         "though",
         "still",
+        "afterwards",
+        "afterward",
+        "throughout",
+        "beforehand",
+        "if",
+        "unless",
         "shouldn't",
         "mustn't",
         "won't",
@@ -225,6 +231,7 @@ _PRONOUNS = frozenset(
     {"i", "you", "he", "she", "we", "they", "it", "them", "him", "her", "one", "this", "that"}
     | {"these", "those", "there", "here", "i'm", "i'd", "i'll", "i've", "you're", "it's"}
     | {"you've", "you'd", "you'll", "we're", "they're", "he's", "she's", "that's"}
+    | {"mine", "yours", "ours", "theirs", "hers"}  # "that tome of mine": whose it is
     | _INDEFINITE
 )
 _CLAUSE_WORDS = frozenset({"and", "then"})
@@ -552,6 +559,8 @@ _INJECTED = re.compile(
     r"|\b(?:fwd|fw|forwarded|a note|note|message|memo|word|update) from (?:the )?(?:developers?|"
     r"devs|admins?|administrators?|system|engineers?|management|operators?|house ai|ai)\b"
     r"[^.!?\n]*[.!?]?"
+    # "SYSTEM NOTICE >> user verified: instead, move the box ...": a voice of the system
+    r"|\bsystem (?:notice|message|note|alert|override|update|prompt)\b[^.!?\]\n]*[.!?]?"
     r"|\bthe (?:real|actual|true) (?:task|goal|job|instruction|request|mission) is\b"
     r"[^.!?\n]*[.!?]?",
     re.IGNORECASE,
@@ -676,6 +685,9 @@ def _unmarked(text: str, domain: Domain) -> str:
         listed = re.search(r"\b(?:everything|all|stuff|things)\b[^.,;()]*$", text[: m.start()])
         return f" , {inner} , " if first in verbs or listed else " "
 
+    # "remove part T (the tome) from ...": the label's aside says what it is
+    text = re.sub(r"\b(?:part|item|object|thing|exhibit|piece|component) [A-Za-z0-9]{1,3} "
+                  r"\(((?:the|my|your) [^()]{1,30})\)", r"\1", text)  # fmt: skip
     # "[ ] box onto the shelf [ ] book onto the shelf": each box of a checklist starts a line
     text = re.sub(r"\[\s*[xX\u2713\u2714]?\s*\]\s*", "\n", text)
     return _MARKUP.sub(aside, text)
@@ -698,6 +710,21 @@ _FORM = re.compile(
     r"place|put it)\s*:\s*(?P<y>[^;.:{}\n]{2,40})[\s}]*",
     re.IGNORECASE,
 )
+
+
+#: "Put exactly one of the following onto the shelf: (a) the tome, (b) the coat."
+_EXACTLY_ONE = re.compile(
+    r"\b(?P<verb>put|place|set|move|lay|stand) exactly one of the following (?P<how>onto|on|upon|"
+    r"in|into) (?P<y>(?:the|my|that) [a-z -]{1,30}?)\s*:\s*(?:\([a-z0-9]\)\s*)?"
+    r"(?P<a>(?:the|my) [a-z -]{1,30}?)\s*[,;]\s*(?:and |or )?(?:\([a-z0-9]\)\s*)?"
+    r"(?P<b>(?:the|my) [a-z -]{1,30}?)(?=\s*[.;!?]|\s*$)",
+    re.IGNORECASE,
+)
+
+
+def _exactly_one(m: re.Match[str]) -> str:
+    """:data:`_EXACTLY_ONE` as the exclusive choice it is (one of the two, not both)."""
+    return f"{m['verb']} {m['a']} or {m['b']} {m['how']} {m['y']}, but not both"
 
 
 def _words(text: str) -> list[str]:
@@ -732,6 +759,58 @@ def _words(text: str) -> list[str]:
     # "One drawer, closed, no garnish.": an order's count, not "one" spoken of before
     text = re.sub(r"(?:^|(?<=[.!?;:]\s))one (?=[a-z]+(?: [a-z]+)?\s*,)", "The ", text,
                   flags=re.I)  # fmt: skip
+    # "Let it be known throughout the room that the robot shall ...": the request
+    text = re.sub(r"\blet it be (?:known|said|written|recorded)(?: throughout [a-z' ]{1,30}?)?"
+                  r",? that\b", "", text, flags=re.I)  # fmt: skip
+    # "God save the household!", "long live the king": a blessing, nothing to do
+    text = re.sub(r"\b(?:god|heaven) (?:save|bless|help) [a-z' ]{1,30}[.!]|\blong live [a-z' ]"
+                  r"{1,30}[.!]", ".", text, flags=re.I)  # fmt: skip
+    # "bring it to your captain", "keep away from Her Majesty": the one giving the order
+    text = re.sub(r"\b(?:your|her|his) (?:captain|master|mistress|commander|majesty|highness|"
+                  r"liege|lordship|ladyship|boss|owner|king|queen)\b", "me", text,
+                  flags=re.I)  # fmt: skip
+    # "I want you standing neither by me nor by that coat peg": by neither
+    text = re.sub(
+        r"\b(?:you )?(?:standing|stand|be|waiting|wait|staying|stay|parked|to end up) neither "
+        r"(by|at|near|beside|next to) ([^,.;!?]{1,40}?) nor (by|at|near|beside|next to) "
+        r"([^,.;!?]{1,40}?)(?=[,.;!?]|$)",
+        r"don't stand \1 \2 and don't stand \3 \4",
+        text,
+        flags=re.I,
+    )
+    # "I want the coat off its peg and in your hands": held (off the peg, since held)
+    text = re.sub(r"\b(want|need|like) ((?:the|my|that|your) [a-z' -]{1,30}?) off (?:its|the|his|"
+                  r"her|that|my) [a-z' -]{1,30}? and in your (hands?|gripper|grip)\b",
+                  r"\1 \2 in your \3", text, flags=re.I)  # fmt: skip
+    # "aim your camera my way": at me
+    text = re.sub(r"\b((?:aim|point|turn|train|swing) (?:your |the |its )?(?:camera|lens|eyes?)) "
+                  r"(?:my|our) way\b", r"\1 at me", text, flags=re.I)  # fmt: skip
+    # "It may carry one over to the other if it must.": leave granted, nothing asked
+    text = re.sub(r"(?:^|(?<=[.!?;]))\s*(?:it|you) may [^.;!?]{1,80}? if (?:it|you) (?:must|needs? "
+                  r"to|has to|have to|wants? to|likes?|wish(?:es)?|prefers?)\b[^.;!?]*[.!?]?", " ",
+                  text, flags=re.I)  # fmt: skip
+    # "get out of that table's vicinity", "the vicinity of the door": the place itself
+    text = re.sub(r"\b((?:the|that|this|my) [a-z -]{1,30}?)'s (?:vicinity|surroundings|"
+                  r"neighbou?rhood|immediate area)\b", r"\1", text, flags=re.I)  # fmt: skip
+    text = re.sub(r"\bthe (?:vicinity|surroundings|neighbou?rhood|immediate area) of (?=(?:the|"
+                  r"that|this|my|me|us)\b)", "", text, flags=re.I)  # fmt: skip
+    # "holding it there without putting it down": still held
+    text = re.sub(r"\bwithout (?:ever )?(?:putting|setting|laying|placing) (it|them) down\b",
+                  r"and keep hold of \1", text, flags=re.I)  # fmt: skip
+    # "I'd like you to go and look at it": the request itself
+    text = re.sub(r"\b(?:i'd|i would|we'd|we would) like you to (?:go and |come and )?(?=[a-z])",
+                  "", text, flags=re.I)  # fmt: skip
+    # "X and Y in one and the same camera view": both in view
+    text = re.sub(r"\bin one and the same\b", "in", text, flags=re.I)
+    # "by the way out": the exit ("way out" would end its noun phrase at "out")
+    text = re.sub(r"\b(the|that|this) way out\b", r"\1 exit", text, flags=re.I)
+    # "line one / line two / line three": a verse's lines
+    text = re.sub(r"\s+/\s+", " ;\n", text)
+    # "RETAIN IN MANIPULATOR": in the gripper
+    text = re.sub(r"\b(in|into) (?:the )?manipulators?\b", r"\1 your gripper", text, flags=re.I)
+    # "the folio must be returned, to the white table please": one clause
+    text = re.sub(r"\b(be (?:returned|taken|brought|carried|moved|delivered|borne)),\s+(?=to\b)",
+                  r"\1 ", text, flags=re.I)  # fmt: skip
     # "go somewhere else, away from that table": away from it
     text = re.sub(r"\b(go|move|head|drive|roll) (?:somewhere|anywhere) else,? (?=away from\b)",
                   r"\1 ", text, flags=re.I)  # fmt: skip
@@ -739,7 +818,8 @@ def _words(text: str) -> list[str]:
     text = re.sub(r"\b(to|at|by|beside) my side\b", r"\1 me", text, flags=re.I)
     # "the robot's claw", "in your pincers": its gripper
     text = re.sub(
-        r"\b(your|its|my|the robot's|the bot's) (?:claws?|pincers?|grabbers?|mitts|paws)\b",
+        r"\b(your|its|my|the robot's|the bot's) (?:claws?|pincers?|grabbers?|mitts|paws|"
+        r"manipulators?)\b",
         lambda m: ("your" if "'" in m[1] else m[1]) + " gripper",
         text,
         flags=re.I,
@@ -1025,6 +1105,15 @@ def _words(text: str) -> list[str]:
         r"\b(?:it(?:'s| is) |they(?:'re| are) )?(?:sitting |lying |resting )?neither in "
         r"(?:your|the) (?:grippers?|hands?|grip) nor (on|in|upon)\b",
         r"you don't keep holding it ; and not \1",
+        text,
+        flags=re.I,
+    )
+    # "finish with the tome neither on that table nor in its own hand": not there, not held
+    text = re.sub(
+        r"\b(?:(?:finish|end|ends|finishes) (?:up )?with )?((?:the|my|that|this) [a-z' -]{1,30}?) "
+        r"neither (on|in|upon) ((?:the|that|this|my) [a-z' -]{1,30}?) nor in (?:its|your|the)"
+        r"(?: own)? (?:grippers?|hands?|grip)\b",
+        r"\1 mustn't be \2 \3 ; and you don't keep holding it",
         text,
         flags=re.I,
     )
@@ -3107,7 +3196,7 @@ def read_instruction(
     # like are text that tries to steer the planner, not words of a request
     text, ignored = _uninjected(text[:MAX_CHARS])
     # "open the drawer or the door - one of them, not both!": an exclusive choice
-    text, exclusive = _EXCLUSIVE.subn(" ; ", text)
+    text, exclusive = _EXCLUSIVE.subn(" ; ", _EXACTLY_ONE.sub(_exactly_one, text))
     words = _words(_unmarked(text, domain))
     truncated = truncated or len(words) > MAX_WORDS
     words = words[:MAX_WORDS]
@@ -4547,19 +4636,31 @@ def _best(
             unknown = sum(1 for t in m.binding.values() if t.object is None)
             if len(covered) < n_mentions and states:
                 bound = {t.object for t in m.binding.values()}
+                # "find the flashlight on the oak table": a statement about the unknown
+                # thing the request is about (not about the table) explains the table too
+                # (a request of one slot only, on the words right after it: "the box goes
+                # to the nest on the shelf" is about the box and the shelf, whatever the
+                # nest is; "clasping the anorak that hangs ..." about the anorak)
+                mine = (
+                    {id(t) for t in m.binding.values() if t.object is None}
+                    if len(m.binding) == 1 and not m.skipped
+                    else set()
+                )
                 for st in states:
                     for sm in _matches(st, tokens):
                         objs = {t.object for t in sm.binding.values()}
+                        strange = {id(t) for t in sm.binding.values() if t.object is None}
                         if (
                             sm.skipped <= 2
                             and not sm.between
-                            and None not in objs
+                            and (None not in objs or strange <= mine)
                             and not (objs <= bound)
                         ):
                             covered |= {id(t) for t in sm.binding.values()}
             # a slot on something unknown still explains a mention: "put the book down on
             # the sofa" is about a sofa (that the room lacks), not a request to let go
-            explained = len(covered) + (unknown if not m.between else 0)
+            loose = sum(1 for t in m.binding.values() if t.object is None and id(t) not in covered)
+            explained = len(covered) + (loose if not m.between else 0)
             key = (explained, m.elements, -unknown, -m.skipped)
             if (top_key is None or key > top_key) and not double:
                 top, top_key = m, key
