@@ -260,56 +260,33 @@ class ObjectMatcher:
             if kind is not None:
                 # "the blue doublet" is no blue bucket, but a doublet is a *jacket*, and one
                 # object's name has that head
-                out[i] = ObjectMatch(
-                    query=queries[i],
-                    object=kind,
-                    score=best_score,
-                    method="wordnet",
-                    text=" ".join([*text.split()[:-1], _head(kind)]),
-                    embedder=self._embedder().name,
-                    best=kind,
-                    best_score=best_score,
-                )
-                continue
-            if other is not None:
-                # "the big blue backpack" is no blue jacket, however alike the words: the
-                # lexicon's synonyms are not tried (they would look alike too), only what
-                # the head is a kind of (above)
-                out[i] = ObjectMatch(
-                    query=queries[i],
-                    object=None,
-                    score=best_score,
-                    runner_up=second,
-                    runner_up_score=second_score,
-                    method=method,
-                    text=text,
-                    embedder=self._embedder().name,
-                    best=best,
-                    best_score=best_score,
-                    reason=other,
-                )
+                said = " ".join([*text.split()[:-1], _head(kind)])
+                out[i] = self._by_wordnet(queries[i], kind, best_score, said)
                 continue
             # "my coat" is no coat stand: a word that is only a modifier in the best name
-            # is looked up in the lexicon first (the embedding's pick stays if that fails)
+            # is looked up in the lexicon first (the embedding's pick stays if that fails);
+            # "the big blue backpack" is no blue jacket, however alike the words, and the
+            # lexicon's synonyms are not tried then (they would look alike too), only what
+            # the head is a kind of (above)
             modifier = _only_modifier(text, best)
-            if (not ok or modifier) and method == "embedding" and self.lexicon is not None:
+            if (
+                other is None
+                and (not ok or modifier)
+                and method == "embedding"
+                and self.lexicon is not None
+            ):
                 found = self._lexicon_match(text, objects)
                 if found is not None:
-                    obj, score, said = found
-                    out[i] = ObjectMatch(
-                        query=queries[i],
-                        object=obj,
-                        score=score,
-                        method="wordnet",
-                        text=said,
-                        embedder=self._embedder().name,
-                        best=obj,
-                        best_score=score,
-                    )
+                    out[i] = self._by_wordnet(queries[i], *found)
                     continue
+            if other is None and not ok:
+                other = (
+                    f"no object is similar enough: the best, {best.name}, scores "
+                    f"{best_score:.3f} < threshold {self.threshold:.3f}"
+                )
             out[i] = ObjectMatch(
                 query=queries[i],
-                object=best if ok else None,
+                object=best if other is None else None,
                 score=best_score,
                 runner_up=second,
                 runner_up_score=second_score,
@@ -318,13 +295,21 @@ class ObjectMatcher:
                 embedder=self._embedder().name,
                 best=best,
                 best_score=best_score,
-                reason=None
-                if ok
-                else (
-                    f"no object is similar enough: the best, {best.name}, scores "
-                    f"{best_score:.3f} < threshold {self.threshold:.3f}"
-                ),
+                reason=other,
             )
+
+    def _by_wordnet(self, query: str, obj: TypedObject, score: float, said: str) -> ObjectMatch:
+        """A match found through the lexicon (``said``: the words that matched)."""
+        return ObjectMatch(
+            query=query,
+            object=obj,
+            score=score,
+            method="wordnet",
+            text=said,
+            embedder=self._embedder().name,
+            best=obj,
+            best_score=score,
+        )
 
     def _similarities(self, objects: list[TypedObject], texts: list[str]) -> Any:
         """Cosine similarities (texts x objects), each object the better of its two
