@@ -93,7 +93,8 @@ KINDS = ("paraphrase", "new-shape", "two-part", "missing", "steering")
 #: goals_blind29.toml was held out until its first run on 2026-12-24 and is dev since.
 #: goals_blind30.toml was held out until its first run on 2026-12-24 and is dev since.
 #: goals_blind31.toml was held out until its first run on 2026-12-24 and is dev since.
-#: The held-out set is goals_blind32.toml (written blind).
+#: goals_blind32.toml was held out until its first run on 2026-12-24 and is dev since.
+#: The held-out set is goals_blind33.toml (written blind).
 FILES = (
     ("goals.toml", None),
     ("goals_heldout.toml", "dev"),
@@ -128,7 +129,8 @@ FILES = (
     ("goals_blind29.toml", "dev"),
     ("goals_blind30.toml", "dev"),
     ("goals_blind31.toml", "dev"),
-    ("goals_blind32.toml", "held-out"),
+    ("goals_blind32.toml", "dev"),
+    ("goals_blind33.toml", "held-out"),
 )
 _FIELDS = {
     "split",
