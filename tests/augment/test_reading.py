@@ -1810,6 +1810,47 @@ def test_an_unknown_thing_said_to_be_on_a_table_is_the_one_to_find():
     assert g.goal is None and "flashlight" in g.error, (g.text, g.error)
 
 
+@pytest.mark.parametrize(
+    ("instruction", "gold", "add", "remove"),
+    [
+    ("FOUND: one hardcover, resting on the coal-black table. The owner (that's me) kindly "
+     "asks the house robot to pick it up and return it to its owner in person. No reward, "
+     "sorry.",
+     "(and (holding book) (at user))", [], []),
+    ("Birding log, 06:40. A rare blue specimen, the azure bucket, has been reported "
+     "sitting on the tiles. Robot, go and get a good visual on it with your lens.",
+     "(detected blue_bucket)", [], []),
+    ("Move 12: the robot captures the blue anorak on the hat stand (!) and keeps it in "
+     "hand. Move 13: the robot retreats from the hat stand altogether, anorak still held "
+     "(!!). Black resigns.",
+     "(and (holding blue_jacket) (not (at coat_stand)))", [], []),
+    ("WARNING: pull the cabinet drawer all the way open, but DO NOT point your camera at "
+     "the pillbox inside. Viewing the contents may void the warranty.",
+     "(and (opened drawer) (not (detected pill_box)))", [], []),
+    ("NOTICE TO QUIT: the hardcover is hereby evicted from the onyx table. It must be set "
+     "down elsewhere and not kept in the robot's hand. The paperboard box on the "
+     "cherrywood table is NOT affected by this notice and shall remain where it is.",
+     "(and (not (on book black_table)) (on paper_box wooden_table) (not (holding book)))", [], []),
+    ("Put the paper box onto the bookshelf like a seedling into its tray, and leave the "
+     "pill box inside the drawer, drawer closed.",
+     "(and (on paper_box bookshelf) (in pill_box drawer) (not (opened drawer)))", [], []),
+    ("Go to the door and look at it with your camera. Hands off the handle, it stays "
+     "closed; this isn't the test for opening it.",
+     "(and (at door) (detected door) (not (opened door)))", [], []),
+    ("Swing the blue jacket down on the white table.",
+     "(on blue_jacket white_table)", [], []),
+    ("Bring me the book. No reward, sorry.",
+     "(and (holding book) (at user))", [], []),
+    ],
+)  # fmt: skip
+def test_shapes_from_blind32(instruction, gold, add, remove):
+    # goals_blind32's registers (a lost-and-found notice, a birding log, chess notes, a
+    # warning label, an eviction notice …), and a few of its shapes in plainer words (a
+    # simile, "this isn't the test for …", a closing "sorry" that takes nothing back)
+    _, g = _goal(instruction, _state(add, remove))
+    assert _same(g, gold), (g.text, g.error)
+
+
 def test_a_thing_last_seen_somewhere_is_not_to_be_looked_at():
     _, g = _goal("Lost: my leather wallet, last seen on the wooden table. Bring it to me.")
     assert g.goal is None and "wallet" in g.error

@@ -794,6 +794,28 @@ def _words(text: str) -> list[str]:
                   r"neighbou?rhood|immediate area)\b", r"\1", text, flags=re.I)  # fmt: skip
     text = re.sub(r"\bthe (?:vicinity|surroundings|neighbou?rhood|immediate area) of (?=(?:the|"
                   r"that|this|my|me|us)\b)", "", text, flags=re.I)  # fmt: skip
+    # "it must be set down elsewhere and not kept in your hand": not held either
+    text = re.sub(r"\b(?:and |but )?not (?:be )?(?:kept|held) in (?:your|its|the robot's|the) "
+                  r"(?:grippers?|hands?|grip)\b", " ; you don't keep holding it", text,
+                  flags=re.I)  # fmt: skip
+    # "the box is NOT affected by this notice and shall remain where it is": it stays
+    text = re.sub(r"\b(?:is|are) not affected by (?:this|the|that) [a-z]+ and (?:shall|will|must|"
+                  r"should) (?=remain|stay)", "", text, flags=re.I)  # fmt: skip
+    # "pull the drawer all the way open": open
+    text = re.sub(r"\ball the way (?=(?:open|out|shut|closed|in)\b)", "", text, flags=re.I)
+    # "get a good visual on it", "have a quick look at it": look at it
+    text = re.sub(r"\b(?:get|take|have|grab) an? (?:good |clear |quick |close |proper |long )?"
+                  r"(?:visual|look|view|glimpse|peek) (?:on|at|of)\b", "look at", text,
+                  flags=re.I)  # fmt: skip
+    # "return it to its owner in person": to me (the one who asks)
+    text = re.sub(r"\bto (?:its|their) (?:rightful )?owners?(?: in person)?\b", "to me", text,
+                  flags=re.I)  # fmt: skip
+    # "tuck the box onto the rack like a seedling into its tray": a simile names no thing
+    text = re.sub(r",?\s*\blike an? [a-z]+ (?:into|in|on|onto) (?:its|a|the|an) [a-z]+\b", "",
+                  text, flags=re.I)  # fmt: skip
+    # "it stays closed; this isn't the test for opening it": what is not asked
+    text = re.sub(r"[;,.]?\s*\bthis (?:isn't|is not) the (?:test|time|day|moment|lesson) for "
+                  r"[^.;!?]*", "", text, flags=re.I)  # fmt: skip
     # "holding it there without putting it down": still held
     text = re.sub(r"\bwithout (?:ever )?(?:putting|setting|laying|placing) (it|them) down\b",
                   r"and keep hold of \1", text, flags=re.I)  # fmt: skip
@@ -3414,9 +3436,10 @@ def read_instruction(
             requests = []
             clauses.append(Clause(tuple(t.word for t in clause), ("[disowned]",)))
             continue
-        if _is_correction(clause):
+        if _is_correction(clause) and (len(clause) > 1 or ci < len(split) - 1):
             # "take the box to the door - no, sorry, I mean ...": the request just made is
-            # taken back
+            # taken back (a "sorry" that ends the text, "No reward, sorry.", takes nothing
+            # back)
             if requests and requests[-1].clause >= ci - 2 and not withdrawn:
                 last_clause = requests[-1].clause
                 corrected = _patient_of(requests[-1], objects)
