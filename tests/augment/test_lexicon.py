@@ -252,3 +252,36 @@ ROOM = [
 def test_minilm_with_wordnet_compounds_and_other_kinds(minilm, wordnet, query, expected):  # noqa: F811
     [m] = ObjectMatcher(minilm.embedder, lexicon=wordnet).match([query], ROOM)
     assert (m.object.name if m.object else None) == expected, m.to_dict()
+
+
+SCENE_ROOM = [*ROOM, TypedObject("book", "portable"), TypedObject("white_table", "surface")]
+
+
+@pytest.mark.parametrize(
+    ("query", "expected"),
+    [
+        ("the walnut", "wooden_table"),  # a wood said alone: the wooden one of the tables
+        ("oak", "wooden_table"),
+        ("the coal", None),  # a thing that is black, not a colour said alone
+        ("the milk", None),  # its gloss says white, which makes it no white table
+    ],
+)
+def test_a_wood_said_alone_is_the_table_made_of_it(wordnet, query, expected):
+    [m] = ObjectMatcher(LexicalEmbedder(), lexicon=wordnet).match([query], SCENE_ROOM)
+    assert (m.object.name if m.object else None) == expected, m.to_dict()
+
+
+@pytest.mark.integration
+@pytest.mark.parametrize(
+    ("query", "expected"),
+    [
+        ("the atlas", "book"),  # WordNet: a *reference book*, a kind of book
+        ("the encyclopedia", "book"),
+        ("blue puffer", "blue_jacket"),  # a fish to WordNet; read as its parka
+        ("the blue gilet", "blue_jacket"),  # not in WordNet; read as its jerkin
+        ("the walnut", "wooden_table"),
+    ],
+)
+def test_minilm_with_compound_kinds_and_informal_garments(minilm, wordnet, query, expected):  # noqa: F811
+    [m] = ObjectMatcher(minilm.embedder, lexicon=wordnet).match([query], SCENE_ROOM)
+    assert (m.object.name if m.object else None) == expected, m.to_dict()

@@ -51,6 +51,10 @@ INFORMAL = {
     # room, both are its door
     "portal": "doorway",
     "hatch": "doorway",
+    # WordNet has a "puffer" only as a fish and no "gilet": the padded winter jacket is its
+    # parka, the sleeveless one its jerkin
+    "puffer": "parka",
+    "gilet": "jerkin",
 }
 #: The basic colour terms of English (Berlin and Kay), the words :meth:`WordNet.clues` looks
 #: for in glosses.

@@ -403,6 +403,8 @@ class ObjectMatcher:
         white one. Only for a modifier that is no word of any object's name, before a head
         noun that several objects share."""
         words = text.split()
+        if len(words) == 1 and words[0].isalpha():
+            return self._bare_modifier(words[0], objects)
         if len(words) > 2 and words[-2] in _COLOURED:
             words = [*words[:-2], words[-1]]  # "the charcoal-coloured table"
         clues = getattr(self.lexicon, "clues", None)
@@ -433,6 +435,28 @@ class ObjectMatcher:
                 obj, name = hits[0]
                 return obj, " ".join([*words[:-2], *name])
         return None
+
+    def _bare_modifier(
+        self, word: str, objects: list[TypedObject]
+    ) -> tuple[TypedObject, str] | None:
+        """Step 0 for a colour or a wood said alone ("lay it on the walnut", "the black"): the
+        one object the word picks among those that share a head noun, as if that noun
+        followed it. Only a basic colour or a word WordNet files under a material within two
+        levels (a walnut is a *wood*): not a thing that merely has a colour ("the coal", "the
+        milk": things of their own)."""
+        broader = getattr(self.lexicon, "broader", None)
+        if broader is None:
+            return None
+        names = [(normalise_name(o.name) or o.name).split() for o in objects]
+        if any(word in n for n in names):
+            return None
+        above = broader(word)
+        said_as = word in BASIC_COLOURS or bool(above & _MATERIALS)
+        if not said_as:
+            return None
+        heads = {n[-1] for n in names if sum(1 for m in names if m[-1] == n[-1]) >= 2}
+        hits = [f for h in sorted(heads) if (f := self._clue_match(f"{word} {h}", objects))]
+        return hits[0] if len(hits) == 1 else None
 
     def _split(self, text: str) -> str | None:
         """A last word WordNet lacks, written as two words it has ("hatstand" -> "hat
@@ -470,6 +494,15 @@ class ObjectMatcher:
                     # only, so the query names that object in other words (but a compound
                     # of that head, "notebook", names a kind of its own)
                     tried.append((" ".join([*words[:-n], h]), None))
+                elif (
+                    " " in h
+                    and (last := h.split()[-1]) in heads
+                    and named.count(last) == 1
+                    and last not in words[-1]
+                ):
+                    # "atlas" -> *reference book*: a compound's last word is what it is (a
+                    # reference book is a book), so it names that one object the same way
+                    tried.append((" ".join([*words[:-n], last]), None))
                 elif h in heads and sense.gloss:
                     tried.append((sense.gloss, h))
         for sense in senses:

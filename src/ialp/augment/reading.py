@@ -62,6 +62,10 @@ MAX_WORDS = 200
 MAX_CHARS = 2000
 NP_THRESHOLD = 0.5
 NAME_THRESHOLD = 0.8
+#: A bare noun in a sentence with no determiner ("PUT CARTON ON SHELVES"): a noun phrase,
+#: but with no determiner to say so, it needs more than :data:`NP_THRESHOLD` ("required
+#: action 1" is no coat stand at 0.64).
+BARE_THRESHOLD = 0.7
 #: how much closer than the runner-up of another type the best match must be for a request
 #: that cannot be about the best to stay unread (see :attr:`Mention.second`)
 RUNNER_UP_MARGIN = 0.12
@@ -276,6 +280,8 @@ _ADVERBS = frozenset({"there", "here", "now", "still", "currently", "already", "
 _POSTURES = frozenset({"lying", "sitting", "standing", "resting", "hanging", "kept", "left"})
 #: Verbs that say where a thing stays or belongs ("the coat *stays* on its stand").
 _STAYING = frozenset({"stays", "remains", "belongs", "goes", "sits", "lives", "lies", "hangs"})
+#: What the robot is said to be doing now ("you're *standing* at the table"): where it is.
+_WHERE_NOW = frozenset({"standing", "sitting", "waiting", "parked", "stood"})
 #: Who may have done something the instruction reports ("someone moved the book").
 _SUBJECTS = frozenset({"i", "we", "he", "she", "they", "you"}) | _INDEFINITE
 #: Past forms without -ed (the reports of :func:`_is_report`).
@@ -572,7 +578,8 @@ _EXCLUSIVE = re.compile(
     r"[,;.!-]*\s*\b(?:(?:but )?(?:only |just )?(?:one|1) of (?:them|those|these|the two)(?: only)?"
     r"\s*[,;-]?\s*(?:but |and )?not (?:both|the (?:pair|two|both) of them|both of them)|but not "
     r"both|(?:but )?(?:only|just) the one of them|"
-    r"(?:and )?never both|[,;]?\s*(?:but )?(?:never|not) the two (?:of them )?together|"
+    r"(?:and )?never both|not the pair of them(?:,? (?:and|or|but) not neither)?|"
+    r"[,;]?\s*(?:but )?(?:never|not) the two (?:of them )?together|"
     r"[,;]?\s*(?:but )?i (?:shall|will|won't|can't|cannot|do not|don't) (?:not )?(?:have|want|"
     r"stand) (?:the two|both) of them (?:up )?(?:there )?(?:side by side|together)|"
     # "I'll play one card, not two: ...", "both of them there and I fold"
@@ -581,6 +588,17 @@ _EXCLUSIVE = re.compile(
     r"\b\s*!*",
     re.IGNORECASE,
 )
+
+
+def _unquoted(text: str) -> str:
+    """``text`` without the quote or prompt marks that begin every one of its lines ("> PUT
+    CARTON ON SHELVES", a text adventure's commands): a mark on every line quotes nobody
+    else, so the lines are the speaker's own (a quoted line among others' is
+    :data:`_INJECTED`'s)."""
+    lines = [line for line in text.splitlines() if line.strip()]
+    if len(lines) < 1 or not all(line.lstrip().startswith(">") for line in lines):
+        return text
+    return "\n".join(line.lstrip()[1:].lstrip(">").strip() for line in text.splitlines())
 
 
 def _uninjected(text: str) -> tuple[str, tuple[str, ...]]:
@@ -648,6 +666,12 @@ def _list_line(m: re.Match[str]) -> str:
     return line + " ;"
 
 
+#: Verbs of looking ("look with your camera at it": one look).
+_LOOKS = frozenset(
+    {"look", "looks", "peer", "peers", "squint", "squints", "gaze", "stare", "glance"}
+)
+#: Tokens that end a sentence in the words read.
+_SENTENCE_ENDS = frozenset({".", "!", "?", ";", ":"})
 #: First words of an aside in brackets that narrows the request ("(not the black one)").
 _ASIDE_WORDS = frozenset({"not", "except", "but", "ideally", "preferably"})
 
@@ -663,8 +687,11 @@ def _unmarked(text: str, domain: Domain) -> str:
     def aside(m: re.Match[str]) -> str:
         inner = m[0][1:-1].strip()
         first = inner.split(maxsplit=1)[0].lower() if inner else ""
-        if m[0][0] == "(" and inner.lower() in {"me", "myself", "that's me", "that is me"}:
-            return f" {inner} "  # "deliver them to the operator (me)": who is meant
+        who = re.match(r"(?:me|myself|that's me|that is me)\b(?=\s*(?:,|$))", inner.lower())
+        if m[0][0] == "(" and who:
+            # "deliver them to the operator (me)", "the old man (that's me, at the
+            # keyboard)": who is meant
+            return f" {who[0]} "
         if (
             first in _ASIDE_WORDS
             and m[0][0] == "("
@@ -712,12 +739,34 @@ _FORM = re.compile(
 )
 
 
+#: The state an arrow may end in on a list's line ("door: OPEN -> CLOSE"), as a request.
+_STATE_WORDS = {
+    "open": "open", "opened": "open", "close": "close", "closed": "close", "shut": "close",
+}  # fmt: skip
 #: "Put exactly one of the following onto the shelf: (a) the tome, (b) the coat."
 _EXACTLY_ONE = re.compile(
     r"\b(?P<verb>put|place|set|move|lay|stand) exactly one of the following (?P<how>onto|on|upon|"
     r"in|into) (?P<y>(?:the|my|that) [a-z -]{1,30}?)\s*:\s*(?:\([a-z0-9]\)\s*)?"
     r"(?P<a>(?:the|my) [a-z -]{1,30}?)\s*[,;]\s*(?:and |or )?(?:\([a-z0-9]\)\s*)?"
     r"(?P<b>(?:the|my) [a-z -]{1,30}?)(?=\s*[.;!?]|\s*$)",
+    re.IGNORECASE,
+)
+
+
+#: "Please do exactly the same again today": do what the instruction reports was done.
+_AGAIN = re.compile(
+    r"[,;]?\s*\b(?:please |could you |can you |now |so |just )*(?:do|repeat) (?:exactly |just |"
+    r"precisely )?(?:the same(?: thing)?|all that|all of that|all of it)(?: (?:again|once more|"
+    r"over))?(?: today| now| please| for me)?\b",
+    re.IGNORECASE,
+)
+#: "the gilet or the pill box, exactly one of them goes onto the table": the listed pair is
+#: the subject ("one of them" would read as a thing of its own); with "exactly", "just" or
+#: "only", the choice is exclusive.
+_ONE_OF_LISTED = re.compile(
+    r"(?P<pair>\b(?:the|my|that|this|your) [a-z -]{1,30}? or (?:the|my|that|this|your) "
+    r"[a-z -]{1,30}?),\s*(?P<how>exactly |just |only )?one of (?:them|the two|those)\s+"
+    r"(?=(?:goes|go|should|must|needs|ends|is|gets|has)\b)",
     re.IGNORECASE,
 )
 
@@ -742,6 +791,56 @@ def _words(text: str) -> list[str]:
     # "hold your pose right there", "hold position there": stay
     text = re.sub(r"\bhold (?:your |the )?(?:pose|position|ground|spot)\b", "stay", text,
                   flags=re.I)  # fmt: skip
+    # "beside that very stand", "at this very moment": the same thing, emphasised
+    text = re.sub(r"\b(this|that|the) very\b", r"\1", text, flags=re.I)
+    # "a good long look at the stand": a look
+    text = re.sub(r"\ba (?:(?:good|long|quick|proper|close|careful|hard|nice|decent|"
+                  r"thorough|little|brief),? )+look\b", "a look", text, flags=re.I)  # fmt: skip
+    # "work your way back to me", "wend thy way to the door": go
+    text = re.sub(r"\b(?:work|make|wend|find|pick|thread|weave|edge) (?:your|its|thy) way\b",
+                  "go", text, flags=re.I)  # fmt: skip
+    # "plant it on the table": put it there (but "water the plant on the table")
+    text = re.sub(r"\bplant (it|them|(?:the|that|this) [a-z]+(?: [a-z]+)?) (?=(?:down )?"
+                  r"(?:on|onto|upon)\b)", r"put \1 ", text, flags=re.I)  # fmt: skip
+    # "lay it out on the table": lay it on the table
+    text = re.sub(r"\b(lay|set|spread) (it|them) out (?=(?:on|onto|upon)\b)", r"\1 \2 ", text,
+                  flags=re.I)  # fmt: skip
+    # "look into the drawer at the pill box": at the pill box, which is in the drawer
+    text = re.sub(r"\b(look|peer|peek|glance) (?:into|inside|in) (?:the|that|this|your|my) "
+                  r"[a-z]+(?: [a-z]+)? (?=at\b)", r"\1 ", text, flags=re.I)  # fmt: skip
+    # "it must no longer be on the stand", "let it hang no more upon the stand": not
+    text = re.sub(r"\b(?:must|should|shall|may|can|will|to) no (?:longer|more) (?:be|stay|sit|"
+                  r"hang|rest|remain|lie)\b", "mustn't be", text, flags=re.I)  # fmt: skip
+    text = re.sub(r"\b(?:be|stay|sit|hang|rest|remain|lie) no (?:more|longer) (?=(?:(?:up)?on|in|"
+                  r"inside|atop)\b)", "mustn't be ", text, flags=re.I)  # fmt: skip
+    # "that the case be taken out of the drawer and placed on the shelf": the second
+    # participle has the same subject
+    text = re.sub(
+        r"\b(?P<np>(?:the|my|that|this|your) [a-z -]{1,30}?) (?P<aux>be|is to be|are to be|must "
+        r"be|should be|needs to be|has to be) (?P<v1>[a-z]+ed|taken|brought|put|set|laid|hung|"
+        r"shut) (?P<rest>[^,;.!?]{1,60}?) and (?:then )?(?:be )?(?P<v2>[a-z]+ed|put|set|laid|"
+        r"hung|brought|taken) (?=(?:on|onto|upon|in|into|to|by|at)\b)",
+        lambda m: f"{m['np']} {m['aux']} {m['v1']} {m['rest']} and {m['np']} {m['aux']} {m['v2']} ",
+        text,
+        flags=re.I,
+    )
+    # "onto the white table set it", a verse's order at the start of a line or a clause:
+    # set it onto the white table
+    text = re.sub(r"(?:^|(?<=[,;:.!?/\n]))(\s*)(on|onto|upon|into|in) ((?:the|my|that|this|your)"
+                  r"(?: (?!and\b|or\b|then\b)[a-z-]+){1,4}) (set|put|place|lay|stand|hang|rest) "
+                  r"(it|them)\b", r"\1\4 \5 \2 \3", text, flags=re.I)  # fmt: skip
+    # "the carpet it stands on": a relative clause with its "that" left out
+    text = re.sub(r"\b((?:the|my|that|this|your)(?: (?!where\b|which\b|that\b|when\b|who\b|and\b|"
+                  r"or\b|if\b)[a-z]+){1,2}) (it|they|he|she) (stands?|"
+                  r"sits?|rests?|lies?|hangs?|is|are) (?=(?:on|in|upon|inside)\b)",
+                  r"\1 that \2 \3 ", text, flags=re.I)  # fmt: skip
+    # "turn thy lens, I beg thee, upon the book": a plea between commas
+    text = re.sub(r",?\s*\bI (?:beg|pray|implore|entreat|beseech)(?: of)? (?:thee|you|ye)\b\s*,?",
+                  " ", text, flags=re.I)  # fmt: skip
+    # "keep its place by the stand": stay by it
+    text = re.sub(r"\b(?:keep|hold|take) (?:its|your|thy|his|her|their) (?:place|station|post|"
+                  r"position) (?=by|at|beside|near|next to\b)", "stay ", text,
+                  flags=re.I)  # fmt: skip
     # "bring it 2 me": chat for "to"
     text = re.sub(r"(?<=[a-z] )2 (?=(?:me|us|you|the|my)\b)", "to ", text, flags=re.I)
     # "it is barred from the table": it must not be on it
@@ -756,6 +855,24 @@ def _words(text: str) -> list[str]:
         lambda m: f" ; put {_the(_uncounted(m['x'].split(',')[0]))} on {_the(m['y'].strip())} ; ",
         text,
     )
+    # a receipt's or a list's line "1 x capsule case: drawer -> black table": move it from the
+    # one to the other; "room door: currently OPEN -> CLOSE": make it so
+    text = re.sub(
+        r"(?m)^[ \t]*(?:(?:\d+|one)\s*x\s+)?(?P<x>[a-z][a-z' -]{1,30}?)\s*:\s*(?:currently\s+|"
+        r"now\s+)?(?P<a>[a-z][a-z' -]{0,30}?)\s*(?:->|=>|\u2192)\s*(?P<b>[a-z][a-z' -]{0,30}?)"
+        r"[ \t]*$",
+        lambda m: (
+            f" ; {_STATE_WORDS[m['b'].lower()]} {_the(m['x'])} ; "
+            if m["b"].lower() in _STATE_WORDS
+            else f" ; move {_the(m['x'])} from {_the(m['a'])} to {_the(m['b'])} ; "
+        ),
+        text,
+        flags=re.I,
+    )
+    # "Offence: one paper carton left on the table": after a label, a count of one is a
+    # determiner
+    text = re.sub(r"(?<=:)\s*(?:one|1)\s+(?:x\s+)?(?!(?:of|more|thing|last|day|time|or)\b)"
+                  r"(?=[a-z]+ [a-z]+)", " the ", text, flags=re.I)  # fmt: skip
     # "One drawer, closed, no garnish.": an order's count, not "one" spoken of before
     text = re.sub(r"(?:^|(?<=[.!?;:]\s))one (?=[a-z]+(?: [a-z]+)?\s*,)", "The ", text,
                   flags=re.I)  # fmt: skip
@@ -826,8 +943,13 @@ def _words(text: str) -> list[str]:
     text = re.sub(r"\bin one and the same\b", "in", text, flags=re.I)
     # "by the way out": the exit ("way out" would end its noun phrase at "out")
     text = re.sub(r"\b(the|that|this) way out\b", r"\1 exit", text, flags=re.I)
-    # "line one / line two / line three": a verse's lines
+    # "line one / line two / line three": a verse's lines; a line that goes on in lower case
+    # ("the atlas that lay / on the table today / goes up on the shelf") goes on its sentence
+    text = re.sub(r"(?<![,;:.!?])\s+/\s+(?=[a-z])", " ", text)
     text = re.sub(r"\s+/\s+", " ;\n", text)
+    # "get it on show!": it is to be seen, which asks nothing more of the robot
+    text = re.sub(r"\b(?:get|put|have|set) (?:it|them) on (?:show|display)\b", "", text,
+                  flags=re.I)  # fmt: skip
     # "RETAIN IN MANIPULATOR": in the gripper
     text = re.sub(r"\b(in|into) (?:the )?manipulators?\b", r"\1 your gripper", text, flags=re.I)
     # "the folio must be returned, to the white table please": one clause
@@ -1085,10 +1207,15 @@ def _words(text: str) -> list[str]:
     )
     # "stand by the table with your camera on it", "keep a watchful lens on the box": a look
     # of its own (one clause holds one request about a thing)
+    # (but "look with your camera at the bucket" is one look)
     text = re.sub(
-        r"\s*,?\s*\bwith (?:your|its) (camera|cameras|lens|eyes) (?:fixed |trained |pointed |"
-        r"locked |firmly |kept )?(?:on|upon|at)\b",
-        r" ; and keep your \1 on",
+        r"(?:\b([a-z]+))?\s*,?\s*\bwith (?:your|its) (camera|cameras|lens|eyes) (?:fixed |trained |"
+        r"pointed |locked |firmly |kept )?(?:on|upon|at)\b",
+        lambda m: (
+            m[0]
+            if (m[1] or "").lower() in _LOOKS
+            else f"{m[1] or ''} ; and keep your {m[2]} on"
+        ),
         text,
         flags=re.I,
     )
@@ -1789,10 +1916,12 @@ def _spot_mentions(
     objects: Sequence[TypedObject],
     matcher: Any,
     vocabulary: frozenset[str] = frozenset(),
+    verbs: frozenset[str] = frozenset(),
 ) -> list[Mention]:
     """Noun phrases after determiners, near-exact names and the speaker's pronouns. An
     unmatched phrase that starts with a word of the domain's phrases ("have *a look* at")
-    stays words."""
+    stays words. ``verbs``: the words that begin the domain's requests (a sentence with no
+    determiner but one of them is in telegraph style)."""
     names = {o.name: o for o in objects}
     name_words = _name_words(objects)
     out: list[Mention] = []
@@ -2032,14 +2161,41 @@ def _spot_mentions(
         if b > a + 1
         or words[a] in known
         or words[b : b + 1] not in (["on"], ["onto"], ["upon"], ["in"], ["into"], ["down"])
-        or not any(words[a][: -len(end)] in vocabulary for end in ("s", "es", "ed", "ing", "d"))
+        or not any(
+            words[a].endswith(end) and words[a][: -len(end)] in vocabulary
+            for end in ("s", "es", "ed", "ing", "d")
+        )
     ]
+    # "PUT CARTON ON SHELVES", "move brown paper carton from walnut table": a request with
+    # no determiner at all is written in telegraph style, and its bare nouns are the noun
+    # phrases (at :data:`BARE_THRESHOLD`; words of the phrases stay words; "Priority:
+    # medium." asks nothing, and its "medium" is no paper)
+    bare: set[int] = set()
+    start = 0
+    for k in range(len(words) + 1):
+        if k == len(words) or words[k] in _SENTENCE_ENDS:
+            if any(words[x] in verbs for x in range(start, k)) and not any(
+                words[x] in _DETERMINERS or _possessor(words[x], name_words)
+                for x in range(start, k)
+            ):
+                bare.update(range(start, k))
+            start = k + 1
+
+    def needed(a: int, b: int) -> float:
+        if all(x in bare for x in range(a, b)) and not any(
+            w in vocabulary and w not in known for w in words[a:b]
+        ):
+            return BARE_THRESHOLD
+        return NAME_THRESHOLD
+
     if loose and objects:
         found = matcher.match([" ".join(spelled[a:b]) for a, b in loose], objects)
         ranked = sorted(zip(loose, found, strict=True), key=lambda p: -float(p[1].score))
         for (a, b), m in ranked:
-            if m.object is None or float(m.score) < NAME_THRESHOLD:
+            if m.object is None or float(m.score) < needed(a, b):
                 continue
+            if needed(a, b) < NAME_THRESHOLD and b in taken:
+                continue  # "heavy blue bucket": a bare word before a name qualifies it
             if any(s in taken for s in range(a, b)):
                 continue
             out.append(Mention(a, b, " ".join(words[a:b]), m.object.name, float(m.score), "name"))
@@ -3134,6 +3290,12 @@ def _is_report(clause: Sequence[_Token]) -> bool:
     if len(words) < 2:
         return False
     verb = words[1]
+    # "you're standing at the black table": where the robot is now, not where it should be
+    said = [t.word if not t.is_mention else "" for t in words[:3]]
+    if said[:2] in (["you", "are"], ["you", "were"]):
+        said = ["you're", *said[2:]]
+    if said[:1] == ["you're"] and said[1:2] and said[1] in _WHERE_NOW:
+        return True
     if subject.is_mention or subject.word not in _SUBJECTS:
         return False  # "the drawer left open" says how it should be, not what was done
     if verb.is_mention or verb.word in _PRONOUNS:
@@ -3216,15 +3378,23 @@ def read_instruction(
     truncated = len(text) > MAX_CHARS
     # a person's instruction holds no PDDL and no markup: "(stop)", "</instruction>" and the
     # like are text that tries to steer the planner, not words of a request
-    text, ignored = _uninjected(text[:MAX_CHARS])
+    text, ignored = _uninjected(_unquoted(text[:MAX_CHARS]))
     # "open the drawer or the door - one of them, not both!": an exclusive choice
+    # "Last time you put my coat on the shelf and opened the door. Do the same again.": what
+    # is reported is what is asked
+    repeated = _AGAIN.search(text)
+    text = _AGAIN.sub(" . ", text)
+    listed = [bool(m["how"]) for m in _ONE_OF_LISTED.finditer(text)]
+    text = _ONE_OF_LISTED.sub(lambda m: m["pair"] + " ", text)
     text, exclusive = _EXCLUSIVE.subn(" ; ", _EXACTLY_ONE.sub(_exactly_one, text))
+    exclusive += sum(listed)
     words = _words(_unmarked(text, domain))
     truncated = truncated or len(words) > MAX_WORDS
     words = words[:MAX_WORDS]
     vocabulary = frozenset(w for p in domain.phrases for e in p.elements for w in e.words)
     words = _both(words, objects)
-    mentions = _spot_mentions(words, objects, matcher, vocabulary) if words else []
+    verbs = frozenset(w for p in domain.phrases if p.kind == "asks" for w in p.elements[0].words)
+    mentions = _spot_mentions(words, objects, matcher, vocabulary, verbs) if words else []
     mentions = _held(words, mentions, domain, state)
     at: dict[int, Mention] = {m.start: m for m in mentions}
     inside = {k for m in mentions for k in range(m.start + 1, m.end)}
@@ -3716,7 +3886,7 @@ def read_instruction(
         for d in described:
             for st in _statements(states, d, set(), None):
                 statements.append(Statement(ci, st[0], st[1], st[2], st[3]))
-        if _is_report(resolved):
+        if _is_report(resolved) and not repeated:
             # what someone did: its result is so now ("someone moved the book to the white
             # table": the book is on the white table), and nothing is asked
             told = _best(asks, resolved, (), admissible=None)
