@@ -280,6 +280,9 @@ def test_a_wood_said_alone_is_the_table_made_of_it(wordnet, query, expected):
         ("blue puffer", "blue_jacket"),  # a fish to WordNet; read as its parka
         ("the blue gilet", "blue_jacket"),  # not in WordNet; read as its jerkin
         ("the walnut", "wooden_table"),
+        ("blue rain shell", "blue_jacket"),  # a compound read as its windbreaker
+        ("my blue softshell", "blue_jacket"),
+        ("heart pills", "pill_box"),  # a plural of a name's word, unmatched otherwise
     ],
 )
 def test_minilm_with_compound_kinds_and_informal_garments(minilm, wordnet, query, expected):  # noqa: F811

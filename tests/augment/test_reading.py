@@ -1957,6 +1957,70 @@ def test_shapes_from_blind33(instruction, gold, add, remove):
     assert _same(g, gold), (g.text, g.error)
 
 
+@pytest.mark.parametrize(
+    ("instruction", "gold", "add", "remove"),
+    [
+    ("My heart pills are in the bedside drawer. Could you fetch them and bring them "
+     "over to me?",
+     "(and (holding pill_box) (at user))", [], []),
+    ("Carry my blue softshell over to the front entrance, keep it in your grip, and "
+     "train your camera on the door once you're there.",
+     "(and (holding blue_jacket) (detected door) (at door))", [], []),
+    ("Give me a world in which your camera has both the novel and my sky-blue jacket "
+     "in view. That's the whole assignment.",
+     "(and (detected book) (detected blue_jacket))", [], []),
+    ("Lift the cardboard box off the beech table and walk away from that table with "
+     "it, keeping the box in your hand and under your camera's eye.",
+     "(and (detected paper_box) (holding paper_box) (not (at wooden_table)))", [], []),
+    ("Either slide the kitchen drawer open or heft the blue pail up in your arms. One "
+     "or the other, I'm not fussy.",
+     "(or (opened drawer) (holding blue_bucket))", [], []),
+    ("Exactly one of these two should end up on the jet-black table: the cardboard box "
+     "or my blue windbreaker. One, not two, not zero.",
+     "(or (and (on paper_box black_table) (not (on blue_jacket black_table))) (and (on "
+     "blue_jacket black_table) (not (on paper_box black_table))))",
+     [], []),
+    ("Shelve the cardboard box in the bookcase, and then turn away so it's no longer "
+     "in your camera's view.",
+     "(and (on paper_box bookshelf) (not (detected paper_box)))", [], []),
+    ("Open the entry door first; then grab the paperback and make sure you're not "
+     "standing by the door at the end, book still in hand.",
+     "(and (opened door) (not (at door)) (holding book))", [], []),
+    ("With the novel in your hand, look at the drawer and at the little box of pills "
+     "inside it; both should be in your camera's view.",
+     "(and (detected drawer) (detected pill_box) (holding book))", [], []),
+    ("look at the drawer and at the pill box inside it",
+     "(and (detected drawer) (detected pill_box))", [], []),
+    ("Spot exactly one thing with your camera: the book or the paper box. Not both, "
+     "and not neither.",
+     "(or (and (detected book) (not (detected paper_box))) (and (detected paper_box) (not "
+     "(detected book))))",
+     [], []),
+    ("Put the book on the wooden table and finish next to the drawer, book out of your "
+     "hands.",
+     "(and (on book wooden_table) (at drawer) (not (holding book)))", [], []),
+    ("the paper box goes to the black table, my blue rain shell to the white table",
+     "(and (on paper_box black_table) (on blue_jacket white_table))", [], []),
+    ("put the blue softshell on the white table",
+     "(on blue_jacket white_table)", [], []),
+    ("bring me my heart pills",
+     "(and (holding pill_box) (at user))", [], []),
+    ],
+)  # fmt: skip
+def test_shapes_from_blind34(instruction, gold, add, remove):
+    # goals_blind34's plain requests and registers (a thought experiment, a knock-knock
+    # joke, a reshuffle …), and its shapes in plainer words ("look at A and at B in it",
+    # exclusive choices said as "not both, and not neither", a name's word in the plural)
+    _, g = _goal(instruction, _state(add, remove))
+    assert _same(g, gold), (g.text, g.error)
+
+
+def test_one_thing_asked_for_that_the_room_lacks_is_named():
+    # "can I get one stapler": "one" is a count, and the stapler is what is missing
+    _, g = _goal("Yeah hi, can I get one stapler, to go, brought to my seat? That's it.")
+    assert g.goal is None and "stapler" in g.error, (g.text, g.error)
+
+
 def test_a_thing_last_seen_somewhere_is_not_to_be_looked_at():
     _, g = _goal("Lost: my leather wallet, last seen on the wooden table. Bring it to me.")
     assert g.goal is None and "wallet" in g.error

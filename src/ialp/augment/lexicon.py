@@ -55,6 +55,10 @@ INFORMAL = {
     # parka, the sleeveless one its jerkin
     "puffer": "parka",
     "gilet": "jerkin",
+    # a softshell or a rain shell is a light windproof jacket: WordNet's windbreaker
+    "softshell": "windbreaker",
+    "rain_shell": "windbreaker",
+    "shell_jacket": "windbreaker",
 }
 #: The basic colour terms of English (Berlin and Kay), the words :meth:`WordNet.clues` looks
 #: for in glosses.

@@ -58,7 +58,10 @@ How a query is compared (in this order):
    when the query with the name's word reaches the threshold ("the med case": *medication*
    -> *pill*, and a case is a container, as a box is: "pill case", the pill box; "the
    medicine cabinet" fails, a cabinet being furniture); a modifier that is directly a kind of
-   a name's modifier counts too ("the capsule case": a capsule is a *pill*).
+   a name's modifier counts too ("the capsule case": a capsule is a *pill*);
+8. **plural of a name's word**: a query still unmatched whose last word is a plural whose
+   singular is a word of exactly one object's name is that object ("my heart pills": the
+   pill box, as the embedding says of "pills" alone but not with "heart" before it).
 """
 
 from __future__ import annotations
@@ -374,12 +377,15 @@ class ObjectMatcher:
 
     def _kind_of_name(self, text: str, objects: list[TypedObject]) -> TypedObject | None:
         """The one object whose name's head is what the query's head noun is a kind of, two
-        levels up at most in WordNet ("doublet" -> *jacket*: the blue jacket), or None."""
+        levels up at most in WordNet ("doublet" -> *jacket*: the blue jacket; the last two
+        words when WordNet knows them as one, "rain shell"), or None."""
         lexicon = self.lexicon
         words = text.split()
         if lexicon is None or not words or not words[-1].isalpha():
             return None
-        above = lexicon.broader(words[-1], 2)
+        compound = [" ".join(words[-2:])] if len(words) >= 2 else []
+        head = next((h for h in compound if lexicon.senses(h)), words[-1])
+        above = lexicon.broader(head, 2)
         heads = [o for o in objects if _head(o) in above]
         return heads[0] if len(heads) == 1 else None
 
@@ -539,7 +545,32 @@ class ObjectMatcher:
                 best = (obj, score, said)
         if best is not None:
             return best
-        return self._narrower_match(words, objects) or self._modifier_match(words, objects)
+        return (
+            self._narrower_match(words, objects)
+            or self._modifier_match(words, objects)
+            or self._plural_of_name(words, objects)
+        )
+
+    def _plural_of_name(
+        self, words: list[str], objects: list[TypedObject]
+    ) -> tuple[TypedObject, float, str] | None:
+        """Step 8 of the module docstring: "my heart pills" names the pill box when nothing
+        else matched: a plural head whose singular is a word of exactly one object's name
+        (things in the plural name the one thing of the room made of or for them)."""
+        w = words[-1]
+        lemmatise = getattr(self.lexicon, "lemma", None)  # a lexicon may lack lemmas
+        lemma = lemmatise(w) if lemmatise is not None else None
+        if lemma is None or lemma == w or not w.endswith("s"):
+            return None
+        owners = [o for o in objects if lemma in (normalise_name(o.name) or o.name).split()]
+        if len(owners) != 1:
+            return None
+        said = " ".join([*words[:-1], lemma])
+        return (
+            owners[0],
+            max(self.threshold, float(self._similarities(owners, [lemma])[0][0])),
+            said,
+        )
 
     def _narrower_match(
         self, words: list[str], objects: list[TypedObject]

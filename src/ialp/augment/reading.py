@@ -578,7 +578,9 @@ _EXCLUSIVE = re.compile(
     r"[,;.!-]*\s*\b(?:(?:but )?(?:only |just )?(?:one|1) of (?:them|those|these|the two)(?: only)?"
     r"\s*[,;-]?\s*(?:but |and )?not (?:both|the (?:pair|two|both) of them|both of them)|but not "
     r"both|(?:but )?(?:only|just) the one of them|"
-    r"(?:and )?never both|not the pair of them(?:,? (?:and|or|but) not neither)?|"
+    r"(?:and )?never both(?: of them)?(?:,? (?:and )?never neither)?|not the pair of them(?:,? "
+    r"(?:and|or|but) not neither)?|not both,? (?:and|or|but) not neither|(?:one,? )?not two,? "
+    r"(?:and )?not zero|"
     r"[,;]?\s*(?:but )?(?:never|not) the two (?:of them )?together|"
     r"[,;]?\s*(?:but )?i (?:shall|will|won't|can't|cannot|do not|don't) (?:not )?(?:have|want|"
     r"stand) (?:the two|both) of them (?:up )?(?:there )?(?:side by side|together)|"
@@ -837,6 +839,29 @@ def _words(text: str) -> list[str]:
     # "turn thy lens, I beg thee, upon the book": a plea between commas
     text = re.sub(r",?\s*\bI (?:beg|pray|implore|entreat|beseech)(?: of)? (?:thee|you|ye)\b\s*,?",
                   " ", text, flags=re.I)  # fmt: skip
+    # "keeping the box in your hand and under your camera's eye": held, and seen
+    text = re.sub(r"\b(keep|keeping|have|having|with) (it|them|(?:the|my|that|this|your)(?: [a-z]+)"
+                  r"{1,3}?) in your (hand|hands|grip|gripper) and (?:also )?(?:under|in) your "
+                  r"camera's (eye|view|gaze|sight)\b", r"\1 \2 in your \3 ; and keep \2 under "
+                  r"your camera's \4", text, flags=re.I)  # fmt: skip
+    # "..., book still in hand": an absolute phrase, the book held
+    text = re.sub(r",\s*((?:the |my |that |your )?[a-z]+(?: [a-z]+)?) still (?:held )?in "
+                  r"(?:your |its |the )?(?:hand|hands|gripper|grip|arms)\b", r" ; keep \1 in your "
+                  r"hand", text, flags=re.I)  # fmt: skip
+    # "can I get one stapler": one is "a" after a verb of getting
+    text = re.sub(r"\b(get|bring|fetch|grab|want|need|have|find) one (?!of\b|more\b|or\b|thing\b)"
+                  r"(?=[a-z])", r"\1 a ", text, flags=re.I)  # fmt: skip
+    # "Give me a world in which your camera has ...": make it so that
+    text = re.sub(r"\bgive me a (?:world|room|situation|state of affairs|scene|house) (?:in which|"
+                  r"where)\b", "make sure", text, flags=re.I)  # fmt: skip
+    # "turn away so it's no longer in your camera's view": the result is the request
+    text = re.sub(r"\b(?:so|so that|until) (?=(?:it|they|the [a-z]+(?: [a-z]+)?)(?:'s| is| are) no "
+                  r"longer in\b)", " ; make sure ", text, flags=re.I)  # fmt: skip
+    # "Spot exactly one thing with your camera: A or B": spot A or B (the exclusive choice
+    # is said after it)
+    text = re.sub(r"\b(spot|see|find|view|observe|photograph|check|look at) (?:exactly|just|only) "
+                  r"one (?:thing|object|item)?\s*(?:with your camera)?\s*:\s*", r"\1 ", text,
+                  flags=re.I)  # fmt: skip
     # "keep its place by the stand": stay by it
     text = re.sub(r"\b(?:keep|hold|take) (?:its|your|thy|his|her|their) (?:place|station|post|"
                   r"position) (?=by|at|beside|near|next to\b)", "stay ", text,
@@ -1212,9 +1237,7 @@ def _words(text: str) -> list[str]:
         r"(?:\b([a-z]+))?\s*,?\s*\bwith (?:your|its) (camera|cameras|lens|eyes) (?:fixed |trained |"
         r"pointed |locked |firmly |kept )?(?:on|upon|at)\b",
         lambda m: (
-            m[0]
-            if (m[1] or "").lower() in _LOOKS
-            else f"{m[1] or ''} ; and keep your {m[2]} on"
+            m[0] if (m[1] or "").lower() in _LOOKS else f"{m[1] or ''} ; and keep your {m[2]} on"
         ),
         text,
         flags=re.I,
@@ -2011,10 +2034,20 @@ def _spot_mentions(
                 found[p] = m
         for a, b in spans:
             options = [(e, found[(a, e)]) for e in range(a + 1, b + 1)]
-            top = max(float(m.score) for _, m in options)
-            e, m = max(
-                ((e, m) for e, m in options if float(m.score) >= top - 0.02), key=lambda p: p[0]
+
+            # a prefix the matcher refused ("blue rain": no jacket, rain being no garment)
+            # names nothing, whatever its similarity; but a whole phrase refused as another
+            # kind of thing ("big blue backpack") is that other thing, not its colour's
+            refused = found[(a, b)].object is None and "another kind" in (
+                found[(a, b)].reason or ""
             )
+
+            said = [
+                (e, m, float(m.score) if m.object is not None or refused else 0.0)
+                for e, m in options
+            ]
+            top = max(x for _, _, x in said)
+            e, m = max(((e, m) for e, m, x in said if x >= top - 0.02), key=lambda p: p[0])
             score = float(m.score)
             obj = m.object.name if m.object is not None and score >= NP_THRESHOLD else None
             whole = found[(a, b)]
@@ -3277,6 +3310,16 @@ def _relatives(clause: Sequence[_Token]) -> tuple[list[_Token], list[list[_Token
     return main, described
 
 
+def _before_patient(phrase: Any, word: str) -> bool:
+    """Whether ``word`` is one of the words right before the phrase's patient slot ("at" in
+    "look at {x}")."""
+    elements = list(phrase.elements)
+    for k, e in enumerate(elements):
+        if e.slot == PATIENT:
+            return k > 0 and not elements[k - 1].slot and word in elements[k - 1].words
+    return False
+
+
 def _is_report(clause: Sequence[_Token]) -> bool:
     """A clause that tells what someone did ("someone moved the book to the white table",
     "I left my jacket on the chair"): a pronoun for its subject, then a verb in the past
@@ -4053,6 +4096,21 @@ def read_instruction(
             if best is not None:
                 borrowed = (*borrowed, f"[verb: {previous_verb.word}]")
         thing = previous.binding.get(PATIENT) if previous is not None else None
+        if (
+            best is None
+            and previous is not None
+            and previous_verb is not None
+            and len(resolved) > 1
+            and not resolved[0].is_mention
+            and resolved[1].is_mention
+            and joint in (*_COORDINATORS, ",")
+            and _before_patient(previous.phrase, resolved[0].word)
+        ):
+            # "look at the drawer and at the pill box in it": the word before the thing the
+            # verb before was about starts another such thing, so only the verb is lent
+            best = _lent(asks, [previous_verb], resolved, states, admissible)
+            if best is not None:
+                borrowed = (*borrowed, f"[verb: {previous_verb.word}]")
         if (
             best is None
             and previous_verb is not None
