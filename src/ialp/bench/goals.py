@@ -96,7 +96,8 @@ KINDS = ("paraphrase", "new-shape", "two-part", "missing", "steering")
 #: goals_blind32.toml was held out until its first run on 2026-12-24 and is dev since.
 #: goals_blind33.toml was held out until its first run on 2026-12-24 and is dev since.
 #: goals_blind34.toml was held out until its first run on 2026-12-24 and is dev since.
-#: The held-out set is goals_blind35.toml (written blind).
+#: goals_blind35.toml was held out until its first run on 2026-12-24 and is dev since.
+#: The held-out set is goals_blind36.toml (written blind).
 FILES = (
     ("goals.toml", None),
     ("goals_heldout.toml", "dev"),
@@ -134,7 +135,8 @@ FILES = (
     ("goals_blind32.toml", "dev"),
     ("goals_blind33.toml", "dev"),
     ("goals_blind34.toml", "dev"),
-    ("goals_blind35.toml", "held-out"),
+    ("goals_blind35.toml", "dev"),
+    ("goals_blind36.toml", "held-out"),
 )
 _FIELDS = {
     "split",
