@@ -2021,6 +2021,33 @@ def test_one_thing_asked_for_that_the_room_lacks_is_named():
     assert g.goal is None and "stapler" in g.error, (g.text, g.error)
 
 
+@pytest.mark.parametrize(
+    ("instruction", "gold"),
+    [
+    ("pls put the book thats on the black table up on the bookshelf",
+     "(on book bookshelf)"),
+    ("my pills are in the drawer. Could you grab 'em and bring 'em over to me?",
+     "(and (holding pill_box) (at user))"),
+    ("Please close the door, and then make sure I am in your camera's view.",
+     "(and (not (opened door)) (detected user))"),
+    ("Two clues for you. 1 Across: the book, moved from the black table to the wooden table. "
+     "2 Down: the drawer, looked at through your camera.",
+     "(and (on book wooden_table) (detected drawer))"),
+    ("We propose that the pill box be removed from the drawer, after which the robot keeps "
+     "the pill box within its camera's view.",
+     "(and (not (in pill_box drawer)) (detected pill_box))"),
+    ("the book shall be placed upon the bookshelf", "(on book bookshelf)"),
+    ("A little poem for you: put the book on the bookshelf", "(on book bookshelf)"),
+    ],
+)  # fmt: skip
+def test_shapes_from_blind35(instruction, gold):
+    # goals_blind35's shapes in plainer words: contractions typed without their marks ("thats",
+    # "'em"), the speaker in view ("I am in your camera's view"), participles after a label
+    # ("1 Across: the book, moved from ..."), "keeps X within its camera's view"
+    _, g = _goal(instruction)
+    assert _same(g, gold), (g.text, g.error)
+
+
 def test_a_thing_last_seen_somewhere_is_not_to_be_looked_at():
     _, g = _goal("Lost: my leather wallet, last seen on the wooden table. Bring it to me.")
     assert g.goal is None and "wallet" in g.error

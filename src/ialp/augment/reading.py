@@ -741,6 +741,13 @@ _FORM = re.compile(
 )
 
 
+#: Participles after a label ("the book, moved from A to B") and the request each makes.
+_PARTICIPLES = {
+    "moved": "move", "carried": "carry", "taken": "take", "brought": "bring",
+    "placed": "place", "put": "put", "set": "set", "opened": "open", "closed": "close",
+    "shut": "shut", "looked at": "look at", "examined": "examine", "inspected": "inspect",
+    "photographed": "photograph",
+}  # fmt: skip
 #: The state an arrow may end in on a list's line ("door: OPEN -> CLOSE"), as a request.
 _STATE_WORDS = {
     "open": "open", "opened": "open", "close": "close", "closed": "close", "shut": "close",
@@ -839,6 +846,30 @@ def _words(text: str) -> list[str]:
     # "turn thy lens, I beg thee, upon the book": a plea between commas
     text = re.sub(r",?\s*\bI (?:beg|pray|implore|entreat|beseech)(?: of)? (?:thee|you|ye)\b\s*,?",
                   " ", text, flags=re.I)  # fmt: skip
+    # "the book thats on the table", "grab 'em": contractions typed without their marks
+    text = re.sub(r"\b(that|what|there|who)s\b(?=\s+(?:on|in|inside|by|at|near|under|sitting|"
+                  r"lying|still|now)\b)", r"\1's", text, flags=re.I)  # fmt: skip
+    text = re.sub(r"(?<=[a-z] )'em\b", "them", text, flags=re.I)
+    # "make sure I am in your camera's view": the speaker in view
+    text = re.sub(r"\b(?:that )?(?:I am|I'm) (?=(?:in|within) (?:your|the|its) camera's view\b|"
+                  r"in view\b)", "me ", text, flags=re.I)  # fmt: skip
+    # "1 Across: the book, moved from the black table to the wooden table": after a label, a
+    # thing and what is done to it, said as a participle
+    text = re.sub(
+        r"(?<=:)\s*((?:the|my|your) [a-z -]{1,30}?),\s+(moved|carried|taken|brought|placed|put|"
+        r"set|opened|closed|shut|looked at|examined|inspected|photographed)\b",
+        lambda m: f" {_PARTICIPLES[m[2].lower()]} {m[1]}",
+        text,
+        flags=re.I,
+    )
+    # "A haiku, more or less, for the robot": a hedge
+    text = re.sub(r",?\s*\bmore or less\b\s*,?", " ", text, flags=re.I)
+    # "A haiku for the robot: ...", "A little song for you: ...": the form, not a thing
+    text = re.sub(r"(?:^|(?<=[.!?]\s))\s*(?:an? |my |this |one )?(?:little |short |quick )?"
+                  r"(?:haiku|poem|limerick|song|riddle|rhyme|ditty|verse|sonnet)\b[^:.!?]{0,40}:",
+                  " ", text, flags=re.I)  # fmt: skip
+    # "the book on the dark table wants a new home": it is to move (the rest says where)
+    text = re.sub(r"\b(?:wants?|needs?) a new home\b", "is to move", text, flags=re.I)
     # "keeping the box in your hand and under your camera's eye": held, and seen
     text = re.sub(r"\b(keep|keeping|have|having|with) (it|them|(?:the|my|that|this|your)(?: [a-z]+)"
                   r"{1,3}?) in your (hand|hands|grip|gripper) and (?:also )?(?:under|in) your "
@@ -970,7 +1001,9 @@ def _words(text: str) -> list[str]:
     text = re.sub(r"\b(the|that|this) way out\b", r"\1 exit", text, flags=re.I)
     # "line one / line two / line three": a verse's lines; a line that goes on in lower case
     # ("the atlas that lay / on the table today / goes up on the shelf") goes on its sentence
-    text = re.sub(r"(?<![,;:.!?])\s+/\s+(?=[a-z])", " ", text)
+    text = re.sub(r"(?<![,;:.!?])\s+/\s+(?=(?:on|in|onto|into|to|from|for|with|and|the|a|an|of|"
+                  r"at|by|goes|go|is|are|was|that|which|who|wants|needs|lies|sits)\b)", " ",
+                  text)  # fmt: skip
     text = re.sub(r"\s+/\s+", " ;\n", text)
     # "get it on show!": it is to be seen, which asks nothing more of the robot
     text = re.sub(r"\b(?:get|put|have|set) (?:it|them) on (?:show|display)\b", "", text,
@@ -1477,7 +1510,9 @@ def _words(text: str) -> list[str]:
     )
     # "the novel lying on the black table is to be transferred to the shelf": an order
     text = re.sub(
-        r"\b((?:the|my|that|this) [a-z' ]{1,50}?) (?:is|are) to be (" + "|".join(passive) + r")\b",
+        r"\b((?:the|my|that|this) [a-z' ]{1,50}?) (?:(?:is|are) to|shall|will|must|should) be ("
+        + "|".join(passive)
+        + r")\b",
         lambda m: f"{passive[m[2].lower()]} {m[1]}",
         text,
         flags=re.I,
