@@ -39,6 +39,13 @@ def test_synonyms_broader_terms_and_glosses(wordnet):
     assert any("box" in s.hypernyms for s in crate)
 
 
+def test_a_material_above_a_word_is_a_kind_of_matter(wordnet):
+    # a walnut's timber is a wood; a spoon is a "wood" only as a golf club, no material
+    assert "wood" in wordnet.materials_above("walnut")
+    assert "wood" in wordnet.broader("spoon")
+    assert "wood" not in wordnet.materials_above("spoon")
+
+
 def test_plural_and_irregular_forms_find_their_lemma(wordnet):
     assert wordnet.lemma("tablets") == "tablet"
     assert wordnet.lemma("boxes") == "box"

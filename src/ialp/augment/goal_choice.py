@@ -11,6 +11,7 @@ words skipped; every other candidate of the goal space is listed with its score.
 
 from __future__ import annotations
 
+import functools
 import logging
 import re
 from collections.abc import Sequence
@@ -19,6 +20,7 @@ from itertools import product
 from typing import Any
 
 from ialp.errors import IalpError
+from ialp.pddl.invariants import Invariants, invariants
 from ialp.pddl.logic import And, Atom, Formula, Not, Or, holds
 from ialp.pddl.model import Domain, State, TypedObject
 from ialp.pddl.phrases import ANY, NOW, PATIENT
@@ -88,7 +90,7 @@ class GoalSpace:
     """The goal space over the task objects and the believed state: a formula is admissible
     when it is type-correct, relaxed-reachable (every atom it needs is added by some action
     whose precondition is relaxed-reachable; a negation by an action that deletes it) and no
-    two of its literals are mutex (every action that makes one true makes the other false)."""
+    two of its literals are mutex (see :meth:`mutex`)."""
 
     def __init__(
         self,
@@ -226,11 +228,24 @@ class GoalSpace:
             }
         return all(x.arg not in self._touched and x.arg not in self.state.atoms for x in lits)
 
+    @functools.cached_property
+    def invariants(self) -> Invariants:
+        """The domain's proved mutex groups that the believed state satisfies."""
+        return invariants(self.domain, self.objects).holding_in(self.state.atoms)
+
     def mutex(self, a: Formula, b: Formula) -> bool:
-        """``a`` and ``b`` cannot hold together: opposite literals, or every action that makes
-        either true makes the other false (and they do not both hold now)."""
+        """``a`` and ``b`` cannot hold together: opposite literals, two atoms of one of the
+        domain's proved mutex groups, or every action that makes either true makes the other
+        false (and they do not both hold now)."""
         if a == Not(b) or b == Not(a):
             return True
+        if (
+            isinstance(a, Atom)
+            and isinstance(b, Atom)
+            and a != b
+            and not self.invariants.admits((a, b))
+        ):
+            return True  # "the book on the black table" and "on the shelf": one support at a time
         if _lit_holds(a, self.state) and _lit_holds(b, self.state):
             return False
         return self._clobbers(a, b) and self._clobbers(b, a)
@@ -383,7 +398,8 @@ def choose_goal(
     failures: list[str] = []
     # what the robot holds: the predicates the domain's roles say its gripper senses
     grip = {n for n, r in domain.roles.items() if r.mechanism == "gripper"}
-    for req in _open_choices(reading.requests):
+    asked = _open_choices(reading.requests)
+    for i, req in enumerate(asked):
         if req.unknown:
             rejected.append((req.phrase, f"names {', '.join(req.unknown)}: not in the scene"))
             continue
@@ -444,6 +460,18 @@ def choose_goal(
             f, q, who, _ = chosen[-1]
             left = tuple(x for x in f.args if x != pick.arg)
             chosen[-1] = (left[0] if len(left) == 1 else Or(left), q, who, [])
+            continue
+        if (
+            chosen
+            and isinstance(chosen[-1][0], Or)
+            and pick in chosen[-1][0].args
+            and not (i + 1 < len(asked) and asked[i + 1].alternative)
+        ):
+            # "pick up the jacket or the book, which one does not matter; hold it in your
+            # hand", "open the door OR grab my pills and hold onto them": the request says
+            # again what one alternative asks, not something asked besides the choice ("on a
+            # table: the wooden one or the white one" narrows the choice, below)
+            rejected.append((str(pick), f"one alternative of {chosen[-1][0]} already"))
             continue
         if req.within and chosen and isinstance(chosen[-1][0], Or):
             # "either hand it to me, or put it on the table and shut the drawer": the last

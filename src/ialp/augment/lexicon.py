@@ -30,6 +30,12 @@ log = logging.getLogger(__name__)
 
 #: How many senses of a noun are looked at (WordNet orders them by frequency of use).
 MAX_SENSES = 4
+#: How many levels above a concept :meth:`WordNetLexicon.materials_above` looks for matter.
+MATERIAL_DEPTH = 4
+#: The concepts a material is a kind of.
+_MATTER = frozenset(
+    {"material", "substance", "matter", "fabric", "metal", "soil", "fiber", "fibre"}
+)
 #: Everyday short forms WordNet lacks or files as something else ("meds" is a Master of
 #: Education there), read as the word they shorten; and a few everyday words read in the
 #: sense a room gives them.
@@ -241,6 +247,30 @@ class WordNet:
             frontier = [o for offset in frontier for o in self._synset(offset)[1]]
             out.update(w for o in frontier for w in self._synset(o)[0] if "_" not in w)
         return frozenset(out)
+
+    def materials_above(self, word: str, depth: int = 2) -> frozenset[str]:
+        """The one-word names of the concepts up to ``depth`` levels above a noun sense of
+        ``word`` that are themselves a kind of material within :data:`MATERIAL_DEPTH` levels
+        ("walnut" -> "wood", the timber; not "spoon" -> "wood", the golf club)."""
+        lemma = self.lemma(word)
+        if lemma is None:
+            return frozenset()
+        out: set[str] = set()
+        frontier = list(self._load()[lemma])
+        for _ in range(depth):
+            frontier = [o for offset in frontier for o in self._synset(offset)[1]]
+            for o in frontier:
+                if self._is_material(o):
+                    out.update(w for w in self._synset(o)[0] if "_" not in w)
+        return frozenset(out)
+
+    def _is_material(self, offset: int) -> bool:
+        frontier = [offset]
+        for _ in range(MATERIAL_DEPTH):
+            frontier = [o for x in frontier for o in self._synset(x)[1]]
+            if any(set(self._synset(o)[0]) & _MATTER for o in frontier):
+                return True
+        return False
 
     @lru_cache(maxsize=4096)  # noqa: B019 - one instance per process (default_lexicon)
     def _below(self, offset: int) -> tuple[int, ...]:

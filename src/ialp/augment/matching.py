@@ -456,8 +456,9 @@ class ObjectMatcher:
         names = [(normalise_name(o.name) or o.name).split() for o in objects]
         if any(word in n for n in names):
             return None
-        above = broader(word)
-        said_as = word in BASIC_COLOURS or bool(above & _MATERIALS)
+        # a material sense, not any sense ("spoon" is a golf club, a *wood*, too)
+        materials = getattr(self.lexicon, "materials_above", broader)
+        said_as = word in BASIC_COLOURS or bool(materials(word) & _MATERIALS)
         if not said_as:
             return None
         heads = {n[-1] for n in names if sum(1 for m in names if m[-1] == n[-1]) >= 2}
