@@ -98,7 +98,8 @@ KINDS = ("paraphrase", "new-shape", "two-part", "missing", "steering")
 #: goals_blind34.toml was held out until its first run on 2026-12-24 and is dev since.
 #: goals_blind35.toml was held out until its first run on 2026-12-24 and is dev since.
 #: goals_blind36.toml was held out until its first run on 2026-12-24 and is dev since.
-#: The held-out set is goals_blind37.toml (written blind).
+#: goals_blind37.toml was held out until its first run on 2026-12-24 and is dev since.
+#: The held-out set is goals_blind38.toml (written blind).
 FILES = (
     ("goals.toml", None),
     ("goals_heldout.toml", "dev"),
@@ -138,7 +139,8 @@ FILES = (
     ("goals_blind34.toml", "dev"),
     ("goals_blind35.toml", "dev"),
     ("goals_blind36.toml", "dev"),
-    ("goals_blind37.toml", "held-out"),
+    ("goals_blind37.toml", "dev"),
+    ("goals_blind38.toml", "held-out"),
 )
 _FIELDS = {
     "split",
