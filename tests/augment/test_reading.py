@@ -2090,6 +2090,14 @@ def test_shapes_from_blind35(instruction, gold):
     ("Secure the pill box from the drawer and keep it in your grip.", "(holding pill_box)"),
     ("Item one: blue bucket, from the floor up to the wooden table. Item two: book, over to the "
      "white table.", "(and (on blue_bucket wooden_table) (on book white_table))"),
+    ("Arrange for exactly one of the following to be on the white table: (i) the book, (ii) the "
+     "paper box.",
+     "(or (and (on book white_table) (not (on paper_box white_table))) "
+     "(and (on paper_box white_table) (not (on book white_table))))"),
+    ("Open the drawer and look at the pill box; the pill box must not be lifted into your hand.",
+     "(and (opened drawer) (detected pill_box) (not (holding pill_box)))"),
+    ("The bookshelf wants one thing: the book or the paper box.",
+     "(or (on book bookshelf) (on paper_box bookshelf))"),
     ],
 )  # fmt: skip
 def test_shapes_from_blind36(instruction, gold):
@@ -2100,6 +2108,48 @@ def test_shapes_from_blind36(instruction, gold):
     # older dev sets, wishes said as subjunctives, "linger at", "pull up beside", "secure"
     _, g = _goal(instruction)
     assert _same(g, gold), (g.text, g.error)
+
+
+@pytest.mark.parametrize(
+    ("instruction", "gold"),
+    [
+    ("Patient: me. Take the pill box out of the drawer and deliver it to the patient, in hand.",
+     "(and (holding pill_box) (at user))"),
+    ("mvoe the book to the white table", "(on book white_table)"),
+    ("Open the drawer and then come and find me.", "(and (opened drawer) (at user))"),
+    ("Take the book. Put it down anywhere you like, except back on the black table.",
+     "(and (not (holding book)) (not (on book black_table)))"),
+    ("Pick up the blue jacket, and by the door take your stand.",
+     "(and (holding blue_jacket) (at door))"),
+    ("Take the blue bucket from the floor, to lift and to set upon the white table or upon the "
+     "wooden table.", "(or (on blue_bucket white_table) (on blue_bucket wooden_table))"),
+    ("First open the drawer. After that, the book: bookshelf or white table, you pick.",
+     "(and (opened drawer) (or (on book bookshelf) (on book white_table)))"),
+    ("Get the black table and the book on top of it into your camera view.",
+     "(and (detected black_table) (detected book))"),
+    ],
+)  # fmt: skip
+def test_shapes_from_blind37(instruction, gold):
+    # goals_blind37's shapes in plainer words: a form's field naming the speaker, a verb typed
+    # with two letters swapped, "come and find me", "except back on", a verse's "take your
+    # stand", "to lift and to set upon", a label with the places a thing may go
+    _, g = _goal(instruction)
+    assert _same(g, gold), (g.text, g.error)
+
+
+@pytest.mark.parametrize(
+    ("instruction", "missing"),
+    [
+        ("Lost: one umbrella, last seen near the door. Reward: a hug. Find it and bring it to me.",
+         "umbrella"),
+        ("can u get my charger, i think its on the black table", "charger"),
+    ],
+)  # fmt: skip
+def test_a_missing_thing_stays_what_it_means_after_where_it_was(instruction, missing):
+    # where the missing thing was ("near the door", "its on the black table") is no new
+    # topic for the "it" after it, and a poster's reward names nothing of the room
+    _, g = _goal(instruction)
+    assert g.goal is None and missing in g.error, (g.text, g.error)
 
 
 def test_a_modifier_alone_does_not_name_what_the_whole_phrase_lacks():

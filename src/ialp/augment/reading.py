@@ -763,9 +763,10 @@ _STATE_WORDS = {
 }  # fmt: skip
 #: "Put exactly one of the following onto the shelf: (a) the tome, (b) the coat."
 _EXACTLY_ONE = re.compile(
-    r"\b(?P<verb>put|place|set|move|lay|stand) exactly one of the following (?P<how>onto|on|upon|"
-    r"in|into) (?P<y>(?:the|my|that) [a-z -]{1,30}?)\s*:\s*(?:\([a-z0-9]\)\s*)?"
-    r"(?P<a>(?:the|my) [a-z -]{1,30}?)\s*[,;]\s*(?:and |or )?(?:\([a-z0-9]\)\s*)?"
+    r"\b(?P<verb>put|place|set|move|lay|stand|arrange for|get|have) exactly one of the following "
+    r"(?:to (?:be|end up|go) )?(?P<how>onto|on|upon|in|into) (?P<y>(?:the|my|that) [a-z -]{1,30}?)"
+    r"\s*:\s*(?:\((?:[a-z0-9]|[ivx]+)\)\s*)?"
+    r"(?P<a>(?:the|my) [a-z -]{1,30}?)\s*[,;]\s*(?:and |or )?(?:\((?:[a-z0-9]|[ivx]+)\)\s*)?"
     r"(?P<b>(?:the|my) [a-z -]{1,30}?)(?=\s*[.;!?]|\s*$)",
     re.IGNORECASE,
 )
@@ -803,23 +804,30 @@ _ONE_PLACE = re.compile(
 )
 
 
-def _the(phrase: str) -> str:
-    """``phrase`` with "the" before it when it has no determiner ("blue tub": "the blue tub")."""
-    first = phrase.split()[0].lower() if phrase.split() else ""
-    return phrase if first in ("the", "my", "your", "a", "an", "this", "that") else f"the {phrase}"
+#: "The frost-white table, wanting exactly one of the two: the paperback or the jacket": a
+#: place that wants one of two things.
+_WANTING_ONE = re.compile(
+    r"(?P<y>(?:the|my) [a-z -]{1,30}?),? (?:wanting|wants|needs|needing|would like|asks for|"
+    r"asking for) (?P<only>(?:exactly|just|only) one|one)(?: thing)?(?: of (?:the two|them|these|"
+    r"those)(?: things)?)?\s*[:,-]\s*(?:either )?(?P<a>(?:the|my) [a-z' -]{1,30}?) or "
+    r"(?P<b>(?:the|my) [a-z' -]{1,30}?)(?=\s*[,.;!?]|\s*$)",
+    re.IGNORECASE,
+)
 
 
 def _one_place(m: re.Match[str]) -> str:
     """:data:`_ONE_PLACE` as a choice of the two (an exclusive one after "exactly one")."""
     only = m["only"] is not None and m["only"].lower() != "one"
-    return f"put either {m['a']} or {m['b']} {m['how']} {m['y']}" + (
-        ", but not both" if only else ""
-    )
+    how = m["how"] if "how" in m.re.groupindex else "on"
+    return f"put either {m['a']} or {m['b']} {how} {m['y']}" + (", but not both" if only else "")
 
 
 def _exactly_one(m: re.Match[str]) -> str:
     """:data:`_EXACTLY_ONE` as the exclusive choice it is (one of the two, not both)."""
-    return f"{m['verb']} {m['a']} or {m['b']} {m['how']} {m['y']}, but not both"
+    verb = (
+        m["verb"] if m["verb"].lower() in ("put", "place", "set", "move", "lay", "stand") else "put"
+    )
+    return f"{verb} {m['a']} or {m['b']} {m['how']} {m['y']}, but not both"
 
 
 #: "Whereas the book lies on the black table, the box on the wooden one": a sentence that
@@ -952,7 +960,8 @@ def _words(text: str) -> list[str]:
     )
     # "First call: paper box, on the bookshelf.": after a label, a thing and where it goes
     text = re.sub(
-        r"(?<=:)\s*((?:(?:the|my|your) )?[a-z][a-z -]{1,30}?),\s+(on|onto|upon|in|into) "
+        r"(?<=:)\s*(?!(?:me|you|us|it|him|her|them)\b)((?:(?:the|my|your) )?[a-z][a-z -]{1,30}?),"
+        r"\s+(on|onto|upon|in|into) "
         r"((?:the|my) [a-z -]{1,30}?)(?=\s*[.;!?])",
         lambda m: f" put {_the(m[1])} {m[2]} {m[3]}",
         text,
@@ -978,8 +987,8 @@ def _words(text: str) -> list[str]:
         flags=re.I,
     )
     # "the pill box inside it in your camera's view": where it is, then the request
-    text = re.sub(r"\b(?:inside|in|within) (?:it|them|there) (?=(?:in|within|under|into) (?:your|"
-                  r"the|its) camera)", "", text, flags=re.I)  # fmt: skip
+    text = re.sub(r"\b(?:inside|in|within|on top of|on|atop) (?:it|them|there) (?=(?:in|within|"
+                  r"under|into) (?:your|the|its) camera)", "", text, flags=re.I)  # fmt: skip
     # "hands the lead actor, that's me, the spoon": the speaker, named by a role
     text = re.sub(r"\b(?:the|a|your) [a-z ]{1,30}?, (?:that's|that is|i\.e\.|aka|namely) me\b,?",
                   "me", text, flags=re.I)  # fmt: skip
@@ -1661,6 +1670,15 @@ def _words(text: str) -> list[str]:
         text,
         flags=re.I,
     )
+    # "the pill box must not be lifted into your hand": not to be held
+    text = re.sub(
+        r"\b((?:the|my|that|this) [a-z' ]{1,30}?) (?:must|should|shall|may|is to|are to) not be "
+        r"(?:lifted|picked up|taken|raised|grabbed)(?: up)? (?:into|in) (?:your|its|the robot's) "
+        r"(?:hand|hands|gripper|grip|arms)\b",
+        r"don't pick up \1",
+        text,
+        flags=re.I,
+    )
     # "these wishes: that the drawer, which now stands open, be shut; that ...": each wish a
     # clause of its own
     shut = {**passive, "shut": "shut", "closed": "close", "opened": "open"}
@@ -2008,6 +2026,37 @@ def _words(text: str) -> list[str]:
     # "the unit" in a procedure, "yours truly": the robot addressed, the speaker
     text = re.sub(r"\b(?:the|this) unit\b(?!\s+(?:of|shelf|shelves)\b)", "you", text, flags=re.I)
     text = re.sub(r"\byours truly\b", "me", text, flags=re.I)
+    # "its on the black table": it's
+    text = re.sub(r"\bits(?= (?:on|in|inside|by|at|near|still|sitting|lying|currently|over|up)\b)",
+                  "it's", text, flags=re.I)  # fmt: skip
+    # "come and find me", "come find me": come to
+    text = re.sub(r"\bcome (?:and |over and |back and )?find (?=me\b|us\b)", "come to ", text,
+                  flags=re.I)  # fmt: skip
+    # "anywhere you like, except back on the black table": just not on it
+    text = re.sub(r"(?:,\s*(?:but|save) |\b(?:except|other than|apart from) )(?:back )?(?=(?:on|"
+                  r"onto|upon|in|into) (?:the|my)\b)", ", just not ", text, flags=re.I)  # fmt: skip
+    # "By the door take your stand": stand there
+    text = re.sub(r"\b(by|at|near|beside) ((?:the|my|your) [a-z -]{1,30}?),? take (?:up )?(?:your|"
+                  r"thy|its|a) (?:stand|position|post)\b", r"stand \1 \2", text,
+                  flags=re.I)  # fmt: skip
+    text = re.sub(r"\btake (?:up )?(?:your|thy|its|a) (?:stand|position|post)\b", "stand", text,
+                  flags=re.I)  # fmt: skip
+    # "take the bucket from the floor, to lift and to set upon the white table": set it there
+    text = re.sub(r",?\s*to (?:lift|raise|pick up|take|hold)(?: it)? and (?:then )?to (set|put|"
+                  r"place|lay|rest) (?=upon|on|onto)", r" and \1 it ", text,
+                  flags=re.I)  # fmt: skip
+    # "the patient" after "Patient: me": the speaker, named by a form's field
+    for role in re.findall(r"\b([a-z]+)\s*:\s*me\b", text, flags=re.I):
+        text = re.sub(r"\bthe " + re.escape(role) + r"\b", "me", text, flags=re.I)
+    text = re.sub(r"\b[a-z]+\s*:\s*me\b(?:, (?:on|in|at|by) (?:the|my) [a-z ]{1,20}?)?[.;]", " ",
+                  text, flags=re.I)  # fmt: skip
+    # "the book: bookshelf or white table, you pick": where the thing may go
+    text = re.sub(r"((?:the|my) [a-z -]{1,30}?)\s*:\s*(?!the |my |a )([a-z]+(?: [a-z]+)?) or "
+                  r"(?!the |my |a )([a-z]+(?: [a-z]+)?)(?=\s*[,.;!?])",
+                  r"move \1 to the \2 or to the \3", text, flags=re.I)  # fmt: skip
+    # a poster's "Reward: my eternal gratitude.": what the finder gets, no thing of the room
+    text = re.sub(r"(?:^|(?<=[.!?\n]))\s*(?:reward|bounty)\s*:[^.!?\n]*[.!?]?", " ", text,
+                  flags=re.I)  # fmt: skip
     # "my wallet, last seen on the table": where it was, not something to look at
     text = re.sub(r"\b(?:last|first) (?:seen|spotted|noticed)\s+(?=on|in|at|by|near)\b", "", text,
                   flags=re.I)  # fmt: skip
@@ -2655,6 +2704,23 @@ def _spelled(word: str, known: frozenset[str]) -> str:
         return word
     near = [k for k in known if len(k) >= 5 and _one_slip(word, k)]
     return near[0] if len(near) == 1 else word
+
+
+def _unslipped(
+    words: Sequence[str], verbs: frozenset[str], vocabulary: frozenset[str], matcher: Any
+) -> list[str]:
+    """``words`` with a request verb typed with two neighbouring letters swapped put right
+    ("mvoe the book": move), when the word is no word of the phrases or noun WordNet knows
+    and exactly one verb is that swap."""
+    out = list(words)
+    for k, w in enumerate(words):
+        if len(w) < 4 or not w.isalpha() or w in vocabulary or _is_noun(w, matcher):
+            continue
+        swaps = {w[:i] + w[i + 1] + w[i] + w[i + 2 :] for i in range(len(w) - 1)}
+        near = [v for v in verbs if v in swaps]
+        if len(near) == 1:
+            out[k] = near[0]
+    return out
 
 
 def _one_slip(a: str, b: str) -> bool:
@@ -3632,6 +3698,7 @@ def read_instruction(
     listed = [bool(m["how"]) for m in _ONE_OF_LISTED.finditer(text)]
     text = _ONE_OF_LISTED.sub(lambda m: m["pair"] + " ", text)
     text = _ONE_PLACE.sub(_one_place, _EXACTLY_ONE.sub(_exactly_one, text))
+    text = _WANTING_ONE.sub(_one_place, text)
     text, exclusive = _EXCLUSIVE.subn(" ; ", text)
     exclusive += sum(listed)
     words = _words(_unmarked(text, domain))
@@ -3640,6 +3707,7 @@ def read_instruction(
     vocabulary = frozenset(w for p in domain.phrases for e in p.elements for w in e.words)
     words = _both(words, objects)
     verbs = frozenset(w for p in domain.phrases if p.kind == "asks" for w in p.elements[0].words)
+    words = _unslipped(words, verbs, vocabulary, matcher)
     mentions = _spot_mentions(words, objects, matcher, vocabulary, verbs) if words else []
     mentions = _held(words, mentions, domain, state)
     at: dict[int, Mention] = {m.start: m for m in mentions}
@@ -4597,7 +4665,9 @@ def read_instruction(
                 and not (k > 0 and resolved[k - 1].word in _PLACES)
             ]
             if firsts and (
-                patient is None
+                # ("one newspaper, last seen near the door. Find it": the place where the
+                # unknown thing was is no new topic)
+                (patient is None and (bool(about) or not unknown_patient))
                 or (len(firsts) == 1 and not words_only)
                 or (len(firsts) == 1 and about == firsts)
             ):
