@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import importlib.util
 import logging
+from collections.abc import Callable
 from dataclasses import dataclass
 from functools import lru_cache
 from pathlib import Path
@@ -238,20 +239,15 @@ class WordNet:
     def broader(self, word: str, depth: int = 2) -> frozenset[str]:
         """The one-word names of the concepts up to ``depth`` levels above every noun sense
         of ``word`` ("case" -> "container"; "box" -> "container")."""
-        lemma = self.lemma(word)
-        if lemma is None:
-            return frozenset()
-        out: set[str] = set()
-        frontier = list(self._load()[lemma])
-        for _ in range(depth):
-            frontier = [o for offset in frontier for o in self._synset(offset)[1]]
-            out.update(w for o in frontier for w in self._synset(o)[0] if "_" not in w)
-        return frozenset(out)
+        return self._above(word, depth, lambda _: True)
 
     def materials_above(self, word: str, depth: int = 2) -> frozenset[str]:
         """The one-word names of the concepts up to ``depth`` levels above a noun sense of
         ``word`` that are themselves a kind of material within :data:`MATERIAL_DEPTH` levels
         ("walnut" -> "wood", the timber; not "spoon" -> "wood", the golf club)."""
+        return self._above(word, depth, self._is_material)
+
+    def _above(self, word: str, depth: int, keep: Callable[[int], bool]) -> frozenset[str]:
         lemma = self.lemma(word)
         if lemma is None:
             return frozenset()
@@ -259,9 +255,7 @@ class WordNet:
         frontier = list(self._load()[lemma])
         for _ in range(depth):
             frontier = [o for offset in frontier for o in self._synset(offset)[1]]
-            for o in frontier:
-                if self._is_material(o):
-                    out.update(w for w in self._synset(o)[0] if "_" not in w)
+            out.update(w for o in frontier if keep(o) for w in self._synset(o)[0] if "_" not in w)
         return frozenset(out)
 
     def _is_material(self, offset: int) -> bool:
