@@ -2138,6 +2138,40 @@ def test_shapes_from_blind37(instruction, gold):
 
 
 @pytest.mark.parametrize(
+    ("instruction", "gold"),
+    [
+        ("Step 1: find the pill box (item B). Step 2: put item B on the white table.",
+         "(on pill_box white_table)"),
+        ("Find the book and put it on the bookshelf.", "(on book bookshelf)"),
+        ("I'd like the book moved from the black table to the white table.",
+         "(on book white_table)"),
+        ("the paper box \u27a1\ufe0f the black table", "(on paper_box black_table)"),
+        ("Vacate the space near the white table.", "(not (at white_table))"),
+        ("Don't hang around the door or the coat stand, go be somewhere else.",
+         "(and (not (at door)) (not (at coat_stand)))"),
+        ("Stop 2: the door gets opened.", "(opened door)"),
+    ],
+)  # fmt: skip
+def test_shapes_from_blind38(instruction, gold):
+    # goals_blind38's shapes in plainer words: a label for a thing found on the way to acting
+    # on it, a wish said with a participle from one place to another, an arrow, "vacate",
+    # "somewhere else" after a negation, a passive "gets opened"
+    _, g = _goal(instruction)
+    assert _same(g, gold), (g.text, g.error)
+
+
+def test_finding_a_thing_with_the_camera_stays_a_look():
+    _, g = _goal("Find the book with your camera.")
+    assert _same(g, "(detected book)"), (g.text, g.error)
+
+
+def test_a_bare_noun_with_a_please_asks_for_that_thing():
+    # "stapler pls.": no verb, but a request all the same, so the alert names the thing
+    _, g = _goal("umbrella pls. it's on the black table")
+    assert g.goal is None and "umbrella" in g.error, (g.text, g.error)
+
+
+@pytest.mark.parametrize(
     ("instruction", "missing"),
     [
         ("Lost: one umbrella, last seen near the door. Reward: a hug. Find it and bring it to me.",

@@ -576,6 +576,11 @@ def choose_goal(
             rejected=tuple(rejected),
             reading=reading,
         )
+    found = _found_to_act(reading, domain)
+    if found and any(str(f) not in found for f, _, _, _ in chosen):
+        # "locate the book, then slot it into the shelf": finding it was the way to it
+        rejected += [(f, "only finds the thing a later request acts on") for f in sorted(found)]
+        chosen = [c for c in chosen if str(c[0]) not in found]
     if reading.exclusive:
         chosen = [(_exclusive(f), q, who, alts) for f, q, who, alts in chosen]
     goal = _conj([f for f, _, _, _ in chosen])
@@ -589,6 +594,40 @@ def choose_goal(
         reading=reading,
         unmet=tuple(failures),
     )
+
+
+#: Verbs that find a thing rather than look at it ("locate the book, then ...").
+_FINDING = frozenset({"find", "locate", "spot"})
+#: Words that make a look what is asked ("find the box with your camera").
+_LOOKING = frozenset({"camera", "lens", "look", "eye", "eyes", "view", "sight", "photo"})
+
+
+def _found_to_act(reading: Reading, domain: Domain) -> set[str]:
+    """The looks (readings of the domain's segmentation predicate) that only find a thing a
+    later request acts on: "locate the book (part A) … slot part A into the shelf", "find my
+    jacket and bring it to me". A look said with the camera stays asked for."""
+    seen = {n for n, r in domain.roles.items() if r.mechanism == "segmentation"}
+    out: set[str] = set()
+    for k, r in enumerate(reading.requests):
+        first = r.readings[0] if r.readings else ""
+        if not any(first.startswith(f"({p} ") for p in seen) or r.clause >= len(reading.clauses):
+            continue
+        words = reading.clauses[r.clause].words
+        if not words or words[0] not in _FINDING or set(words) & _LOOKING:
+            continue
+        thing = dict(r.binding).get(PATIENT)
+        later = [
+            o
+            for o in reading.requests[k + 1 :]
+            if thing
+            and dict(o.binding).get(PATIENT) == thing
+            and o.readings
+            and not o.phrase.startswith("not:")
+            and not any(o.readings[0].startswith(f"({p} ") for p in seen)
+        ]
+        if later:
+            out.add(first)
+    return out
 
 
 def _exclusive(f: Formula) -> Formula:

@@ -726,6 +726,15 @@ def _unmarked(text: str, domain: Domain) -> str:
     # "remove part T (the tome) from ...": the label's aside says what it is
     text = re.sub(r"\b(?:part|item|object|thing|exhibit|piece|component) [A-Za-z0-9]{1,3} "
                   r"\(((?:the|my|your) [^()]{1,30})\)", r"\1", text)  # fmt: skip
+    # "Step 1: locate the book (part A) ... slot part A into the shelf": a label for a thing
+    for np, label in re.findall(
+        r"((?:the|my) [a-z -]{1,30}?) \(((?:part|item|object|piece|thing|lot|exhibit) "
+        r"[a-z0-9]{1,3})\)",
+        text,
+        flags=re.I,
+    ):
+        text = text.replace(f"({label})", "")
+        text = re.sub(r"\b" + re.escape(label) + r"\b", np, text, flags=re.I)
     # "[ ] box onto the shelf [ ] book onto the shelf": each box of a checklist starts a line
     text = re.sub(r"\[\s*[xX\u2713\u2714]?\s*\]\s*", "\n", text)
     return _MARKUP.sub(aside, text)
@@ -1635,10 +1644,12 @@ def _words(text: str) -> list[str]:
         "returned": "return",
         "lifted": "lift",
     }
+    # ("Stop 1: the drawer gets opened.")
+    got = {**passive, "opened": "open", "closed": "close", "shut": "shut"}
     text = re.sub(
         r"\b((?:the|my|that|this) [a-z' ]{1,30}?) (?:gets?|got|should get|needs to get|has to get)"
-        r" (" + "|".join(passive) + r")\b",
-        lambda m: f"{passive[m[2].lower()]} {m[1]}",
+        r" (" + "|".join(got) + r")\b",
+        lambda m: f"{got[m[2].lower()]} {m[1]}",
         text,
         flags=re.I,
     )
@@ -1695,6 +1706,15 @@ def _words(text: str) -> list[str]:
         r"\bcarry(?= (?:it|them|(?:the|my|that|this) [a-z' ]{1,30}?) from (?:the|my) "
         r"[a-z]+(?: [a-z]+)? to (?:the|my)\b)",
         "move",
+        text,
+        flags=re.I,
+    )
+    # "I'd like the paper box moved from the wooden table to the black table": the wish is
+    # where it ends up
+    text = re.sub(
+        r"\b(moved|shifted|transferred|relocated|carried|brought) from (?:the|my) [a-z]+"
+        r"(?: [a-z]+)? (?=(?:over |across )?to (?:the|my)\b)",
+        r"\1 ",
         text,
         flags=re.I,
     )
@@ -2026,6 +2046,15 @@ def _words(text: str) -> list[str]:
     # "the unit" in a procedure, "yours truly": the robot addressed, the speaker
     text = re.sub(r"\b(?:the|this) unit\b(?!\s+(?:of|shelf|shelves)\b)", "you", text, flags=re.I)
     text = re.sub(r"\byours truly\b", "me", text, flags=re.I)
+    # "blue bucket ➡️ black table": an arrow is "to"
+    text = re.sub("\\s*(?:\u27a1\ufe0f?|\u2192|\u21d2)\\s*", " to ", text)
+    # "vacate the area around the bookshelf": go away from it
+    text = re.sub(r"\bvacate (?:the (?:area|space|spot|vicinity) (?:around|near|by|beside|next to|"
+                  r"of) )?", "walk away from ", text, flags=re.I)  # fmt: skip
+    # "don't hang around the shelf, go be somewhere else": the "else" says no more
+    text = re.sub(r"(\b(?:don't|do not|never|not)\b[^.!?;]*?),?\s*(?:and |just )?(?:go |please )?"
+                  r"(?:be|stay|wait|go) (?:somewhere|anywhere) else\b", r"\1", text,
+                  flags=re.I)  # fmt: skip
     # "its on the black table": it's
     text = re.sub(r"\bits(?= (?:on|in|inside|by|at|near|still|sitting|lying|currently|over|up)\b)",
                   "it's", text, flags=re.I)  # fmt: skip
@@ -2458,7 +2487,8 @@ def _spot_mentions(
     start = 0
     for k in range(len(words) + 1):
         if k == len(words) or words[k] in _SENTENCE_ENDS:
-            if any(words[x] in verbs for x in range(start, k)) and not any(
+            asked = any(words[x] in verbs or words[x] in _PLEASE for x in range(start, k))
+            if asked and not any(
                 words[x] in _DETERMINERS or _possessor(words[x], name_words)
                 for x in range(start, k)
             ):
@@ -2484,6 +2514,22 @@ def _spot_mentions(
                 continue
             out.append(Mention(a, b, " ".join(words[a:b]), m.object.name, float(m.score), "name"))
             taken.update(range(a, b))
+    # "stapler pls.": a sentence of a bare noun and a please asks for that thing, whatever
+    # the room has
+    start = 0
+    for k in range(len(words) + 1):
+        if k == len(words) or words[k] in _SENTENCE_ENDS:
+            said = words[start:k]
+            if (
+                1 < len(said) <= 3
+                and said[-1] in _PLEASE
+                and not any(x in taken for x in range(start, k - 1))
+                and all(w.isalpha() and w not in vocabulary for w in said[:-1])
+                and _is_noun(said[-2], matcher)
+            ):
+                out.append(Mention(start, k - 1, " ".join(said[:-1]), None, 0.0, "noun phrase"))
+                taken.update(range(start, k - 1))
+            start = k + 1
     out += _listed(words, out, taken, objects, matcher, vocabulary)
     return _apposed(words, sorted(out, key=lambda m: m.start))
 
@@ -2704,6 +2750,10 @@ def _spelled(word: str, known: frozenset[str]) -> str:
         return word
     near = [k for k in known if len(k) >= 5 and _one_slip(word, k)]
     return near[0] if len(near) == 1 else word
+
+
+#: Words that make a sentence a request without a verb ("stapler pls.").
+_PLEASE = frozenset({"please", "pls", "plz"})
 
 
 def _unslipped(
