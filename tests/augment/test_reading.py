@@ -2160,6 +2160,64 @@ def test_shapes_from_blind38(instruction, gold):
     assert _same(g, gold), (g.text, g.error)
 
 
+@pytest.mark.parametrize(
+    ("instruction", "gold"),
+    [
+        ("Put the book on the white table and wait by the door, or put it on the bookshelf "
+         "and come to me.",
+         "(or (and (on book white_table) (at door)) (and (on book bookshelf) (at user)))"),
+        ("Book on the white table with you waiting by the door, or book on the bookshelf with "
+         "you back beside me.",
+         "(or (and (on book white_table) (at door)) (and (on book bookshelf) (at user)))"),
+        ("The pill box on the white table with you by the door.",
+         "(and (on pill_box white_table) (at door))"),
+    ],
+)  # fmt: skip
+def test_pairs_either_side_of_an_or_are_the_alternatives(instruction, gold):
+    # "A and B, or C and D" chooses between the pairs, "either" or not; "with you waiting by
+    # the door" is one more part of its alternative
+    _, g = _goal(instruction)
+    assert _same(g, gold), (g.text, g.error)
+
+
+@pytest.mark.parametrize(
+    ("instruction", "gold"),
+    [
+        ("Open the door or the drawer, and stay next to whichever one you opened.",
+         "(or (and (opened door) (at door)) (and (opened drawer) (at drawer)))"),
+        ("Pluck yon book from the black table and bear it hence unto the white table.",
+         "(and (holding book) (at white_table))"),
+        ("Open the drawer. Now it's backing off, away from the drawer, away from the door too.",
+         "(and (opened drawer) (not (at drawer)) (not (at door)))"),
+        ("Open the door and then please stop hovering next to me.",
+         "(and (opened door) (not (at user)))"),
+        ("Open the drawer, then clear off. Not by the drawer and not by me.",
+         "(and (opened drawer) (not (at drawer)) (not (at user)))"),
+        ("In a world where one book sat on the black table, one robot will take it down.",
+         "(not (on book black_table))"),
+        ("Requester: the user. Action: come to the requester and point the camera at them.",
+         "(and (at user) (detected user))"),
+        ("It'd be great if the drawer were open and the book were on the bookshelf.",
+         "(and (opened drawer) (on book bookshelf))"),
+        ("Once upon a time, a kind robot set the paper box on the white table. The end.",
+         "(on paper_box white_table)"),
+        ("Put the book on the white table's edge.", "(on book white_table)"),
+    ],
+)  # fmt: skip
+def test_shapes_from_blind39(instruction, gold):
+    # goals_blind39's shapes in plainer words: "whichever one you opened", an old register,
+    # "backing off, away from", "stop hovering", a verbless "not by X and not by Y", a
+    # trailer's "in a world where", a ticket's requester, a wish with two subjects, a story,
+    # a part of a table
+    _, g = _goal(instruction)
+    assert _same(g, gold), (g.text, g.error)
+
+
+def test_a_verse_line_naming_a_missing_thing_is_what_it_means():
+    _, g = _goal("Old umbrella / sits by the door / fetch it for me, please")
+    assert g.goal is None and "umbrella" in g.error, (g.text, g.error)
+
+
 def test_finding_a_thing_with_the_camera_stays_a_look():
     _, g = _goal("Find the book with your camera.")
     assert _same(g, "(detected book)"), (g.text, g.error)

@@ -309,6 +309,16 @@ _TEXTISMS = {
     "wiv": "with",
     "da": "the",
     "tho": "though",
+    # an old register ("pluck yon jacket ... unto the shelf, and there abide")
+    "thy": "your",
+    "thine": "your",
+    "thou": "you",
+    "thee": "you",
+    "yon": "the",
+    "yonder": "the",
+    "unto": "to",
+    "pluck": "pick",
+    "abide": "stay",
 }
 _MARKUP = re.compile(r"\([^()]*\)|<[^<>]*>|\[[^\[\]]*\]")
 
@@ -782,6 +792,8 @@ _EXACTLY_ONE = re.compile(
 
 
 #: "Please do exactly the same again today": do what the instruction reports was done.
+#: A story told to the robot ("Once upon a time ... The end."): what it tells is asked.
+_STORY = re.compile(r"^\W*once upon a time\b", re.IGNORECASE)
 _AGAIN = re.compile(
     r"[,;]?\s*\b(?:please |could you |can you |now |so |just )*(?:do|repeat) (?:exactly |just |"
     r"precisely )?(?:the same(?: thing)?|all that|all of that|all of it)(?: (?:again|once more|"
@@ -866,6 +878,25 @@ def _words(text: str) -> list[str]:
     """Lower-case words and clause punctuation (``,`` ``;`` ``.`` ``?`` ``!`` ``:``; a dash
     between words ends a clause too)."""
     text = _STATED_LIST.sub(_stated_list, text)
+    # "... the door or the drawer, and stay next to whichever one you opened": it
+    text = re.sub(r"\bwhichever(?: one)?(?: of (?:them|the two|those))? (?:you|it) (?:opened|"
+                  r"picked|chose|took|moved|grabbed|shut|closed|used|went for)\b", "it", text,
+                  flags=re.I)  # fmt: skip
+    # "morning coffee mug / waits at the table's edge": a verse's line goes on in the next
+    # (a bare noun phrase that lies somewhere is where it is, not a request to wait there)
+    text = re.sub(r"(^|[.;!?\n]\s*)((?!(?:the|my|a|an|your|this|that|it|you|i|we|he|she|they)\b)"
+                  r"(?:[a-z]+ ){0,2}[a-z]+)\s*[/\n]?\s*(?:waits|sits|lies|rests|stands|hangs|"
+                  r"sleeps) (?=(?:at|on|by|in|near|beside|inside|upon)\b)", r"\1\2 is ", text,
+                  flags=re.I)  # fmt: skip
+    # "the book on the white table with you waiting by the door": and wait there (a note
+    # with no verb of its own is a request to put it there)
+    text = re.sub(r"(^|[.!?;:]\s+|,\s*(?:or\s+)?|\bor\s+)((?:the |my )?[a-z]+(?: [a-z]+)?) "
+                  r"(on|onto|in|into) ((?:the|my) [a-z]+(?: [a-z]+)?) (?=with you (?:(?:waiting|"
+                  r"standing|staying|parked|stationed|back) )?(?:back )?(?:by|at|beside|near|"
+                  r"next to) )", r"\1put \2 \3 \4 ", text, flags=re.I)  # fmt: skip
+    text = re.sub(r"\bwith you (?:(?:waiting|standing|staying|parked|stationed|back) )?"
+                  r"(?:back )?(by|at|beside|near|next to) ", r"and wait \1 ", text,
+                  flags=re.I)  # fmt: skip
     # a letter's closing ("Love, us.", "Kind regards, the Management"): no request
     text = re.sub(
         r"(?:^|(?<=[.!?])\s)\s*(?:with |lots of |all my |much )?(?:love|regards|kind regards|"
@@ -1502,7 +1533,7 @@ def _words(text: str) -> list[str]:
         flags=re.I,
     )
     # "pill box + jacket -> black table": the symbols of a note
-    text = re.sub(r"\s*(?:->|=>|\u2192)\s*", " to ", text)
+    text = re.sub("\\s*(?:->|=>|\u2192|\u21d2|\u27a1\ufe0f?)\\s*", " to ", text)
     text = re.sub(r"\s+[+&]\s+", " and ", text)
     # "it'd be great if the bucket were on the table": a wish is a request
     text = re.sub(
@@ -1513,6 +1544,9 @@ def _words(text: str) -> list[str]:
         text,
         flags=re.IGNORECASE,
     )
+    # "... if the door were open and my jacket were on the shelf": the wish goes on
+    text = re.sub(r"(\bi'd like\b[^.!?;]*?\band (?:the|my) [a-z' ]{1,30}?) (?:were|was)\b", r"\1",
+                  text, flags=re.I)  # fmt: skip
     # "my jacket slipped onto the floor": where it ended up is where it is
     text = re.sub(
         r"\b(?:slipped|fell|dropped|rolled|slid|tipped|toppled|tumbled|landed|ended up|got "
@@ -2046,8 +2080,32 @@ def _words(text: str) -> list[str]:
     # "the unit" in a procedure, "yours truly": the robot addressed, the speaker
     text = re.sub(r"\b(?:the|this) unit\b(?!\s+(?:of|shelf|shelves)\b)", "you", text, flags=re.I)
     text = re.sub(r"\byours truly\b", "me", text, flags=re.I)
-    # "blue bucket ➡️ black table": an arrow is "to"
-    text = re.sub("\\s*(?:\u27a1\ufe0f?|\u2192|\u21d2)\\s*", " to ", text)
+    # "stop hovering next to me": don't
+    stops = {"hovering": "hover", "lingering": "linger", "loitering": "loiter", "idling": "idle",
+             "standing": "stand", "waiting": "wait", "staying": "stay", "lurking": "lurk",
+             "hanging around": "hang around", "hanging about": "hang around"}  # fmt: skip
+    text = re.sub(r"\b(?:please )?stop (" + "|".join(stops) + r")\b",
+                  lambda m: f"don't {stops[m[1].lower()]}", text, flags=re.I)  # fmt: skip
+    # "clear off. Not by the door and not by me": a place not to be, said without a verb
+    near = r"(?:by|near|beside|next to|at)"
+    text = re.sub(r"(^|[.!?;]\s*)not (" + near + r") ", r"\1don't stay \2 ", text, flags=re.I)
+    text = re.sub(r"(\bdon't stay " + near + r" [^.!?;,]{1,30}?),? and not (" + near + r") ",
+                  r"\1 and don't stay \2 ", text, flags=re.I)  # fmt: skip
+    # "now it's backing off, away from the table": moving away
+    text = re.sub(r"\b(?:(?:it's|it is|you're|you are) )?(?:back(?:ing)?|clear(?:ing)?|"
+                  r"pull(?:ing)?) (?:off|back|away),?\s*(?=away from\b)", "move ", text,
+                  flags=re.I)  # fmt: skip
+    # a trailer's "In a world where ...": a scene, not a thing of the room
+    text = re.sub(r"\bin a world where\b", "", text, flags=re.I)
+    # "I'd like you back here with me": come back
+    text = re.sub(r"\b(?:i'd like|i would like|i want|i need) you (?:back )?(?:here )?(?:with|"
+                  r"beside|by|next to) me\b", "come back to me", text, flags=re.I)  # fmt: skip
+    # an old register: "bear it hence unto the shelf, or else unto the table, as thou wilt"
+    text = re.sub(r"\bbear (it|them|(?:the|my|yon) [a-z ]{1,30}?) (?:hence |thence |forth )?",
+                  r"carry \1 ", text, flags=re.I)  # fmt: skip
+    text = re.sub(r"\bor else\b", "or", text, flags=re.I)
+    text = re.sub(r",?\s*as (?:thou wilt|you will|thou wishest|you wish)\b", "", text, flags=re.I)
+    text = re.sub(r"\b(hold|grip|clasp) (it|them) fast\b", r"\1 \2", text, flags=re.I)
     # "vacate the area around the bookshelf": go away from it
     text = re.sub(r"\bvacate (?:the (?:area|space|spot|vicinity) (?:around|near|by|beside|next to|"
                   r"of) )?", "walk away from ", text, flags=re.I)  # fmt: skip
@@ -2075,10 +2133,18 @@ def _words(text: str) -> list[str]:
                   r"place|lay|rest) (?=upon|on|onto)", r" and \1 it ", text,
                   flags=re.I)  # fmt: skip
     # "the patient" after "Patient: me": the speaker, named by a form's field
-    for role in re.findall(r"\b([a-z]+)\s*:\s*me\b", text, flags=re.I):
+    for role in re.findall(r"\b([a-z]+)\s*:\s*(?:me|the user)\b", text, flags=re.I):
+        # "... come to the requester and point the camera at them": the one who asks
+        text = re.sub(r"\bthe " + re.escape(role) + r"\b([^.!?]{0,60}?\b(?:at|to|with|beside|"
+                      r"by) )(?:them|him|her)\b", r"me\1me", text, flags=re.I)  # fmt: skip
         text = re.sub(r"\bthe " + re.escape(role) + r"\b", "me", text, flags=re.I)
-    text = re.sub(r"\b[a-z]+\s*:\s*me\b(?:, (?:on|in|at|by) (?:the|my) [a-z ]{1,20}?)?[.;]", " ",
-                  text, flags=re.I)  # fmt: skip
+    text = re.sub(r"\b[a-z]+\s*:\s*(?:me|the user)\b(?:, (?:on|in|at|by) (?:the|my) "
+                  r"[a-z ]{1,20}?)?[.;]", " ", text, flags=re.I)  # fmt: skip
+    # "come to the requester": the one who asks
+    text = re.sub(r"\bthe requester\b", "me", text, flags=re.I)
+    # "the white table's edge": a part of the table is at the table
+    text = re.sub(r"\b((?:the|my) [a-z ]{1,30}?)'s (?:near |far |front |back )?(?:edge|corner|side|"
+                  r"end|top|surface|middle|centre|center)\b", r"\1", text, flags=re.I)  # fmt: skip
     # "the book: bookshelf or white table, you pick": where the thing may go
     text = re.sub(r"((?:the|my) [a-z -]{1,30}?)\s*:\s*(?!the |my |a )([a-z]+(?: [a-z]+)?) or "
                   r"(?!the |my |a )([a-z]+(?: [a-z]+)?)(?=\s*[,.;!?])",
@@ -2520,16 +2586,35 @@ def _spot_mentions(
     for k in range(len(words) + 1):
         if k == len(words) or words[k] in _SENTENCE_ENDS:
             said = words[start:k]
+            end = k - 1
             if (
-                1 < len(said) <= 3
+                0 < end - start <= 2
                 and said[-1] in _PLEASE
-                and not any(x in taken for x in range(start, k - 1))
-                and all(w.isalpha() and w not in vocabulary for w in said[:-1])
-                and _is_noun(said[-2], matcher)
+                and not any(x in taken for x in range(start, end))
+                and all(w.isalpha() and w not in vocabulary for w in words[start:end])
+                and _is_noun(words[end - 1], matcher)
             ):
-                out.append(Mention(start, k - 1, " ".join(said[:-1]), None, 0.0, "noun phrase"))
-                taken.update(range(start, k - 1))
+                out.append(
+                    Mention(start, end, " ".join(words[start:end]), None, 0.0, "noun phrase")
+                )
+                taken.update(range(start, end))
             start = k + 1
+    # "morning coffee mug / waits at the table": a bare noun phrase before a verb of lying
+    # somewhere, at the start of a sentence, is the thing that lies there
+    for k, w in enumerate(words):
+        if w not in _LIES or k == 0:
+            continue
+        a = k
+        while a > 0 and k - a < 3 and words[a - 1].isalpha() and words[a - 1] not in _DETERMINERS:
+            a -= 1
+        if (
+            (a == 0 or words[a - 1] in _SENTENCE_ENDS)
+            and not any(x in taken for x in range(a, k))
+            and words[k - 1] not in vocabulary
+            and _is_noun(words[k - 1], matcher)
+        ):
+            out.append(Mention(a, k, " ".join(words[a:k]), None, 0.0, "noun phrase"))
+            taken.update(range(a, k))
     out += _listed(words, out, taken, objects, matcher, vocabulary)
     return _apposed(words, sorted(out, key=lambda m: m.start))
 
@@ -2752,6 +2837,8 @@ def _spelled(word: str, known: frozenset[str]) -> str:
     return near[0] if len(near) == 1 else word
 
 
+#: Verbs of a thing lying somewhere, after a bare noun phrase ("mug / waits at the table").
+_LIES = frozenset({"is", "waits", "sits", "lies", "rests", "stands", "hangs", "sleeps"})
 #: Words that make a sentence a request without a verb ("stapler pls.").
 _PLEASE = frozenset({"please", "pls", "plz"})
 
@@ -3743,7 +3830,9 @@ def read_instruction(
     # "open the drawer or the door - one of them, not both!": an exclusive choice
     # "Last time you put my coat on the shelf and opened the door. Do the same again.": what
     # is reported is what is asked
-    repeated = _AGAIN.search(text)
+    # ("Once upon a time, ... a kind robot set it on the table. The end.": a story of what
+    # the robot does is what is asked, like a report to repeat)
+    repeated = _AGAIN.search(text) or _STORY.search(text)
     text = _AGAIN.sub(" . ", text)
     listed = [bool(m["how"]) for m in _ONE_OF_LISTED.finditer(text)]
     text = _ONE_OF_LISTED.sub(lambda m: m["pair"] + " ", text)
@@ -3944,10 +4033,14 @@ def read_instruction(
         )
         if joint in (".", "?", "!") or ci == 0:
             either_said = False
-        # "Either hand it to me, or ...": a sentence that starts with a choice of requests
+        # "Either hand it to me, or ...": a sentence that starts with a choice of requests;
+        # "put it on A and wait by the door, or put it on B and come to me": pairs either side
+        # of the "or" are the choice as much
         either_said = either_said or (
             bool(clause) and not clause[0].is_mention and clause[0].word == "either"
         )
+        if joint in (".", "?", "!") or ci == 0:
+            either_said = either_said or _paired_or(split, ci, lead_verbs)
         if ci > 0:
             seen.extend(t.object for t in split[ci - 1][1] if t.object)
         if requests and _FALLBACK.fullmatch(" ".join(t.word for t in clause)):
@@ -4714,15 +4807,17 @@ def read_instruction(
                 and t.object != speaker
                 and not (k > 0 and resolved[k - 1].word in _PLACES)
             ]
+            things = [t for t in resolved if t.is_mention and t.object != speaker]
+            # ("morning coffee mug / waits at the table": the unknown thing is the topic)
+            unknown_first = bool(things) and things[0].object is None and resolved[0] is things[0]
             if firsts and (
                 # ("one newspaper, last seen near the door. Find it": the place where the
                 # unknown thing was is no new topic)
-                (patient is None and (bool(about) or not unknown_patient))
+                (patient is None and (bool(about) or not (unknown_patient or unknown_first)))
                 or (len(firsts) == 1 and not words_only)
                 or (len(firsts) == 1 and about == firsts)
             ):
                 patient = firsts[0]
-            things = [t for t in resolved if t.is_mention and t.object != speaker]
             if things and things[0].object is None and patient is None:
                 unknown_patient = things[0].unknown
         opener = resolved[0] if resolved else None
@@ -4819,6 +4914,30 @@ def read_instruction(
         truncated,
         ignored,
         exclusive=bool(exclusive),
+    )
+
+
+def _paired_or(
+    split: Sequence[tuple[str, list[_Token]]], ci: int, lead_verbs: frozenset[str]
+) -> bool:
+    """The sentence that starts at clause ``ci`` joins two pairs of requests with one "or"
+    ("A and B, or C and D"): an "and" before it and an "and" after it, no other "or", and
+    the clause after the "or" starts with a verb ("... on the black or the white table" is
+    one request's choice)."""
+    joints, clauses = [], []
+    for joint, clause in split[ci + 1 :]:
+        if joint in (".", "?", "!"):
+            break
+        joints.append(joint)
+        clauses.append(clause)
+    if joints.count("or") != 1:
+        return False
+    k = joints.index("or")
+    words = [t.word for t in clauses[k][:3] if not t.is_mention]
+    while words and words[0] in ("please", "just", "then", "instead", "simply"):
+        words = words[1:]
+    return (
+        bool(words) and words[0] in lead_verbs and "and" in joints[:k] and "and" in joints[k + 1 :]
     )
 
 
