@@ -1678,7 +1678,7 @@ def _words(text: str) -> list[str]:
         "returned": "return",
         "lifted": "lift",
     }
-    # ("Stop 1: the drawer gets opened.")
+    # the participles with the states a door or drawer ends in ("the drawer gets opened")
     got = {**passive, "opened": "open", "closed": "close", "shut": "shut"}
     text = re.sub(
         r"\b((?:the|my|that|this) [a-z' ]{1,30}?) (?:gets?|got|should get|needs to get|has to get)"
@@ -1726,11 +1726,10 @@ def _words(text: str) -> list[str]:
     )
     # "these wishes: that the drawer, which now stands open, be shut; that ...": each wish a
     # clause of its own
-    shut = {**passive, "shut": "shut", "closed": "close", "opened": "open"}
     text = re.sub(
         r"(?:(?<=[:;])|(?<=[:;] and)|(?<=, and))\s*that ((?:it|them|(?:the|my|that|this) "
-        r"[a-z' ]{1,30}?))(?:, [^,;.]{1,40},)? be (" + "|".join(shut) + r")\b",
-        lambda m: f" please {shut[m[2].lower()]} {m[1]}",
+        r"[a-z' ]{1,30}?))(?:, [^,;.]{1,40},)? be (" + "|".join(got) + r")\b",
+        lambda m: f" please {got[m[2].lower()]} {m[1]}",
         text,
         flags=re.I,
     )
