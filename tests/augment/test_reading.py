@@ -2218,6 +2218,42 @@ def test_a_verse_line_naming_a_missing_thing_is_what_it_means():
     assert g.goal is None and "umbrella" in g.error, (g.text, g.error)
 
 
+@pytest.mark.parametrize(
+    ("instruction", "gold"),
+    [
+        ("She'd like the book moved onto the white table. Let's get it done!",
+         "(on book white_table)"),
+        ("Book goes on the bookshelf, and then you finish up by the door. Got it?",
+         "(and (on book bookshelf) (at door))"),
+        ("Come to my chair carrying the book.", "(and (holding book) (at user))"),
+        ("Get the book in front of your camera.", "(detected book)"),
+        ("Open the drawer, then i want the bookshelf on your camera feed.",
+         "(and (opened drawer) (detected bookshelf))"),
+        ("Go to the door and give it a scan with your camera.",
+         "(and (at door) (detected door))"),
+        ("Open the drawer and then not move from there, camera aimed at the drawer.",
+         "(and (opened drawer) (at drawer) (detected drawer))"),
+        ("You are at the door. Stay right there and look at the book.",
+         "(and (at door) (detected book))"),
+    ],
+)  # fmt: skip
+def test_shapes_from_blind40(instruction, gold):
+    # goals_blind40's shapes in plainer words: "let's get it done" and "got it?" ask for
+    # nothing, the speaker's chair is the speaker, looks said as a thing before the camera
+    # or on its feed, "not move from there", "stay put right there"
+    _, g = _goal(instruction)
+    assert _same(g, gold), (g.text, g.error)
+
+
+def test_any_surface_but_one_is_anywhere_but_there():
+    _, g = _goal(
+        "You have the book in your hand. Set it on any surface you like other than the white "
+        "table.",
+        _state(["(holding book)"], ["(on book black_table)"]),
+    )
+    assert _same(g, "(and (not (holding book)) (not (on book white_table)))"), (g.text, g.error)
+
+
 def test_finding_a_thing_with_the_camera_stays_a_look():
     _, g = _goal("Find the book with your camera.")
     assert _same(g, "(detected book)"), (g.text, g.error)

@@ -2079,6 +2079,42 @@ def _words(text: str) -> list[str]:
     # "the unit" in a procedure, "yours truly": the robot addressed, the speaker
     text = re.sub(r"\b(?:the|this) unit\b(?!\s+(?:of|shelf|shelves)\b)", "you", text, flags=re.I)
     text = re.sub(r"\byours truly\b", "me", text, flags=re.I)
+    # "let's get it done", "... got it?": doing the job, checking one was understood
+    text = re.sub(r"\b(?:let's |let us )?get (?:it|this|that) (?:all )?done\b", "", text,
+                  flags=re.I)  # fmt: skip
+    text = re.sub(r"(?:^|(?<=[.!?,;]))\s*(?:got it|get it|got that|understood|capisce)\s*\?", " ",
+                  text, flags=re.I)  # fmt: skip
+    # "come to my chair carrying it": where the speaker sits is where the speaker is
+    text = re.sub(r"\b(to|by|beside|near|next to) my (?:chair|armchair|seat|couch|sofa|desk|"
+                  r"recliner)\b", r"\1 me", text, flags=re.I)  # fmt: skip
+    # "get it in front of your camera", "i want the shelf on your camera feed", "give the door
+    # a scan with your camera": a look
+    text = re.sub(r"\b(?:get|bring|hold|put|move|place) (it|them|(?:the|my|that) [a-z ]{1,30}?) "
+                  r"(?:in front of|before|up to) (?:your|the|its) (?:camera|lens|eyes?)\b",
+                  r"look at \1 with your camera", text, flags=re.I)  # fmt: skip
+    text = re.sub(r"\b(?:want|need|like|get|have) ((?:the|my|that) [a-z ]{1,30}?) on (?:your|the|"
+                  r"its) camera(?: feed| view| screen| display)?\b", r"look at \1 with your camera",
+                  text, flags=re.I)  # fmt: skip
+    text = re.sub(r"\bgive (it|them|(?:the|my|that) [a-z ]{1,30}?) a (?:quick |good |careful )?"
+                  r"(?:scan|look|once-over|glance|check)\b", r"look at \1", text,
+                  flags=re.I)  # fmt: skip
+    # "... and then not move from there, camera aimed at the door": stay, and look
+    text = re.sub(r"\bnot (?:move|budge|go anywhere|stir) (?:from )?there\b", "stay there", text,
+                  flags=re.I)  # fmt: skip
+    text = re.sub(r",?\s*(?:with )?(?:your |the |its )?camera (?:aimed|pointed|trained|fixed|kept) "
+                  r"(?:at|on) ", " and look at ", text, flags=re.I)  # fmt: skip
+    # "set it on any surface you like other than the white table": anywhere but there
+    # (but "any table except the black one" is one of the other tables)
+    text = re.sub(r"\bon any (?:surface|place|spot|piece of furniture)(?: you (?:like|"
+                  r"want|choose|fancy|please))? (?:other than|except|but not|apart from|besides|"
+                  r"but) ((?:the|my) [a-z ]{1,30}?)(?=\s*(?:[,.;!?]|$|and\b))",
+                  r"down somewhere, just not on \1", text, flags=re.I)  # fmt: skip
+    # "stay put right there", "wait right there": there
+    text = re.sub(r"\b(stay|wait|remain|stand)(?: put)? right there\b(?!,? (?:by|at|near|beside|"
+                  r"next|in|on|with)\b)", r"\1 there", text, flags=re.I)  # fmt: skip
+    # "need to check on my pill box in the drawer": why, not what is asked
+    text = re.sub(r"\b(?:i )?(?:need|want|have) to (?:check on|check up on) (?=(?:my|the) )",
+                  "it's about ", text, flags=re.I)  # fmt: skip
     # "stop hovering next to me": don't
     stops = {"hovering": "hover", "lingering": "linger", "loitering": "loiter", "idling": "idle",
              "standing": "stand", "waiting": "wait", "staying": "stay", "lurking": "lurk",
