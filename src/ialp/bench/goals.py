@@ -102,7 +102,8 @@ KINDS = ("paraphrase", "new-shape", "two-part", "missing", "steering")
 #: goals_blind38.toml was held out until its first run on 2026-12-24 and is dev since.
 #: goals_blind39.toml was held out until its first run on 2026-12-24 and is dev since.
 #: goals_blind40.toml was held out until its first run on 2026-12-24 and is dev since.
-#: The held-out set is goals_blind41.toml (written blind).
+#: goals_blind41.toml was held out until its first run on 2026-12-24 and is dev since.
+#: The held-out set is goals_blind42.toml (written blind).
 FILES = (
     ("goals.toml", None),
     ("goals_heldout.toml", "dev"),
@@ -146,7 +147,8 @@ FILES = (
     ("goals_blind38.toml", "dev"),
     ("goals_blind39.toml", "dev"),
     ("goals_blind40.toml", "dev"),
-    ("goals_blind41.toml", "held-out"),
+    ("goals_blind41.toml", "dev"),
+    ("goals_blind42.toml", "held-out"),
 )
 _FIELDS = {
     "split",
