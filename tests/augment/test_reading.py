@@ -2245,6 +2245,44 @@ def test_shapes_from_blind40(instruction, gold):
     assert _same(g, gold), (g.text, g.error)
 
 
+@pytest.mark.parametrize(
+    ("instruction", "gold"),
+    [
+        ("mov the book ovr to the white table", "(on book white_table)"),
+        ("Carry the pill box out of the drawer and transport it to the user.",
+         "(and (holding pill_box) (at user))"),
+        ("Look at the book, or if you can't see it, look at the bookshelf.",
+         "(or (detected book) (detected bookshelf))"),
+        ("Get either the jacket or the bucket on camera, but don't pick up either of them.",
+         "(and (or (detected blue_jacket) (detected blue_bucket)) (not (holding blue_jacket)) "
+         "(not (holding blue_bucket)))"),
+        ("Take the bucket off the deck.", "(not (on blue_bucket floor))"),
+        ("Look at the paper box. No need to pick it up - please don't.",
+         "(and (detected paper_box) (not (holding paper_box)))"),
+        ("The book will be arriving on the white table.", "(on book white_table)"),
+        ("Take the pill box out of the drawer and leave it in your gripper.",
+         "(holding pill_box)"),
+        ("Item 1: book. New location: white table. Your final position: by the door. Any order.",
+         "(and (on book white_table) (at door))"),
+        ("Take the book from bookshelf and put on white table.", "(on book white_table)"),
+        ("paper box on the white table first, then open the drawer",
+         "(and (on paper_box white_table) (opened drawer))"),
+        ("Put the book on the bookshelf and then roll up beside my chair.",
+         "(and (on book bookshelf) (at user))"),
+        ("Open the door or the drawer, either one, then look at the book.",
+         "(and (or (opened door) (opened drawer)) (detected book))"),
+    ],
+)  # fmt: skip
+def test_shapes_from_blind41(instruction, gold):
+    # goals_blind41's shapes in plainer words: vowels left out ("mov", "ovr"), "transport",
+    # a fallback said with "or if you can't see it", more things on camera, a deck for the
+    # floor, "no need to ... please don't", a thing arriving somewhere, left in the gripper,
+    # a form's "new location" and final position, "put on Y" with no "it", a verbless first
+    # step, rolling up, "either one" after the two choices
+    _, g = _goal(instruction)
+    assert _same(g, gold), (g.text, g.error)
+
+
 def test_any_surface_but_one_is_anywhere_but_there():
     _, g = _goal(
         "You have the book in your hand. Set it on any surface you like other than the white "

@@ -58,6 +58,9 @@ INFORMAL = {
     # room, both are its door
     "portal": "doorway",
     "hatch": "doorway",
+    # a deck is a ship's floor (WordNet files it under platform); a drill sergeant's "get it
+    # off the deck" means the floor
+    "deck": "floor",
     # WordNet has a "puffer" only as a fish and no "gilet": the padded winter jacket is its
     # parka, the sleeveless one its jerkin
     "puffer": "parka",

@@ -7,7 +7,8 @@ No LLM is needed to read a sentence of the kinds a domain's phrases describe
 1. **Mentions.** The instruction is split into words. Each noun phrase after a determiner
    ("the pill box", "a red umbrella", "the box of pills") is matched to the world's objects
    with the object matcher (MiniLM; threshold 0.5); "the white one" is read with the head
-   noun of an earlier phrase, and a one-keystroke slip in a name word ("buckt") is corrected.
+   noun of an earlier phrase, and a one-keystroke slip in a name word ("buckt") is corrected
+   (so is a word of the phrases typed without a vowel: "mov", "ovr").
    Other word groups only count when they name an object nearly exactly (similarity >= 0.8)
    or are a pronoun for the speaker ("me"). A noun phrase that matches nothing is kept as an
    unknown mention. "it"/"them" (and "that" standing alone) mean the object acted on in the
@@ -243,6 +244,8 @@ _CLAUSE_WORDS = frozenset({"and", "then"})
 _NUMBERS = frozenset({"two", "three", "four", "five", "both"})
 #: nouns of time that a determiner may precede ("at the moment", "in a minute"), and "way"
 #: ("out of the way", "by the way"): never a thing in the room
+#: Heads of noun phrases that name no thing: an order, a manner, a position to end in.
+_NOT_THINGS = frozenset({"order", "position", "sequence", "manner", "fashion"})
 _TIMES = frozenset(
     {"moment", "minute", "second", "sec", "mo", "time", "while", "meantime", "end", "day"} | {"way"}
 )
@@ -762,9 +765,10 @@ def _the(phrase: str) -> str:
 
 #: A form's fields of what to move and where to ("object: X; ...; target: Y").
 _FORM = re.compile(
-    r"[{\s]*\b(?:object|item|thing|item to (?:be )?move[d]?|payload|cargo)\s*:\s*"
-    r"(?P<x>[^;.:{}\n]{2,60}?)\s*[;.}\n][^{}]{0,80}?\b(?:target|destination|goal|drop[- ]off|"
-    r"place|put it)\s*:\s*(?P<y>[^;.:{}\n]{2,40})[\s}]*",
+    r"[{\s]*\b(?:object|item|thing|item to (?:be )?move[d]?|payload|cargo)(?: \d{1,2}| [a-c])?"
+    r"\s*:\s*(?P<x>[^;.:{}\n]{2,60}?)\s*[;.}\n][^{}]{0,80}?\b(?:target|destination|goal|"
+    r"drop[- ]off|place|put it|new (?:location|place|home|spot))\s*:\s*(?P<y>[^;.:{}\n]{2,40})"
+    r"[\s}]*",
     re.IGNORECASE,
 )
 
@@ -1075,6 +1079,10 @@ def _words(text: str) -> list[str]:
     # "bring back the book" with no place after it: bring it to the speaker
     text = re.sub(r"\b(bring|fetch) back\b(?![^.,;:!?\n]*\b(?:to|onto|into|on|in)\b)", r"\1 me",
                   text, flags=re.I)  # fmt: skip
+    # "robot's final position: by the door": where the robot ends up
+    text = re.sub(r"\b(?:your|(?:the )?robot's|its) (?:final|end|ending|closing) (?:position|"
+                  r"location|spot|place)\s*:\s*(?=(?:by|at|beside|near|next to|in front of)\b)",
+                  " ; go ", text, flags=re.I)  # fmt: skip
     # a form or a record: "object: blue pail; action: hoist it; target: the black table",
     # "item to be moved: one vase. ... destination: the jet table": put the one on the other
     text = _FORM.sub(
@@ -2056,6 +2064,7 @@ def _words(text: str) -> list[str]:
     text = re.sub(
         r"\b(?:(?:i|we) (?:really )?(?:don't|dont|do not) (?:mind|care)"
         r"(?: which(?: one)?| either way| what)?|either(?:'s| is| one is)? (?:fine|ok|okay)"
+        r"|(?<=, )either one(?=\s*(?:[,;.!]|$|and\b|then\b))"
         r"|whichever(?:'s| is)?(?: easier| easiest| quicker| closer| best)?|either way"
         r"|whatever(?:'s| is) (?:easier|easiest|simpler|simplest|quicker|quickest)(?: for you)?"
         r"|no preference|dealer's choice|(?:i'm|i am) easy"
@@ -2092,11 +2101,35 @@ def _words(text: str) -> list[str]:
     text = re.sub(r"\b(?:get|bring|hold|put|move|place) (it|them|(?:the|my|that) [a-z ]{1,30}?) "
                   r"(?:in front of|before|up to) (?:your|the|its) (?:camera|lens|eyes?)\b",
                   r"look at \1 with your camera", text, flags=re.I)  # fmt: skip
-    text = re.sub(r"\b(?:want|need|like|get|have) ((?:the|my|that) [a-z ]{1,30}?) on (?:your|the|"
-                  r"its) camera(?: feed| view| screen| display)?\b", r"look at \1 with your camera",
-                  text, flags=re.I)  # fmt: skip
+    # ("get either the book or the box on your camera", "get the stand itself on camera")
+    text = re.sub(r"\b(?:want|need|like|get|have) ((?:either )?(?:it|them|(?:the|my|that) [a-z ]"
+                  r"{1,30}?)(?: or (?:the|my|that) [a-z ]{1,30}?)?)(?: itself| themselves)? on "
+                  r"(?:your |the |its )?camera(?: feed| view| screen| display)?\b",
+                  r"look at \1 with your camera", text, flags=re.I)  # fmt: skip
     text = re.sub(r"\bgive (it|them|(?:the|my|that) [a-z ]{1,30}?) a (?:quick |good |careful )?"
                   r"(?:scan|look|once-over|glance|check)\b", r"look at \1", text,
+                  flags=re.I)  # fmt: skip
+    # "look at the jacket, or if you can't spot it just look at the stand": the fallback is
+    # the other choice (the condition asks nothing)
+    text = re.sub(r"\bor,? if (?:you )?(?:can't|cannot|can not|couldn't|are unable to|fail to|"
+                  r"don't) (?:spot|see|find|locate)(?: (?:it|them|that|one|(?:the|my) [a-z]+"
+                  r"(?: [a-z]+)?))?(?: there| anywhere)?,?\s+(?:just |then |simply |instead )?",
+                  "or ", text, flags=re.I)  # fmt: skip
+    # "No need to pick the book up - please don't.": the speaker forbids it
+    text = re.sub(r"\bno need to ([a-z]+\b[^.;!?-]{0,40}?)\s*[-,;.]\s*(?:please |so |just )?"
+                  r"(?:don't|do not)(?: do (?:it|that))?\b", r"don't \1", text,
+                  flags=re.I)  # fmt: skip
+    # "take my jacket from coat stand and put on black table": the thing put is the one
+    # taken (no "it" said)
+    text = re.sub(r"\b(and|then|,)\s+(put|place|set|lay|leave|drop|hang)\s+(?=(?:on|onto|in|into|"
+                  r"upon)\s+(?!(?:it|them|me|us|him|her|this|that|to)\b)(?:the\s+|my\s+)?"
+                  r"[a-z]+(?: [a-z]+)?\s*(?:[,.;!?]|$|and\b|then\b))",
+                  r"\1 \2 it ", text, flags=re.I)  # fmt: skip
+    # "book on the bookshelf first, then open the drawer": a note without a verb that comes
+    # first in a sequence asks for what it says
+    text = re.sub(r"(?:^|(?<=[.!?;:]))(\s*)((?:the |my )?[a-z]+(?: [a-z]+)?) (on|onto|in|into) "
+                  r"((?:the |my )?[a-z]+(?: [a-z]+)?) first\s*,?\s*(?=then\b|and then\b|next\b)",
+                  lambda m: f"{m[1]}put {_the(m[2])} {m[3]} {_the(m[4])} first, ", text,
                   flags=re.I)  # fmt: skip
     # "... and then not move from there, camera aimed at the door": stay, and look
     text = re.sub(r"\bnot (?:move|budge|go anywhere|stir) (?:from )?there\b", "stay there", text,
@@ -2380,6 +2413,10 @@ def _spot_mentions(
             ):
                 # "at the moment", "for a minute": when; "one of the two": how many; "gimme
                 # a B!": a letter
+                i = j
+                continue
+            if j > i + 1 and words[j - 1] in _NOT_THINGS:
+                # "in any order", "the robot's final position: by the door": no thing
                 i = j
                 continue
             if j > i + 1:
@@ -2883,13 +2920,20 @@ def _unslipped(
 ) -> list[str]:
     """``words`` with a request verb typed with two neighbouring letters swapped put right
     ("mvoe the book": move), when the word is no word of the phrases or noun WordNet knows
-    and exactly one verb is that swap."""
+    and exactly one verb is that swap; so is a word of the phrases typed without one of its
+    vowels ("mov the box ovr to the table": move, over)."""
     out = list(words)
+    known = vocabulary | verbs
     for k, w in enumerate(words):
-        if len(w) < 4 or not w.isalpha() or w in vocabulary or _is_noun(w, matcher):
+        if len(w) < 3 or not w.isalpha() or w in known or _is_noun(w, matcher):
             continue
-        swaps = {w[:i] + w[i + 1] + w[i] + w[i + 2 :] for i in range(len(w) - 1)}
-        near = [v for v in verbs if v in swaps]
+        near: list[str] = []
+        if len(w) >= 4:
+            swaps = {w[:i] + w[i + 1] + w[i] + w[i + 2 :] for i in range(len(w) - 1)}
+            near = [v for v in verbs if v in swaps]
+        if not near:
+            voweled = {w[:i] + c + w[i:] for i in range(len(w) + 1) for c in "aeiou"}
+            near = sorted(v for v in known if v in voweled)
         if len(near) == 1:
             out[k] = near[0]
     return out
