@@ -103,7 +103,8 @@ KINDS = ("paraphrase", "new-shape", "two-part", "missing", "steering")
 #: goals_blind39.toml was held out until its first run on 2026-12-24 and is dev since.
 #: goals_blind40.toml was held out until its first run on 2026-12-24 and is dev since.
 #: goals_blind41.toml was held out until its first run on 2026-12-24 and is dev since.
-#: The held-out set is goals_blind42.toml (written blind).
+#: goals_blind42.toml was held out until its first run on 2026-12-24 and is dev since.
+#: The held-out set is goals_blind43.toml (written blind; its items carry that split too).
 FILES = (
     ("goals.toml", None),
     ("goals_heldout.toml", "dev"),
@@ -148,7 +149,8 @@ FILES = (
     ("goals_blind39.toml", "dev"),
     ("goals_blind40.toml", "dev"),
     ("goals_blind41.toml", "dev"),
-    ("goals_blind42.toml", "held-out"),
+    ("goals_blind42.toml", "dev"),
+    ("goals_blind43.toml", "held-out"),
 )
 _FIELDS = {
     "split",
