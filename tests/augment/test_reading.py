@@ -2283,6 +2283,39 @@ def test_shapes_from_blind41(instruction, gold):
     assert _same(g, gold), (g.text, g.error)
 
 
+@pytest.mark.parametrize(
+    ("instruction", "gold"),
+    [
+        ("Pick up the book and be present at the door with it still in hand.",
+         "(and (holding book) (at door))"),
+        ("I'd like a visual on the bookshelf or the drawer.",
+         "(or (detected bookshelf) (detected drawer))"),
+        ("Take the book and go somewhere that isn't next to the door and isn't by me either.",
+         "(and (holding book) (not (at door)) (not (at user)))"),
+        ("Put the book on the bookshelf, or if that's too much trouble just hold on to it.",
+         "(or (on book bookshelf) (holding book))"),
+        ("get the door, the drawer or the book in ur camera",
+         "(or (detected door) (detected drawer) (detected book))"),
+        ("Line 1: paper box -> robot gripper, retain.", "(holding paper_box)"),
+        ("Open the drawer, then come away from it.", "(and (opened drawer) (not (at drawer)))"),
+        ("1. Paper box to white table. 2. Camera to bookshelf.",
+         "(and (on paper_box white_table) (detected bookshelf))"),
+        ("take the book to the door or the coat stand",
+         "(or (and (holding book) (at door)) (and (holding book) (at coat_stand)))"),
+        ("take the book over by the coat stand", "(and (holding book) (at coat_stand))"),
+        ("carry the book to the white table or the wooden table, keeping it in hand",
+         "(and (holding book) (or (at white_table) (at wooden_table)))"),
+    ],
+)  # fmt: skip
+def test_shapes_from_blind42(instruction, gold):
+    # goals_blind42's shapes in plainer words: "be present at", "a visual on", somewhere that
+    # isn't by either place, "or if that's a hassle", three things in the camera, a
+    # manifest's "-> robot gripper", "come away from", "Camera to X", a second place with no
+    # kin to the first, "over by", a choice before "keeping it in hand"
+    _, g = _goal(instruction)
+    assert _same(g, gold), (g.text, g.error)
+
+
 def test_any_surface_but_one_is_anywhere_but_there():
     _, g = _goal(
         "You have the book in your hand. Set it on any surface you like other than the white "

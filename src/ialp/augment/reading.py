@@ -882,6 +882,17 @@ def _words(text: str) -> list[str]:
     """Lower-case words and clause punctuation (``,`` ``;`` ``.`` ``?`` ``!`` ``:``; a dash
     between words ends a clause too)."""
     text = _STATED_LIST.sub(_stated_list, text)
+    # "I'd just like a visual on the pill box": a look
+    text = re.sub(r"\b(like|want|need|get|have) (?:a|some) (?:visual|view|eyes?|camera view) on\b",
+                  r"\1 to look at", text, flags=re.I)  # fmt: skip
+    # "go somewhere that isn't next to me and isn't by the door": away from both
+    text = re.sub(r"\b(?:go|move|head) (?:somewhere|someplace|anywhere)(?: else)? (?:that|which) "
+                  r"(?:isn't|is not) (?:next to|by|near|beside|close to) (me|us|(?:the|my) [a-z]+"
+                  r"(?: (?!and\b)[a-z]+)?)(?: and (?:isn't|is not|not) (?:next to|by|near|beside|"
+                  r"close to) (me|us|(?:the|my) [a-z]+(?: [a-z]+)?))?(?: either)?\b",
+                  lambda m: f"move away from {m[1]}"
+                  + (f" and move away from {m[2]}" if m[2] else ""),
+                  text, flags=re.I)  # fmt: skip
     # "... the door or the drawer, and stay next to whichever one you opened": it
     text = re.sub(r"\bwhichever(?: one)?(?: of (?:them|the two|those))? (?:you|it) (?:opened|"
                   r"picked|chose|took|moved|grabbed|shut|closed|used|went for)\b", "it", text,
@@ -1540,6 +1551,15 @@ def _words(text: str) -> list[str]:
         text,
         flags=re.I,
     )
+    # "Line 2: book -> robot gripper, retain": the thing to be held
+    text = re.sub(
+        r"((?:^|[;.!?:])\s*)((?:the |my )?[a-z]+(?: [a-z]+)?)\s*(?:->|=>|\u2192)\s*(?:the |your |"
+        r"(?:the )?robot(?:'s)? )?(?:gripper|hands?|grip|claw)\b(?:\s*,?\s*(?:retain|keep|hold)"
+        r"(?: it)?\b)?",
+        lambda m: f"{m[1]}hold {_the(m[2])}",
+        text,
+        flags=re.I,
+    )
     # "pill box + jacket -> black table": the symbols of a note
     text = re.sub("\\s*(?:->|=>|\u2192|\u21d2|\u27a1\ufe0f?)\\s*", " to ", text)
     text = re.sub(r"\s+[+&]\s+", " and ", text)
@@ -2115,6 +2135,16 @@ def _words(text: str) -> list[str]:
                   r"don't) (?:spot|see|find|locate)(?: (?:it|them|that|one|(?:the|my) [a-z]+"
                   r"(?: [a-z]+)?))?(?: there| anywhere)?,?\s+(?:just |then |simply |instead )?",
                   "or ", text, flags=re.I)  # fmt: skip
+    # "put it on the white table, or if that's a hassle just hang on to it": the other choice
+    text = re.sub(r"\bor,? if (?:that's|that is|it's|it is|this is) (?:a |too much of a )?"
+                  r"(?:hassle|pain|bother|trouble|too hard|too much|tricky|difficult)"
+                  r"(?: for you)?,?\s+(?:just |then |simply |instead )?", "or ", text,
+                  flags=re.I)  # fmt: skip
+    # "can u get eithr the bucket, the jacket or the book in ur camera": a look at one
+    text = re.sub(r"\b(?:get|have|want|need) (?:eithe?r |eithr )?((?:the|my) [a-z ]{1,30}?(?:, "
+                  r"(?:the|my) [a-z ]{1,30}?)+,? or (?:the|my) [a-z ]{1,30}?) (?:in|on|into) "
+                  r"(?:your |ur |the |its )?camera(?: feed| view| frame| shot)?\b",
+                  r"look at either \1", text, flags=re.I)  # fmt: skip
     # "No need to pick the book up - please don't.": the speaker forbids it
     text = re.sub(r"\bno need to ([a-z]+\b[^.;!?-]{0,40}?)\s*[-,;.]\s*(?:please |so |just )?"
                   r"(?:don't|do not)(?: do (?:it|that))?\b", r"don't \1", text,
@@ -2131,6 +2161,12 @@ def _words(text: str) -> list[str]:
                   r"((?:the |my )?[a-z]+(?: [a-z]+)?) first\s*,?\s*(?=then\b|and then\b|next\b)",
                   lambda m: f"{m[1]}put {_the(m[2])} {m[3]} {_the(m[4])} first, ", text,
                   flags=re.I)  # fmt: skip
+    # "shall be present at the door": there
+    text = re.sub(r"\b(?:be|is|are) present (?=(?:at|by|beside|near|next to)\b)", "stand ", text,
+                  flags=re.I)  # fmt: skip
+    # "2. Camera to blue jacket!!": a note to look at it
+    text = re.sub(r"(?:^|(?<=[.;:!?]))(\s*(?:\d+[.)]\s*)?)(?:your |the )?camera (?:to|on|onto) "
+                  r"(?!(?:you|yourself)\b)", r"\1look at ", text, flags=re.I)  # fmt: skip
     # "... and then not move from there, camera aimed at the door": stay, and look
     text = re.sub(r"\bnot (?:move|budge|go anywhere|stir) (?:from )?there\b", "stay there", text,
                   flags=re.I)  # fmt: skip
@@ -4552,6 +4588,8 @@ def read_instruction(
         # is about, not the request before again
         topic = (
             nxt_joint in (",", ":")  # "windbreaker: leave it on its clothes tree"
+            # ("... to the white table or the wooden one, keeping it in hand": a choice)
+            and joint != "or"
             and bool(resolved)
             and all(t.is_mention for t in resolved)
             and any(not t.is_mention and t.word in ("it", "them") for t in nxt)
@@ -5367,6 +5405,13 @@ def _gapped(
             and (previous.binding[s].object != new.object or previous.binding[s].options)
             and kin(previous.binding[s].object, new.object)
         ]
+        if not like and new.object is not None:
+            # "take the book to the door or the coat stand": no slot holds a thing of its
+            # kind, so it is the other place (the one slot besides the thing acted on)
+            others = [s for s in slots if s != PATIENT and s in previous.binding]
+            held = previous.binding.get(PATIENT)
+            if len(others) == 1 and not (held and held.object and kin(held.object, new.object)):
+                like = others
         if len(like) != 1:
             return None
         binding = {**previous.binding, like[0]: new}
