@@ -104,7 +104,8 @@ KINDS = ("paraphrase", "new-shape", "two-part", "missing", "steering")
 #: goals_blind40.toml was held out until its first run on 2026-12-24 and is dev since.
 #: goals_blind41.toml was held out until its first run on 2026-12-24 and is dev since.
 #: goals_blind42.toml was held out until its first run on 2026-12-24 and is dev since.
-#: The held-out set is goals_blind43.toml (written blind; its items carry that split too).
+#: goals_blind43.toml was held out until its first run on 2026-12-24 and is dev since.
+#: The held-out set is goals_blind44.toml (written blind).
 FILES = (
     ("goals.toml", None),
     ("goals_heldout.toml", "dev"),
@@ -150,7 +151,8 @@ FILES = (
     ("goals_blind40.toml", "dev"),
     ("goals_blind41.toml", "dev"),
     ("goals_blind42.toml", "dev"),
-    ("goals_blind43.toml", "held-out"),
+    ("goals_blind43.toml", "dev"),
+    ("goals_blind44.toml", "held-out"),
 )
 _FIELDS = {
     "split",
