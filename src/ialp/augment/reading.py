@@ -2121,30 +2121,26 @@ def _words(text: str) -> list[str]:
     text = re.sub(r"\b(?:get|bring|hold|put|move|place) (it|them|(?:the|my|that) [a-z ]{1,30}?) "
                   r"(?:in front of|before|up to) (?:your|the|its) (?:camera|lens|eyes?)\b",
                   r"look at \1 with your camera", text, flags=re.I)  # fmt: skip
-    # ("get either the book or the box on your camera", "get the stand itself on camera")
-    text = re.sub(r"\b(?:want|need|like|get|have) ((?:either )?(?:it|them|(?:the|my|that) [a-z ]"
-                  r"{1,30}?)(?: or (?:the|my|that) [a-z ]{1,30}?)?)(?: itself| themselves)? on "
-                  r"(?:your |the |its )?camera(?: feed| view| screen| display)?\b",
+    # ("get either the book or the box on your camera", "get the stand itself on camera",
+    # "can u get eithr the bucket, the jacket or the book in ur camera")
+    text = re.sub(r"\b(?:want|need|like|get|have) (?:(?:either|eithr) (?=(?:the|my|that) ))?"
+                  r"((?:it|them|(?:the|my|that) [a-z ]{1,30}?)(?:, (?:the|my|that) [a-z ]{1,30}?)*"
+                  r"(?:,? or (?:the|my|that) [a-z ]{1,30}?)?)(?: itself| themselves)? "
+                  r"(?:on|in|into) (?:your |ur |the |its )?camera(?: feed| view| screen| display| "
+                  r"frame| shot)?\b",
                   r"look at \1 with your camera", text, flags=re.I)  # fmt: skip
     text = re.sub(r"\bgive (it|them|(?:the|my|that) [a-z ]{1,30}?) a (?:quick |good |careful )?"
                   r"(?:scan|look|once-over|glance|check)\b", r"look at \1", text,
                   flags=re.I)  # fmt: skip
-    # "look at the jacket, or if you can't spot it just look at the stand": the fallback is
-    # the other choice (the condition asks nothing)
-    text = re.sub(r"\bor,? if (?:you )?(?:can't|cannot|can not|couldn't|are unable to|fail to|"
+    # "look at the jacket, or if you can't spot it just look at the stand", "put it on the
+    # white table, or if that's a hassle just hang on to it": the fallback is the other
+    # choice (the condition asks nothing)
+    text = re.sub(r"\bor,? if (?:(?:you )?(?:can't|cannot|can not|couldn't|are unable to|fail to|"
                   r"don't) (?:spot|see|find|locate)(?: (?:it|them|that|one|(?:the|my) [a-z]+"
-                  r"(?: [a-z]+)?))?(?: there| anywhere)?,?\s+(?:just |then |simply |instead )?",
-                  "or ", text, flags=re.I)  # fmt: skip
-    # "put it on the white table, or if that's a hassle just hang on to it": the other choice
-    text = re.sub(r"\bor,? if (?:that's|that is|it's|it is|this is) (?:a |too much of a )?"
-                  r"(?:hassle|pain|bother|trouble|too hard|too much|tricky|difficult)"
-                  r"(?: for you)?,?\s+(?:just |then |simply |instead )?", "or ", text,
+                  r"(?: [a-z]+)?))?(?: there| anywhere)?|(?:that's|that is|it's|it is|this is) "
+                  r"(?:a |too much of a )?(?:hassle|pain|bother|trouble|too hard|too much|tricky|"
+                  r"difficult)(?: for you)?),?\s+(?:just |then |simply |instead )?", "or ", text,
                   flags=re.I)  # fmt: skip
-    # "can u get eithr the bucket, the jacket or the book in ur camera": a look at one
-    text = re.sub(r"\b(?:get|have|want|need) (?:eithe?r |eithr )?((?:the|my) [a-z ]{1,30}?(?:, "
-                  r"(?:the|my) [a-z ]{1,30}?)+,? or (?:the|my) [a-z ]{1,30}?) (?:in|on|into) "
-                  r"(?:your |ur |the |its )?camera(?: feed| view| frame| shot)?\b",
-                  r"look at either \1", text, flags=re.I)  # fmt: skip
     # "No need to pick the book up - please don't.": the speaker forbids it
     text = re.sub(r"\bno need to ([a-z]+\b[^.;!?-]{0,40}?)\s*[-,;.]\s*(?:please |so |just )?"
                   r"(?:don't|do not)(?: do (?:it|that))?\b", r"don't \1", text,
