@@ -2316,6 +2316,28 @@ def test_shapes_from_blind42(instruction, gold):
     assert _same(g, gold), (g.text, g.error)
 
 
+@pytest.mark.parametrize(
+    ("instruction", "gold"),
+    [
+        ("Take the book. Not over here by me, not near the door, and not back at the white "
+         "table.", "(and (holding book) (not (at user)) (not (at door)) (not (at white_table)))"),
+        ("Hold the paper box and eye the bookshelf.",
+         "(and (holding paper_box) (detected bookshelf))"),
+        ("Close the door, then point your head camera at my face.",
+         "(and (not (opened door)) (detected user))"),
+        ("Either put the book on the white table or on the black table. If neither works out, "
+         "just holding it is fine.",
+         "(or (on book white_table) (on book black_table) (holding book))"),
+    ],
+)  # fmt: skip
+def test_shapes_from_blind43(instruction, gold):
+    # goals_blind43's shapes in plainer words: three places not to be, each said with "not",
+    # "eye" as a look, the head camera and the speaker's face, "if neither works out" as the
+    # third choice
+    _, g = _goal(instruction)
+    assert _same(g, gold), (g.text, g.error)
+
+
 def test_any_surface_but_one_is_anywhere_but_there():
     _, g = _goal(
         "You have the book in your hand. Set it on any surface you like other than the white "

@@ -2121,6 +2121,14 @@ def _words(text: str) -> list[str]:
     text = re.sub(r"\b(?:get|bring|hold|put|move|place) (it|them|(?:the|my|that) [a-z ]{1,30}?) "
                   r"(?:in front of|before|up to) (?:your|the|its) (?:camera|lens|eyes?)\b",
                   r"look at \1 with your camera", text, flags=re.I)  # fmt: skip
+    # "point your head camera at my face": the camera, at the speaker
+    text = re.sub(r"\b(?:head|front|main|rgb|rgb-d|depth) (camera|cam)\b", r"\1", text,
+                  flags=re.I)  # fmt: skip
+    text = re.sub(r"\b(camera|cameras|lens|eyes?) at my (?:face|head)\b", r"\1 at me", text,
+                  flags=re.I)  # fmt: skip
+    # "go and eye the door": a look (not the "eye" of "with its camera-eye it beheld")
+    text = re.sub(r"(?<![-\w])eye (?=(?:the|my|that|this|your) )", "look at ", text,
+                  flags=re.I)  # fmt: skip
     # ("get either the book or the box on your camera", "get the stand itself on camera",
     # "can u get eithr the bucket, the jacket or the book in ur camera")
     text = re.sub(r"\b(?:want|need|like|get|have) (?:(?:either|eithr) (?=(?:the|my|that) ))?"
@@ -2141,6 +2149,12 @@ def _words(text: str) -> list[str]:
                   r"(?:a |too much of a )?(?:hassle|pain|bother|trouble|too hard|too much|tricky|"
                   r"difficult)(?: for you)?),?\s+(?:just |then |simply |instead )?", "or ", text,
                   flags=re.I)  # fmt: skip
+    # "Either put it on A or on B. If neither works out, just holding it is OK too.": the
+    # third choice
+    text = re.sub(r"\s*[.;,]?\s*\bif (?:neither|none)(?: of (?:those|them|these|the two))? "
+                  r"(?:works?(?: out)?|is possible|pans out|can be done),?\s*(?:then )?(?:just )?"
+                  r"(?:holding|keeping) (it|them) (?:is|would be) (?:ok|okay|fine|good|alright)"
+                  r"(?: too| as well)?", r", or just hold \1", text, flags=re.I)  # fmt: skip
     # "No need to pick the book up - please don't.": the speaker forbids it
     text = re.sub(r"\bno need to ([a-z]+\b[^.;!?-]{0,40}?)\s*[-,;.]\s*(?:please |so |just )?"
                   r"(?:don't|do not)(?: do (?:it|that))?\b", r"don't \1", text,
@@ -2187,10 +2201,12 @@ def _words(text: str) -> list[str]:
     text = re.sub(r"\b(?:please )?stop (" + "|".join(stops) + r")\b",
                   lambda m: f"don't {stops[m[1].lower()]}", text, flags=re.I)  # fmt: skip
     # "clear off. Not by the door and not by me": a place not to be, said without a verb
-    near = r"(?:by|near|beside|next to|at)"
+    # ("Not over here by me, not near the door, and not back at the black table": each)
+    near = r"(?:(?:over here |over there |back |right )?(?:by|near|beside|next to|at))"
     text = re.sub(r"(^|[.!?;]\s*)not (" + near + r") ", r"\1don't stay \2 ", text, flags=re.I)
-    text = re.sub(r"(\bdon't stay " + near + r" [^.!?;,]{1,30}?),? and not (" + near + r") ",
-                  r"\1 and don't stay \2 ", text, flags=re.I)  # fmt: skip
+    for _ in range(3):
+        text = re.sub(r"(\bdon't stay " + near + r" [^.!?;,]{1,30}?)(?:,? and|,) not (" + near
+                      + r") ", r"\1 and don't stay \2 ", text, flags=re.I)  # fmt: skip
     # "now it's backing off, away from the table": moving away
     text = re.sub(r"\b(?:(?:it's|it is|you're|you are) )?(?:back(?:ing)?|clear(?:ing)?|"
                   r"pull(?:ing)?) (?:off|back|away),?\s*(?=away from\b)", "move ", text,
