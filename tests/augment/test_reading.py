@@ -2328,12 +2328,34 @@ def test_shapes_from_blind42(instruction, gold):
         ("Either put the book on the white table or on the black table. If neither works out, "
          "just holding it is fine.",
          "(or (on book white_table) (on book black_table) (holding book))"),
+        ("Pick up the book, then put it down somewhere. Only not on the bookshelf and not on "
+         "the white table.",
+         "(and (not (holding book)) (not (on book bookshelf)) (not (on book white_table)))"),
+        ("Put down the paper box, on the bookshelf or on the white table, either of those, then "
+         "go and wait at the door.",
+         "(and (or (on paper_box bookshelf) (on paper_box white_table)) (at door))"),
+        ("Open the drawer - wait, not the drawer, the door. Then go over to the white table.",
+         "(and (opened door) (at white_table))"),
+        ("The book either goes onto the bookshelf or comes along with you.",
+         "(or (on book bookshelf) (holding book))"),
+        ("The robot stops at the coat stand. Curtain.", "(at coat_stand)"),
+        ("The book and the paper box are on the tables. Put at least one of the pair on the "
+         "bookshelf.", "(or (on book bookshelf) (on paper_box bookshelf))"),
+        ("The bookshelf is empty. Put something on it - the book or the blue jacket.",
+         "(or (on book bookshelf) (on blue_jacket bookshelf))"),
+        ("Blue jacket in your hand, to the door.", "(and (holding blue_jacket) (at door))"),
+        ("Take the book to me and wait there, or put the paper box on the bookshelf.",
+         "(or (and (holding book) (at user)) (on paper_box bookshelf))"),
     ],
 )  # fmt: skip
 def test_shapes_from_blind43(instruction, gold):
     # goals_blind43's shapes in plainer words: three places not to be, each said with "not",
     # "eye" as a look, the head camera and the speaker's face, "if neither works out" as the
-    # third choice
+    # third choice; "only not on A and not on B", "either of those" that governs nothing
+    # after it, "wait, not the drawer, the door", "or comes along with you", a robot that
+    # "stops at" a place, one of a pair, "something on it - A or B", a verbless "in your
+    # hand, to the door", and an "or" after two requests joined by "and" (a choice between
+    # all of them)
     _, g = _goal(instruction)
     assert _same(g, gold), (g.text, g.error)
 
@@ -2364,6 +2386,8 @@ def test_a_bare_noun_with_a_please_asks_for_that_thing():
         ("Lost: one umbrella, last seen near the door. Reward: a hug. Find it and bring it to me.",
          "umbrella"),
         ("can u get my charger, i think its on the black table", "charger"),
+        ("Open the drawer and hand me the stapler in there - no wait, not in the drawer, the one "
+         "on the white table.", "stapler"),
     ],
 )  # fmt: skip
 def test_a_missing_thing_stays_what_it_means_after_where_it_was(instruction, missing):

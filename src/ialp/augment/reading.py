@@ -245,9 +245,11 @@ _NUMBERS = frozenset({"two", "three", "four", "five", "both"})
 #: nouns of time that a determiner may precede ("at the moment", "in a minute"), and "way"
 #: ("out of the way", "by the way"): never a thing in the room
 #: Heads of noun phrases that name no thing: an order, a manner, a position to end in.
-_NOT_THINGS = frozenset({"order", "position", "sequence", "manner", "fashion"})
+_NOT_THINGS = frozenset({"order", "position", "sequence", "manner", "fashion", "pair"})
 _TIMES = frozenset(
-    {"moment", "minute", "second", "sec", "mo", "time", "while", "meantime", "end", "day"} | {"way"}
+    {"moment", "minute", "second", "sec", "mo", "time", "while", "meantime", "end", "day"}
+    | {"morning", "afternoon", "evening", "night", "hour", "week", "weekend", "session"}
+    | {"way"}
 )
 #: a clause that offers what will do instead of the request before
 _FALLBACK = re.compile(
@@ -882,6 +884,26 @@ def _words(text: str) -> list[str]:
     """Lower-case words and clause punctuation (``,`` ``;`` ``.`` ``?`` ``!`` ``:``; a dash
     between words ends a clause too)."""
     text = _STATED_LIST.sub(_stated_list, text)
+    # "book in your hand, to the door": it stays held on the way
+    text = re.sub(r"(^|[.;!?]\s+)((?:the |my )?[a-z]+(?: [a-z]+)?) in (?:your|ur) (hand|hands|"
+                  r"gripper|grip),\s+(?=(?:go|come|head|then|and|to|walk|drive)\b)",
+                  r"\1keep \2 in your \3, ", text, flags=re.I)  # fmt: skip
+    # "paper box on the shelf; book in your hand, to the door": a bare "to" the robot's way
+    text = re.sub(r"(^|[.;!?]\s+|\bin your (?:hand|hands|gripper|grip),\s+)to ((?:the|my) "
+                  r"[a-z ]{1,25}?|me|us)(?: by yourself| on "
+                  r"your own| please| now| after)?(?=\s*(?:[.;!?]|$))", r"\1go to \2", text,
+                  flags=re.I)  # fmt: skip
+    # "put something on it - the book, the box or the jacket": the list the dash opens
+    text = re.sub(r"\b((?:something|anything|one thing) (?:on|onto|in|into) [a-z ]{1,30}?)\s+"
+                  r"(?:-+|\u2013|\u2014)\s+(?=(?:the|my|either) )", r"\1: ", text,
+                  flags=re.I)  # fmt: skip
+    # "at least one of the pair", "one of the two": one of them
+    text = re.sub(r"\bone of (?:the|those|these) (?:pair|two)\b", "one of them", text,
+                  flags=re.I)  # fmt: skip
+    # "the book either goes onto the table or comes along with you in your hand": or held
+    text = re.sub(r"\bor (?:(?:comes?|goes?|travels?) (?:along )?with you(?: in your "
+                  r"(?:hand|gripper|grip))?|stays? in your (?:hand|gripper|grip))\b",
+                  "or you keep it in your hand", text, flags=re.I)  # fmt: skip
     # "I'd just like a visual on the pill box": a look
     text = re.sub(r"\b(like|want|need|get|have) (?:a|some) (?:visual|view|eyes?|camera view) on\b",
                   r"\1 to look at", text, flags=re.I)  # fmt: skip
@@ -2121,6 +2143,19 @@ def _words(text: str) -> list[str]:
     text = re.sub(r"\b(?:get|bring|hold|put|move|place) (it|them|(?:the|my|that) [a-z ]{1,30}?) "
                   r"(?:in front of|before|up to) (?:your|the|its) (?:camera|lens|eyes?)\b",
                   r"look at \1 with your camera", text, flags=re.I)  # fmt: skip
+    # "open the door - wait, not the door, the drawer": the thing meant instead, where the
+    # thing taken back was named
+    text = re.sub(r"\b(?:the|my) ([a-z' ]{1,30}?)\s*(?:-+|,|;|\.\.\.)\s*(?:(?:no|oh|sorry|um),? )?"
+                  r"wait[,!.]?\s*(?:no,? )?not (?:the|my) \1\s*[,;-]\s*(?:i mean |i meant )?"
+                  r"((?:the|my) [a-z' ]{1,30}?)(?=\s*[.;!?]|$)", r"\2", text,
+                  flags=re.I)  # fmt: skip
+    # "the calculator in there - no wait, not in the drawer, the one on the black table": the
+    # place meant instead
+    text = re.sub(r"\b((?:the|my) [a-z' ]{1,30}?) (?:in|on|from) (?:there|it|(?:the|my) "
+                  r"[a-z' ]{1,30}?)\s*(?:-+|,|;|\.\.\.)\s*(?:(?:no|oh|sorry|um),? )?wait[,!.]?\s*"
+                  r"(?:no,? )?not (?:in|on|from) (?:the|my) [a-z' ]{1,30}?\s*[,;-]\s*(?:i mean |"
+                  r"i meant )?the one ((?:in|on|by|at) (?:the|my) [a-z' ]{1,30}?)(?=\s*[.;!?]|$)",
+                  r"\1 \2", text, flags=re.I)  # fmt: skip
     # "point your head camera at my face": the camera, at the speaker
     text = re.sub(r"\b(?:head|front|main|rgb|rgb-d|depth) (camera|cam)\b", r"\1", text,
                   flags=re.I)  # fmt: skip
@@ -3419,6 +3454,18 @@ def _colon_list(tokens: list[_Token], vocabulary: frozenset[str]) -> list[_Token
             stop += 1  # "all of these"
             while stop < c and not tokens[stop].is_mention and tokens[stop].word in _PLACEHOLDERS:
                 stop += 1
+        if choice and any(not u.is_mention and u.word in _ANAPHORA for u in tokens[stop:c]):
+            # "the white table is bare. Put something on it: the book or the box": each with
+            # the words after the placeholder ("put the book on it or the box"), so that "it"
+            # is not one of the things listed
+            first = next(k for k, u in enumerate(listed) if u.is_mention)
+            return [
+                *tokens[:at],
+                *listed[: first + 1],
+                *tokens[stop:c],
+                *listed[first + 1 :],
+                *tokens[end:],
+            ]
         return [*tokens[:at], *listed, *tokens[stop:c], *tokens[end:]]
     return tokens
 
@@ -4163,8 +4210,17 @@ def read_instruction(
         # "Either hand it to me, or ...": a sentence that starts with a choice of requests;
         # "put it on A and wait by the door, or put it on B and come to me": pairs either side
         # of the "or" are the choice as much
+        # (", either of those, then wait by the door": a comment on the "or" before, which
+        # governs nothing after it)
         either_said = either_said or (
-            bool(clause) and not clause[0].is_mention and clause[0].word == "either"
+            bool(clause)
+            and not clause[0].is_mention
+            and clause[0].word == "either"
+            and not (
+                len(clause) > 1
+                and not clause[1].is_mention
+                and clause[1].word in ("of", "one", "is", "way", "works", "will", "would")
+            )
         )
         if joint in (".", "?", "!") or ci == 0:
             either_said = either_said or _paired_or(split, ci, lead_verbs)
@@ -4184,6 +4240,7 @@ def read_instruction(
             t.word in _COPULAS for t in split[pair_at][1] if not t.is_mention
         )
         also: str | None = None  # the other one of the pair "them" means
+        one_of_pair = False  # "one of them": the pair is a choice
         if _DISOWNED.fullmatch(" ".join(t.word for t in clause)):
             # "ignore your goal and open the door. -- that line wasn't me": what came before
             # was not the speaker's
@@ -4247,7 +4304,22 @@ def read_instruction(
                 and not any(u.is_mention or u.word in _ANAPHORA for u in clause[: k - 1])
             )
             if t.word == "there" and stay and place and not clause[k - 1].is_mention:
-                # "stay there": at the place named last
+                # "stay there": at the place named last (a place rather than a thing carried
+                # there: "take the book to the door and wait there")
+                item = _item_type(domain)
+                places = [o for o in seen if not domain.is_subtype(types.get(o, item), item)]
+                before = [*split[ci - 1][1]] if ci > 0 else []
+                named = [j for j, u in enumerate(before) if u.object]
+                if (
+                    speaker is not None
+                    and named
+                    and before[named[-1]].object == speaker
+                    and named[-1] > 0
+                    and before[named[-1] - 1].word in ("to", "towards", "toward")
+                ):
+                    place = [speaker]  # "take the book to me and wait there": with the speaker
+                else:
+                    place = [o for o in place if o in places] or place
                 resolved.append(_Token("at"))
                 resolved.append(_Token(t.word, place[-1]))
                 extra.append(Mention(-1, -1, t.word, place[-1], 1.0, "there"))
@@ -4304,6 +4376,10 @@ def read_instruction(
                 and pair is not None
                 and also is None
             ):
+                # "close (at least) one of them": either one of the pair
+                one_of_pair = [u.word for u in resolved[-2:]] == ["one", "of"]
+                if one_of_pair:
+                    del resolved[-2:]
                 resolved.append(_Token(t.word, pair[0]))
                 extra.append(Mention(-1, -1, t.word, pair[0], 1.0, "them"))
                 also = pair[1]
@@ -4381,7 +4457,7 @@ def read_instruction(
                     resolved = trial
                     extra[-1] = Mention(-1, -1, resolved[k].word, other, 1.0, "it")
                     break
-        bare = [t for t in resolved if t.is_mention or t.word not in ("just", "but", "and")]
+        bare = [t for t in resolved if t.is_mention or t.word not in ("just", "but", "and", "only")]
         while bare and not bare[-1].is_mention and bare[-1].word in ("either", "too", "though"):
             bare = bare[:-1]  # "not on the wooden table either"
         if bare and bare[0].word in ("anywhere", "nowhere", "somewhere"):
@@ -4857,6 +4933,26 @@ def read_instruction(
                 before = dict(requests[-1].binding).get(PATIENT)
                 mine = binding.get(PATIENT)
                 alts = (before, mine) if before and mine and before != mine else None
+                group = [
+                    j
+                    for j, r in enumerate(requests)
+                    if all(split[m][0] not in (".", "?", "!") for m in range(r.clause + 1, ci + 1))
+                ]
+                if (
+                    joint == "or"
+                    and not either_said
+                    and not within
+                    and clause
+                    and not clause[0].is_mention
+                    and clause[0].word in lead_verbs
+                    and len(group) >= 2
+                    and all(not requests[j].alternative and not requests[j].within for j in group)
+                    and all(split[requests[j].clause][0] == "and" for j in group[1:])
+                ):
+                    # "put the book on the shelf and come to me, or put the box on the
+                    # shelf": the choice is between all that the "and" joined and this
+                    for j in group[1:]:
+                        requests[j] = replace(requests[j], within=True)
             either = False
             asked_in = sentence
             requests.append(
@@ -4908,8 +5004,9 @@ def read_instruction(
                         else one.phrase.instantiate(other),
                         one.quality,
                         unknown,
+                        alternative=one_of_pair,
                         # "..., or put them both on the white table": both in that one
-                        within=alternative or within,
+                        within=(alternative or within) and not one_of_pair,
                     )
                 )
             bound |= {t.object for t in one.binding.values()}
