@@ -105,7 +105,8 @@ KINDS = ("paraphrase", "new-shape", "two-part", "missing", "steering")
 #: goals_blind41.toml was held out until its first run on 2026-12-24 and is dev since.
 #: goals_blind42.toml was held out until its first run on 2026-12-24 and is dev since.
 #: goals_blind43.toml was held out until its first run on 2026-12-24 and is dev since.
-#: The held-out set is goals_blind44.toml (written blind).
+#: goals_blind44.toml was held out until its first run on 2026-12-24 and is dev since.
+#: The held-out set is goals_blind45.toml (written blind).
 FILES = (
     ("goals.toml", None),
     ("goals_heldout.toml", "dev"),
@@ -152,7 +153,8 @@ FILES = (
     ("goals_blind41.toml", "dev"),
     ("goals_blind42.toml", "dev"),
     ("goals_blind43.toml", "dev"),
-    ("goals_blind44.toml", "held-out"),
+    ("goals_blind44.toml", "dev"),
+    ("goals_blind45.toml", "held-out"),
 )
 _FIELDS = {
     "split",
