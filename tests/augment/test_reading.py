@@ -2360,6 +2360,53 @@ def test_shapes_from_blind43(instruction, gold):
     assert _same(g, gold), (g.text, g.error)
 
 
+@pytest.mark.parametrize(
+    ("instruction", "gold"),
+    [
+        ("Put the paper box on the bookshelf. Once that's done, have a good stare at the door.",
+         "(and (on paper_box bookshelf) (detected door))"),
+        ("Pick up the book, and once it's in your hand, get me in front of your camera.",
+         "(and (holding book) (detected user))"),
+        ("Swing the door wide, then look at the bookshelf.",
+         "(and (opened door) (detected bookshelf))"),
+        ("Put the book on the white table; when finished, make eye contact with me.",
+         "(and (on book white_table) (detected user))"),
+        ("Take the paper box to the white table, then bring the door up on the screen.",
+         "(and (on paper_box white_table) (detected door))"),
+        ("The book goes on the white table, and the paper box goes in your hand.",
+         "(and (on book white_table) (holding paper_box))"),
+        ("Fetch the book off the black table and head to the door, holdin' it the whole way.",
+         "(and (holding book) (at door))"),
+        ("The book shall be taken from the black table into the robot's custody.",
+         "(holding book)"),
+        ("I'd like the book from the black table, brought over to me.",
+         "(and (holding book) (at user))"),
+        ("The bookshelf looks empty. Put something on it.",
+         "(or (on paper_box bookshelf) (on blue_jacket bookshelf) (on pill_box bookshelf) "
+         "(on book bookshelf))"),
+        ("Clear the wooden table. I mean bare, nothing left on top of it.",
+         "(and (not (on paper_box wooden_table)) (not (on blue_jacket wooden_table)) "
+         "(not (on pill_box wooden_table)) (not (on book wooden_table)) "
+         "(not (on blue_bucket wooden_table)))"),
+        ("Go somewhere that isn't beside any of the three tables.",
+         "(and (not (at wooden_table)) (not (at black_table)) (not (at white_table)))"),
+        ("Come over to me, holding one thing: the book or the paper box, the one that feels "
+         "right.", "(and (at user) (or (holding book) (holding paper_box)))"),
+        ("The paper box would love to be up on the bookshelf.", "(on paper_box bookshelf)"),
+    ],
+)  # fmt: skip
+def test_shapes_from_blind44(instruction, gold):
+    # goals_blind44's shapes in plainer words: a second request after "once that's done" or
+    # "when finished" in words of looking the reader lacked ("have a good stare at", "make
+    # eye contact with", "get me in front of your camera", "bring X up on the screen"),
+    # "swing it wide", "goes in your hand", a drawl's "holdin'" and "the whole way", "into
+    # the robot's custody", "X from Y, brought over to me", "put something on it" (any
+    # thing), "nothing left on top of it" (every thing off), "any of the three tables" after
+    # "isn't beside" (each), "the one that feels right" after a choice, "would love to be on"
+    _, g = _goal(instruction)
+    assert _same(g, gold), (g.text, g.error)
+
+
 def test_any_surface_but_one_is_anywhere_but_there():
     _, g = _goal(
         "You have the book in your hand. Set it on any surface you like other than the white "

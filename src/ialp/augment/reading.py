@@ -884,6 +884,39 @@ def _words(text: str) -> list[str]:
     """Lower-case words and clause punctuation (``,`` ``;`` ``.`` ``?`` ``!`` ``:``; a dash
     between words ends a clause too)."""
     text = _STATED_LIST.sub(_stated_list, text)
+    # "holding it tight the whole way": how long, no thing
+    text = re.sub(r"\b(?:the )?(?:whole|entire) (?:way|trip|journey|route|walk|ride)"
+                  r"(?: there| over)?\b", "throughout", text, flags=re.I)  # fmt: skip
+    # "I'd like the pill box from the drawer, brought across to me": the thing, brought
+    text = re.sub(r"\b((?:like|want|need) (?:the|my) [a-z ]{1,40}?),\s+(?=(?:brought|carried|"
+                  r"taken|delivered|fetched)\b)", r"\1 ", text, flags=re.I)  # fmt: skip
+    # "nothing whatsoever left sitting on top of it", "leave nothing on the table": every
+    # thing off it
+    left = (
+        r"nothing(?: whatsoever| at all)?(?: (?:is|left|should|be|remains?|stays?|sitting|"
+        r"lying|standing|at all))* (?:on|upon|atop)(?: top of)?"
+    )
+    # ("Clear the black table. I mean bare - nothing left on top of it": the table named)
+    text = re.sub(r"\bclear (?:off )?((?:the|my) [a-z]+(?: [a-z]+)?)\s*[.,;:!-]*\s*(?:i mean|as "
+                  r"in|that is|meaning)?,?\s*(?:bare|empty|completely|totally|clean|clear)?\s*"
+                  r"[.,;:!-]*\s*" + left + r" (?:it|that)\b", r"take everything off \1", text,
+                  flags=re.I)  # fmt: skip
+    text = re.sub(r"\b(?:leave |with |so that |make sure |ensure )?nothing(?: whatsoever| at all)?"
+                  r"(?: (?:is|left|should|be|remains?|stays?|sitting|lying|standing|at all))* "
+                  r"(?:on|upon|atop)(?: top of)? (it|them|(?:the|my|that) [a-z]+(?: [a-z]+)?)\b",
+                  r"take everything off \1", text, flags=re.I)  # fmt: skip
+    # "...: the paper box, the jacket or the book, the one that feels right": which one is
+    # the robot's choice, no thing of its own
+    text = re.sub(r"(\bor (?:the|my) [a-z ]{1,30}?),\s*the one (?:that |which |you )[a-z' ]{1,30}?"
+                  r"(?=\s*[.!;?]|$)", r"\1", text, flags=re.I)  # fmt: skip
+    # "the bucket ... would love to be up on the white table": where it should be
+    text = re.sub(r"\b(?:and )?(?:would|'d) (?:love|like|want|prefer) to be (?=(?:up |back |over )?"
+                  r"(?:on|onto|in|inside|at|by) )", " should be ", text, flags=re.I)  # fmt: skip
+    # "holdin' it tight": the "g" a drawl leaves out
+    text = re.sub(r"\b([a-z]{2,}in)'(?=\s|$|[,.;!?])", r"\1g", text, flags=re.I)
+    # "taken from the coat stand into the robot's custody": into its hand
+    text = re.sub(r"\binto (?:the robot's|your|its|ur) (?:custody|possession|keeping|safe keeping|"
+                  r"care)\b", "into your hand", text, flags=re.I)  # fmt: skip
     # "book in your hand, to the door": it stays held on the way
     text = re.sub(r"(^|[.;!?]\s+)((?:the |my )?[a-z]+(?: [a-z]+)?) in (?:your|ur) (hand|hands|"
                   r"gripper|grip),\s+(?=(?:go|come|head|then|and|to|walk|drive)\b)",
@@ -908,8 +941,10 @@ def _words(text: str) -> list[str]:
     text = re.sub(r"\b(like|want|need|get|have) (?:a|some) (?:visual|view|eyes?|camera view) on\b",
                   r"\1 to look at", text, flags=re.I)  # fmt: skip
     # "go somewhere that isn't next to me and isn't by the door": away from both
-    text = re.sub(r"\b(?:go|move|head) (?:somewhere|someplace|anywhere)(?: else)? (?:that|which) "
-                  r"(?:isn't|is not) (?:next to|by|near|beside|close to) (me|us|(?:the|my) [a-z]+"
+    text = re.sub(r"\b(?:go|move|head)(?: and)?(?: stand| park| wait)? (?:somewhere|someplace|"
+                  r"anywhere)(?: else)? (?:that|which) "
+                  r"(?:isn't|is not) (?:next to|by|near|beside|close to) (me|us|any of (?:the|my) "
+                  r"(?:two |three |four )?[a-z]+s\b|(?:the|my) [a-z]+"
                   r"(?: (?!and\b)[a-z]+)?)(?: and (?:isn't|is not|not) (?:next to|by|near|beside|"
                   r"close to) (me|us|(?:the|my) [a-z]+(?: [a-z]+)?))?(?: either)?\b",
                   lambda m: f"move away from {m[1]}"
@@ -2140,8 +2175,9 @@ def _words(text: str) -> list[str]:
                   r"recliner)\b", r"\1 me", text, flags=re.I)  # fmt: skip
     # "get it in front of your camera", "i want the shelf on your camera feed", "give the door
     # a scan with your camera": a look
-    text = re.sub(r"\b(?:get|bring|hold|put|move|place) (it|them|(?:the|my|that) [a-z ]{1,30}?) "
-                  r"(?:in front of|before|up to) (?:your|the|its) (?:camera|lens|eyes?)\b",
+    text = re.sub(r"\b(?:get|bring|hold|put|move|place) (it|them|me|us|(?:the|my|that) "
+                  r"[a-z ]{1,30}?) (?:in front of|before|up to) (?:your|the|its) "
+                  r"(?:camera|lens|eyes?)\b",
                   r"look at \1 with your camera", text, flags=re.I)  # fmt: skip
     # "open the door - wait, not the door, the drawer": the thing meant instead, where the
     # thing taken back was named
@@ -2956,6 +2992,8 @@ def _options(
     # "one of the other (two) tables": not the one named before
     other = bool(phrase) and phrase[0] in ("other", "remaining")
     phrase = [w for w in phrase[1:] if w not in _COUNTS] if other else phrase
+    if len(phrase) == 2 and phrase[0] in ("two", "three", "four"):
+        phrase = phrase[1:]  # "any of the three tables"
     if len(phrase) != 1:
         return ()
     head = phrase[0]
@@ -3385,6 +3423,92 @@ def _everything_held(
 
 _COUNTS = frozenset({"both", "three", "two", "four", "of", "them", "each", "the", "lot"})
 _PLACEHOLDERS = frozenset({"everything", "all", "these", "those", "this", "things", "stuff"})
+
+
+_PUT_SOME = frozenset({"put", "place", "set", "add", "stick", "pop", "lay"})
+_TAKE_ALL = frozenset({"take", "get", "clear", "remove", "move", "lift", "shift"})
+
+
+def _everything_off(
+    tokens: list[_Token], objects: Sequence[TypedObject], domain: Domain
+) -> list[_Token]:
+    """ "Take everything off the black table" (and "nothing left on it", which :func:`_words`
+    reads so): each thing the robot could carry, off it, as a list."""
+    item = _item_type(domain)
+    speaker = _speaker(objects)
+    for k in range(len(tokens) - 2):
+        a, b, c = tokens[k : k + 3]
+        if (
+            a.is_mention
+            or b.is_mention
+            or c.is_mention
+            or a.word not in _TAKE_ALL
+            or b.word != "everything"
+            or c.word not in ("off", "from")
+        ):
+            continue
+        things = [o.name for o in objects if domain.is_subtype(o.type, item) and o.name != speaker]
+        listed: list[_Token] = []
+        for i, name in enumerate(things):
+            if i:
+                listed.append(_Token("and" if i == len(things) - 1 else ","))
+            listed.append(_Token(name.replace("_", " "), name))
+        return (
+            [*tokens[:k], *listed, *tokens[k + 2 :]] if listed else tokens
+        )  # no verb: each off it
+    return tokens
+
+
+def _something_placed(
+    tokens: list[_Token], objects: Sequence[TypedObject], domain: Domain
+) -> list[_Token]:
+    """ "Put something on the white table": any one of the things the robot could carry
+    there, as a choice ("put the book on it, the paper box or the bucket"; a list after a
+    colon has already taken the placeholder's place)."""
+    item = _item_type(domain)
+    speaker = _speaker(objects)
+    for k in range(len(tokens) - 2):
+        a, b, c = tokens[k : k + 3]
+        if (
+            a.is_mention
+            or b.is_mention
+            or c.is_mention
+            or a.word not in _PUT_SOME
+            or b.word not in ("something", "anything")
+            or c.word not in ("on", "onto", "upon", "in", "into")
+        ):
+            continue
+        things = [o.name for o in objects if domain.is_subtype(o.type, item) and o.name != speaker]
+        if len(things) < 2:
+            return tokens
+        end = next(
+            (
+                j
+                for j in range(k + 3, len(tokens))
+                if not tokens[j].is_mention
+                and tokens[j].word in (".", "!", "?", ";", ",", "and", "then")
+            ),
+            len(tokens),
+        )
+        if not any(t.is_mention or t.word in _ANAPHORA for t in tokens[k + 3 : end]):
+            continue  # "put something in": no place said
+        listed: list[_Token] = []
+        for i, name in enumerate(things):
+            if i:
+                listed.append(_Token("or" if i == len(things) - 1 else ","))
+            listed.append(_Token(name.replace("_", " "), name))
+        if any(not t.is_mention and t.word in _ANAPHORA for t in tokens[k + 3 : end]):
+            # "put something on it": each with the place after the first, so that "it" is
+            # not one of the things listed (only where the sentence starts with it: "open the
+            # drawer and put something in it" stays unread)
+            start = max(
+                (j + 1 for j in range(k) if tokens[j].word in (".", "!", "?", ";")), default=0
+            )
+            if any(t.is_mention or t.word not in _FILLERS | _ASIDES for t in tokens[start:k]):
+                continue
+            return [*tokens[: k + 1], listed[0], *tokens[k + 2 : end], *listed[1:], *tokens[end:]]
+        return [*tokens[: k + 1], *listed, *tokens[k + 2 :]]
+    return tokens
 
 
 def _colon_list(tokens: list[_Token], vocabulary: frozenset[str]) -> list[_Token]:
@@ -4052,6 +4176,7 @@ def read_instruction(
     for rewrite in (_its_place, _where_it_was, _the_one_under, _whatever_is_in, _located):
         tokens = _rewritten(tokens, state, rewrite)
     tokens = _everything_held(_everything_else(tokens, objects, domain), objects, domain)
+    tokens = _everything_off(_something_placed(tokens, objects, domain), objects, domain)
     tokens = _same(tokens, objects, domain)
     known_objects = {m.object for m in mentions}
     made = [
@@ -4969,6 +5094,19 @@ def read_instruction(
                 )
             )
             open_slot = next((k for k, t in one.binding.items() if t.options), None)
+            every = False
+            if open_slot is not None and not negate and readings:
+                # "stay away from any of the tables", "don't stand by any table": a phrase
+                # that says "not" of any of them says it of each
+                slot = one.binding[open_slot]
+                at = next((j for j, u in enumerate(resolved) if u is slot), None)
+                said = [u.word for u in resolved[max(0, (at or 0) - 3) : at or 0]]
+                every = (
+                    at is not None
+                    and all(r.startswith("(not ") for r in readings)
+                    and bool({"any", "every", "all"} & set(said))
+                    and not {"one", "either", "a", "an"} & set(said)
+                )
             if open_slot is not None and not negate:
                 # "onto a table": each table is an alternative
                 for option in one.binding[open_slot].options:
@@ -4983,7 +5121,7 @@ def read_instruction(
                             one.phrase.instantiate(other),
                             one.quality,
                             unknown,
-                            True,
+                            not every,
                         )
                     )
             xs = one.binding.get(PATIENT)
