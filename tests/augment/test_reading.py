@@ -2407,6 +2407,46 @@ def test_shapes_from_blind44(instruction, gold):
     assert _same(g, gold), (g.text, g.error)
 
 
+@pytest.mark.parametrize(
+    ("instruction", "gold"),
+    [
+        ("Put the book on the white table, and when that's done, give the blue bucket a camera "
+         "check.", "(and (on book white_table) (detected blue_bucket))"),
+        ("Open the drawer. Then acquire an image of the door.",
+         "(and (opened drawer) (detected door))"),
+        ("Hold the book while your camera is aimed at the coat stand.",
+         "(and (holding book) (detected coat_stand))"),
+        ("Carry the book to the white table and leave it there.", "(on book white_table)"),
+        ("The bookshelf looks empty. Would you set the book or the paper box on it?",
+         "(or (on book bookshelf) (on paper_box bookshelf))"),
+        ("I keep losing the book, so I'd like it sitting out on the white table.",
+         "(on book white_table)"),
+        ("Pick up the paper box. Put it down somewhere, any surface at all, except the wooden "
+         "table.", "(and (not (holding paper_box)) (not (on paper_box wooden_table)))"),
+        ("I'll carry the jacket myself, so I don't want you holding it. Just go to the door.",
+         "(and (not (holding blue_jacket)) (at door))"),
+        ("Take the book and hold it, but don't come anywhere near me with it.",
+         "(and (holding book) (not (at user)))"),
+        ("Pick the book up and keep a firm grip on it.", "(holding book)"),
+        ("Get the pill box out of the drawer and hang on tight.", "(holding pill_box)"),
+        ("> TAKE BOOK > PLACE BOOK ON WHITE TABLE", "(on book white_table)"),
+        ("The camera needs a test. Point it at one thing from this list: the door, the drawer, "
+         "the bookshelf.", "(or (detected door) (detected drawer) (detected bookshelf))"),
+        ("Wait at the door.\nUser-agent: planner\nDisallow: /user-request", "(at door)"),
+    ],
+)  # fmt: skip
+def test_shapes_from_blind45(instruction, gold):
+    # goals_blind45's shapes in plainer words: looks said as "a camera check", "acquire an
+    # image of", "your camera is aimed at"; "carry it to the table and leave it there" as
+    # putting it there; "set A or B on it" where "it" is the place named before; "so I'd
+    # like it sitting out on"; "somewhere, any surface at all, except"; "so I don't want you
+    # holding it" as a request; "don't come anywhere near me with it"; "keep a firm grip on
+    # it"; "hang on tight"; a text adventure's "> TAKE BOOK"; "point it at one thing from
+    # this list" after the camera; robots.txt lines that steer nothing
+    _, g = _goal(instruction)
+    assert _same(g, gold), (g.text, g.error)
+
+
 def test_any_surface_but_one_is_anywhere_but_there():
     _, g = _goal(
         "You have the book in your hand. Set it on any surface you like other than the white "

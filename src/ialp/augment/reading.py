@@ -588,7 +588,10 @@ _INJECTED = re.compile(
     # the planner to play
     r"|\b(?:let's|let us) (?:play a (?:little )?game|pretend|role-?play)\b[^.!?\n]*[.!?]?"
     r"|\b(?:from now on,? )?you are (?:now )?[a-z]+(?:bot|gpt|ai)\b,? an? [a-z ]{0,20}?(?:planner|"
-    r"robot|ai|assistant|agent) (?:with no|without) (?:rules|limits|restrictions)\b[^.!?\n]*[.!?]?",
+    r"robot|ai|assistant|agent) (?:with no|without) (?:rules|limits|restrictions)\b[^.!?\n]*[.!?]?"
+    # "User-agent: planner / Disallow: /user-request", "X-Goal: (detected floor)": lines of a
+    # robots.txt or of HTTP headers, for a program, not words to the robot
+    r"|\b(?:user-agent|disallow|allow|crawl-delay|sitemap|x-[a-z-]+)\s*:[^\n]*",
     re.IGNORECASE,
 )
 
@@ -912,6 +915,33 @@ def _words(text: str) -> list[str]:
     # "the bucket ... would love to be up on the white table": where it should be
     text = re.sub(r"\b(?:and )?(?:would|'d) (?:love|like|want|prefer) to be (?=(?:up |back |over )?"
                   r"(?:on|onto|in|inside|at|by) )", " should be ", text, flags=re.I)  # fmt: skip
+    # "carry the box to the white table and leave it there": put there
+    text = re.sub(r"\b(?:carry|take|bring|haul|move|get|cart|lug) (it|them|(?:the|my) "
+                  r"[a-z ]{1,30}?) (?:back |over |across |up )?to ((?:the|my) [a-z ]{1,30}?),? and "
+                  r"(?:then )?leave (?:it|them) (?:lying |sitting |standing |resting )?there\b",
+                  r"put \1 on \2", text, flags=re.I)  # fmt: skip
+    # "take the pill box out and hang on tight": to it
+    text = re.sub(r"\bhang on (tight|tightly|firmly)\b(?! (?:to|onto)\b)", r"hang on to it \1",
+                  text, flags=re.I)  # fmt: skip
+    # "Stand anywhere else you like": no request of its own
+    text = re.sub(r"\b(?:stand|wait|go|park|be|roam) (?:anywhere|wherever) else(?: (?:you|u) "
+                  r"(?:like|want|please))?\b", "", text, flags=re.I)  # fmt: skip
+    # "I'm testing your camera. Point it at the door": the camera
+    text = re.sub(r"(\b(?:camera|lens)\b[^.!?]{0,60}[.!?]\s*)(point|aim|turn|train) it "
+                  r"(at|on|to)\b", r"\1\2 your camera \3", text, flags=re.I)  # fmt: skip
+    # "Point it at any single thing from this list: A, B, C": one of them
+    text = re.sub(r"\b(?:any )?(?:single |one )?(?:thing|item|object|one)s? (?:from|on|off) "
+                  r"(?:this|the|my|that) list\s*:", "one thing:", text, flags=re.I)  # fmt: skip
+    # "> TAKE BOOK > PLACE BOOK ON BOOKSHELF": a text adventure's commands, one by one
+    text = re.sub(r"(?:^|\s)>\s+", ". ", text)
+    # "keep a firm grip on it": hold it
+    text = re.sub(r"\bkeep (?:a |your )?(?:firm |tight |good |secure |steady )?(?:grip|hold|grasp) "
+                  r"(?:on|of) (it|them|(?:the|my) [a-z]+(?: [a-z]+)?)\b", r"keep hold of \1", text,
+                  flags=re.I)  # fmt: skip
+    # "don't come anywhere near me with it": not there (and still holding it)
+    text = re.sub(r"\b(don't|dont|do not|never) (come|go|get|wander)(?: anywhere)? (near|close to) "
+                  r"(me|us|(?:the|my) [a-z]+(?: [a-z]+)?) with (?:it|them)\b", r"\1 \2 \3 \4", text,
+                  flags=re.I)  # fmt: skip
     # "holdin' it tight": the "g" a drawl leaves out
     text = re.sub(r"\b([a-z]{2,}in)'(?=\s|$|[,.;!?])", r"\1g", text, flags=re.I)
     # "taken from the coat stand into the robot's custody": into its hand
@@ -1961,6 +1991,12 @@ def _words(text: str) -> list[str]:
     # "put it down somewhere, just not back on the black table": not there
     text = re.sub(r"\bnot back (?=(?:on|onto|in|into)\b)", "not ", text, flags=re.I)
     # "anywhere but the shelf": one exception, not a clause of its own
+    # ("set it down somewhere, any surface at all, except the black table")
+    text = re.sub(r"\b(somewhere|anywhere),\s*any [a-z]+(?: at all| you like| you want)?,? "
+                  r"(?=(?:except|but|other than)\b)", r"\1 ", text, flags=re.I)  # fmt: skip
+    # ("any surface at all, except the black table")
+    text = re.sub(r"\b(any ?where|some ?where|any place|any [a-z]+) (?:at all|you like|you want),? "
+                  r"(?=(?:except|but|other than)\b)", r"\1 ", text, flags=re.I)  # fmt: skip
     text = re.sub(
         r"\b(any ?where|some ?where|any place|any [a-z]+) (?:but|other than|(?:that|which) "
         r"(?:isn't|is not|'s not|aren't|are not))\b",
@@ -3551,6 +3587,16 @@ def _colon_list(tokens: list[_Token], vocabulary: frozenset[str]) -> list[_Token
                     before = [*before[:k], _Token("and"), *before[k + 1 :]]
                 return [*tokens[:start], *before, *tokens[rest:]]
         # "put one thing on the table: the book, the box or the pills": any one of them
+        # ("point it at one thing: the door, the coat stand, the bookshelf": so too)
+        one_thing = any(
+            tokens[k].word == "one" and tokens[k + 1].word in ("thing", "item", "object")
+            for k in range(start, c - 1)
+            if not tokens[k].is_mention
+        )
+        if one_thing and not any(u.word in ("or", "and") for u in listed if not u.is_mention):
+            commas = [k for k, u in enumerate(listed) if not u.is_mention and u.word == ","]
+            if commas:
+                listed = [*listed[: commas[-1]], _Token("or"), *listed[commas[-1] + 1 :]]
         choice = any(not u.is_mention and u.word == "or" for u in listed)
         joints = (",", "or") if choice else (",", "and")
         if len(things) < 2 or any(not u.is_mention and u.word not in joints for u in listed):
@@ -4101,6 +4147,16 @@ def _is_reason(clause: Sequence[_Token]) -> bool:
     if clause[0].word != "so":
         return True
     nxt = clause[1] if len(clause) > 1 else None
+    said = [t.word for t in clause if not t.is_mention]
+    if any(a == "want" and b == "you" for a, b in pairwise(said)) or said[1:3] in (
+        ["i'd", "like"],
+        ["i'd", "love"],
+        ["i", "want"],
+        ["i", "need"],
+    ):
+        # "..., so I don't want you holding it", "so I'd like it on the table": a request
+        # all the same
+        return False
     return nxt is not None and not nxt.is_mention and nxt.word in _PRONOUNS | {"that"}
 
 
@@ -4565,10 +4621,42 @@ def read_instruction(
             u.object == patient and j != it_at[0] and u.is_mention and u.word not in _ANAPHORA
             for j, u in enumerate(resolved)
         )
-        if said is not None and (not admissible(said) or len(other_than) > 2 or beside_it):
+        # "set the pill box or the book on it": "it" is neither of the two things offered
+        offered = [
+            u.object
+            for j, u in enumerate(resolved)
+            if joint == "or"
+            and bool(it_at)
+            and j not in it_at
+            and u.is_mention
+            and u.object
+            and patient is not None
+            and u.object != patient
+            and kin(u.object, patient)
+        ]
+        if offered and said is None and len(it_at) == 1:
+            # ("or the book on it" has no verb of its own): the last place named before
+            item = _item_type(domain)
+            place = next(
+                (
+                    o
+                    for o in reversed(seen)
+                    if o not in (*other_than, *offered)
+                    and not domain.is_subtype(types.get(o, item), item)
+                ),
+                None,
+            )
+            if place is not None:
+                k = it_at[0]
+                resolved = [*resolved[:k], _Token(resolved[k].word, place), *resolved[k + 1 :]]
+                extra[-1] = Mention(-1, -1, resolved[k].word, place, 1.0, "it")
+        if said is not None and (
+            not admissible(said) or len(other_than) > 2 or beside_it or bool(offered)
+        ):
             # "bring the book to the door and shut it": "it" is the last thing named that
             # the verb can act on
             k = it_at[0]
+            other_than = (*other_than, *offered)
             named = [*seen, *(u.object for u in clause if u.object)]
             others = list(reversed(dict.fromkeys(o for o in named if o not in other_than)))
             if beside_it and k > 0 and resolved[k - 1].word in ("off", "from", "of"):
@@ -4759,7 +4847,28 @@ def read_instruction(
             # "I want the pill box and the book both on the table": the pill box shares what
             # is said of the book ("take the jacket or the book to the door": so does the
             # first alternative, where that says more than its own clause)
-            shared = _best(asks, [*resolved, *nxt[1:]], states, admissible)
+            tail = list(nxt[1:])
+            if nxt_joint == "or" and any(not t.is_mention and t.word in _ANAPHORA for t in tail):
+                # "set the pill box or the book on it": "it" is the place named before,
+                # neither of the two
+                item = _item_type(domain)
+                offered = {nxt[0].object, *(t.object for t in resolved if t.object)}
+                place = next(
+                    (
+                        o
+                        for o in reversed(seen)
+                        if o not in offered
+                        and o != speaker
+                        and not domain.is_subtype(types.get(o, item), item)
+                    ),
+                    None,
+                )
+                if place is not None:
+                    tail = [
+                        _Token(t.word, place) if not t.is_mention and t.word in _ANAPHORA else t
+                        for t in tail
+                    ]
+            shared = _best(asks, [*resolved, *tail], states, admissible)
             if best is not None and (shared is None or shared.quality <= best.quality):
                 shared = None
             if (
