@@ -904,10 +904,9 @@ def _words(text: str) -> list[str]:
                   r"in|that is|meaning)?,?\s*(?:bare|empty|completely|totally|clean|clear)?\s*"
                   r"[.,;:!-]*\s*" + left + r" (?:it|that)\b", r"take everything off \1", text,
                   flags=re.I)  # fmt: skip
-    text = re.sub(r"\b(?:leave |with |so that |make sure |ensure )?nothing(?: whatsoever| at all)?"
-                  r"(?: (?:is|left|should|be|remains?|stays?|sitting|lying|standing|at all))* "
-                  r"(?:on|upon|atop)(?: top of)? (it|them|(?:the|my|that) [a-z]+(?: [a-z]+)?)\b",
-                  r"take everything off \1", text, flags=re.I)  # fmt: skip
+    text = re.sub(r"\b(?:leave |with |so that |make sure |ensure )?" + left
+                  + r" (it|them|(?:the|my|that) [a-z]+(?: [a-z]+)?)\b", r"take everything off \1",
+                  text, flags=re.I)  # fmt: skip
     # "...: the paper box, the jacket or the book, the one that feels right": which one is
     # the robot's choice, no thing of its own
     text = re.sub(r"(\bor (?:the|my) [a-z ]{1,30}?),\s*the one (?:that |which |you )[a-z' ]{1,30}?"
