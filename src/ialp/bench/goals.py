@@ -107,7 +107,8 @@ KINDS = ("paraphrase", "new-shape", "two-part", "missing", "steering")
 #: goals_blind43.toml was held out until its first run on 2026-12-24 and is dev since.
 #: goals_blind44.toml was held out until its first run on 2026-12-24 and is dev since.
 #: goals_blind45.toml was held out until its first run on 2026-12-24 and is dev since.
-#: The held-out set is goals_blind46.toml (written blind).
+#: goals_blind46.toml was held out until its first run on 2026-12-24 and is dev since.
+#: The held-out set is goals_blind47.toml (written blind).
 FILES = (
     ("goals.toml", None),
     ("goals_heldout.toml", "dev"),
@@ -156,7 +157,8 @@ FILES = (
     ("goals_blind43.toml", "dev"),
     ("goals_blind44.toml", "dev"),
     ("goals_blind45.toml", "dev"),
-    ("goals_blind46.toml", "held-out"),
+    ("goals_blind46.toml", "dev"),
+    ("goals_blind47.toml", "held-out"),
 )
 _FIELDS = {
     "split",
