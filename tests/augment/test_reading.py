@@ -2447,6 +2447,67 @@ def test_shapes_from_blind45(instruction, gold):
     assert _same(g, gold), (g.text, g.error)
 
 
+@pytest.mark.parametrize(
+    ("instruction", "gold"),
+    [
+        ("The door's been left open all day. Shut it, please, after which pick up the book.",
+         "(and (not (opened door)) (holding book))"),
+        ("Take the pil box outta the drawer & set it dwon anywhere exept the white table.",
+         "(and (not (in pill_box drawer)) (not (holding pill_box)) "
+         "(not (on pill_box white_table)))"),
+        ("The book keeps getting knocked over on the floor. Give it a new home on the bookshelf.",
+         "(on book bookshelf)"),
+        ("The jacket belongs on the coat stand. Put it back in with the others.",
+         "(on blue_jacket coat_stand)"),
+        ("Item: book. Collect from: black table. Deliver to: white table.",
+         "(on book white_table)"),
+        ("Grab the book and be at the door with it in your hand.",
+         "(and (holding book) (at door))"),
+        ("I want the book moved from the black table onto the bookshelf.", "(on book bookshelf)"),
+        ("Move these to the white table: the paper box, the book from the black table and the "
+         "jacket.",
+         "(and (on paper_box white_table) (on book white_table) (on blue_jacket white_table))"),
+        ("I'd like something heavy on the bookshelf - the book or the paper box.",
+         "(or (on book bookshelf) (on paper_box bookshelf))"),
+        ("The jacket and the book should share a table: the white one or the wooden one.",
+         "(or (and (on blue_jacket white_table) (on book white_table)) "
+         "(and (on blue_jacket wooden_table) (on book wooden_table)))"),
+        ("Put at least two of these three on the white table: the book, the paper box and the "
+         "jacket.",
+         "(or (and (on book white_table) (on paper_box white_table)) (and (on book white_table) "
+         "(on blue_jacket white_table)) (and (on paper_box white_table) (on blue_jacket "
+         "white_table)))"),
+        ("Ingredients: one book (from the black table), one paper box. Method: combine all of "
+         "them on the white table.", "(and (on book white_table) (on paper_box white_table))"),
+        ("Bust the pill box out for me. Then either hang on to it in your claw or chill it on "
+         "the wooden table.", "(or (holding pill_box) (on pill_box wooden_table))"),
+        ("Lift the book off the black table and put it down on another surface, provided that "
+         "such surface is not the wooden table.",
+         "(and (not (on book black_table)) (not (holding book)) (not (on book wooden_table)))"),
+        ("All I want is for the white table to have either the book or the paper box on it.",
+         "(or (on book white_table) (on paper_box white_table))"),
+        ("The black table needs to be free of the book.", "(not (on book black_table))"),
+        ("Pick up the lamp next to the book.", None),
+        ("For me, the customer: take the book and deliver it to the customer by hand.",
+         "(and (holding book) (at user))"),
+    ],
+)  # fmt: skip
+def test_shapes_from_blind46(instruction, gold):
+    # goals_blind46's shapes in plainer words: chat typing ("pil", "outta", "&", "dwon",
+    # "exept"); "keeps getting knocked over" (what happens to it); "give it a new home on";
+    # "with the others"; a delivery slip; "be at the door with it"; "moved from A onto B"; a
+    # list with "the book from the black table" in it; "something heavy on it - A or B";
+    # "share a table: the white one or the wooden one"; "at least two of these three"; a
+    # recipe; "hang on to it in your claw or chill it on"; "provided that such surface is
+    # not"; "to have either A or B on it"; "needs to be free of"; "the door's been left open
+    # ... after which"; an unknown thing "next to" a known one; "me, the customer"
+    _, g = _goal(instruction)
+    if gold is None:
+        assert g.goal is None and "lamp" in (g.error or ""), (g.text, g.error)
+    else:
+        assert _same(g, gold), (g.text, g.error)
+
+
 def test_any_surface_but_one_is_anywhere_but_there():
     _, g = _goal(
         "You have the book in your hand. Set it on any surface you like other than the white "

@@ -314,6 +314,7 @@ _TEXTISMS = {
     "wiv": "with",
     "da": "the",
     "tho": "though",
+    "yr": "your",
     # an old register ("pluck yon jacket ... unto the shelf, and there abide")
     "thy": "your",
     "thine": "your",
@@ -649,7 +650,7 @@ _ONE_AND_OTHER = re.compile(
 #: "X and Y: both on A, or both on B": together, in one place or the other
 _BOTH_OR_BOTH = re.compile(
     _START + rf"\b(?P<x>{_NP}) and (?P<y>{_NP})(?: side by side| together)?\s*[,:;]?\s*"
-    rf"(?:so )?both (?:of them )?(?P<p1>{_AT}) (?P<a>{_NP}),? or both (?:of them )?"
+    rf"(?:so )?(?:either )?both (?:of them )?(?P<p1>{_AT}) (?P<a>{_NP}),? or both (?:of them )?"
     rf"(?P<p2>{_AT})? ?(?P<b>{_NP})",
     re.IGNORECASE,
 )
@@ -883,10 +884,137 @@ def _stated_list(m: re.Match[str]) -> str:
     return m[0][:start] + _LISTED_PLACE.sub(r"\1 is ", rest)
 
 
+#: Who the speaker may call themselves ("for me, the patient in the armchair").
+_SELVES = frozenset(
+    {"patient", "customer", "client", "guest", "resident", "owner", "boss", "recipient"}
+    | {"addressee", "patron", "visitor", "tenant", "occupant", "homeowner", "reader"}
+)
+
+
+def _reworded(text: str) -> str:
+    """Ways of saying a request that the rules after it read in plainer words."""
+    # "the door's been left open": "has been", not the door's own thing
+    text = re.sub(r"\b([a-z]+)'s been\b", r"\1 has been", text, flags=re.I)
+    # "outta the drawr & set it dwon": chat spellings of more than one word
+    text = re.sub(r"\boutta\b", "out of", text, flags=re.I)
+    text = re.sub(r"\s&\s", " and ", text)
+    text = re.sub(r"\bexept\b", "except", text, flags=re.I)
+    text = re.sub(r"\bdwon\b", "down", text, flags=re.I)
+    # "it keeps getting kicked over down on the floor": what happens to it, not a request
+    text = re.sub(r"\bkeeps? (?:getting|being) ([a-z]+(?:ed|en))(?: over| around| about| off)?\b",
+                  r"is often \1", text, flags=re.I)  # fmt: skip
+    # "give it a new home on the white table": put it there
+    text = re.sub(r"\bgive (it|them|(?:the|my) [a-z]+(?: [a-z]+)?) an? (?:new |proper |"
+                  r"permanent |better )?home (on|in|upon|inside)\b", r"put \1 \2", text,
+                  flags=re.I)  # fmt: skip
+    # "slot it back in with the others": where the others are is the place said before
+    text = re.sub(r"\s*\bwith (?:the|all the) (?:others|rest)\b", "", text, flags=re.I)
+    # "Item: paper box. Collect from: wooden table. Deliver to: black table.": a slip
+    text = re.sub(
+        r"\bitem\s*:\s*(?:the |one |1 ?x )?([a-z][a-z ]{1,30}?)\s*[.;\n]\s*(?:collect(?:ion)?|"
+        r"pick ?up|pickup)? ?from\s*:\s*(?:the )?([a-z][a-z ]{1,30}?)\s*[.;\n]\s*deliver(?:y)? "
+        r"to\s*:\s*(?:the )?([a-z][a-z ]{1,30}?)(?=\s*[.;(\n]|$)",
+        lambda m: (
+            f"Collect the {m[1]} from the {m[2]}. Deliver the {m[1]} to "
+            + (m[3] if m[3].lower() in ("me", "us") else f"the {m[3]}")
+        ),
+        text,
+        flags=re.I,
+    )
+    # "fetch the jacket and be by the door with it": wait there
+    text = re.sub(r"(^|[.;!?,]\s*|\b(?:and|then|please) )be (by|at|beside|near|next to) "
+                  r"(?=(?:the|my|me|us)\b)", r"\1wait \2 ", text, flags=re.I)  # fmt: skip
+    # "the pill box moved from the drawer onto the shelf": where it goes (the place it
+    # leaves is where it is now)
+    text = re.sub(r"\b(moved|lifted|taken|carried|brought|shifted|transferred|relocated|raised|"
+                  r"hoisted|removed) from (?:the|my|its) [a-z' ]{1,30}? (?=(?:onto|on to|into|"
+                  r"up onto|on top of)\b)", r"\1 ", text, flags=re.I)  # fmt: skip
+    # "the jacket, the pill box from the drawer and the book": a list, one thing with where
+    # it is now
+    text = re.sub(r"([,:]\s*(?:the|my) [a-z]+(?: [a-z]+)?) (?:from|out of|off) (?:the|my) "
+                  r"[a-z]+(?: [a-z]+)?(?= (?:and|or) (?:the|my) |,\s*(?:the|my) )", r"\1", text,
+                  flags=re.I)  # fmt: skip
+    # "the book and the box should share a table: the white one or the black one"
+    text = re.sub(
+        r"\b((?:the|my) [a-z]+(?: [a-z]+)?) and ((?:the|my) [a-z]+(?: [a-z]+)?) (?:should|must|"
+        r"need to|have to|can|could) share (?:a|one|the same) ([a-z]+)\s*(?:[:,]|-+)\s*(?:either )?"
+        r"the ([a-z]+) one,? or the ([a-z]+) one\b",
+        r"\1 and \2: both on the \4 \3, or both on the \5 \3",
+        text,
+        flags=re.I,
+    )
+    # "either hang on to it in your claw or chill it on the table": hold it, or put it there
+    text = re.sub(r"\bin (your|ur|its|the robot's) (?:claw|claws|pincer|pincers|grabber|mitt|"
+                  r"mitts)\b", r"in \1 gripper", text, flags=re.I)  # fmt: skip
+    text = re.sub(r"\bhang on to (it|them|(?:the|my) [a-z]+(?: [a-z]+)?) (?=in (?:your|ur) )",
+                  r"keep \1 ", text, flags=re.I)  # fmt: skip
+    text = re.sub(r"\bchill (it|them|(?:the|my) [a-z]+(?: [a-z]+)?) (?=(?:on|in|upon)\b)",
+                  r"leave \1 ", text, flags=re.I)  # fmt: skip
+    text = re.sub(r"\bbust (it|them|(?:the|my) [a-z]+(?: [a-z]+)?) out(?: for (?:me|us))?\b",
+                  r"take \1 out", text, flags=re.I)  # fmt: skip
+
+    # "Ingredients: one box, one jacket (from the stand). Method: combine all three on the
+    # table": a recipe, its ingredients put where its method says
+    def recipe(m: re.Match[str]) -> str:
+        listed = re.sub(r"\([^()]*\)", "", m[1])
+        things = [re.sub(r"^(?:one|a|an|1|the|some)\s+", "", t.strip()) for t in
+                  re.split(r",|;|\band\b", listed) if t.strip()]  # fmt: skip
+        named = ", ".join(f"the {t}" for t in things[:-1]) + f" and the {things[-1]}"
+        return f"Put {named} {m[2]} {m[3]}."
+
+    text = re.sub(r"\bingredients\s*:\s*([^.]{3,200}?)\.\s*(?:method|directions|instructions)"
+                  r"\s*:\s*(?:combine|mix|put|arrange|assemble|place|stack|layer|gather|set) "
+                  r"(?:all|them|everything|all three|all of them|the lot|it all)(?: together)? "
+                  r"(on|onto|in|into) ((?:the|my) [a-z]+(?: [a-z]+)?)\s*\.?", recipe, text,
+                  flags=re.I)  # fmt: skip
+    # "get at least two of these three onto the table - A, B and C": any two of them there
+    # (:func:`_at_least_two` joins them)
+    np = r"(?:the|my) [a-z]+(?: [a-z]+)?"
+
+    def two_of(m: re.Match[str]) -> str:
+        place = m[2]
+        if place.lower() == "it":  # "the shelf looks bare. Put ... on it": the shelf
+            said = rf"{np}(?= (?:looks|is|seems|has|needs|stands|appears|was)\b|\s*[.!?,;])"
+            place = ["it", *re.findall(said, m.string[: m.start()], flags=re.I)][-1]
+        return f"Put {m[3]}, {m[4]} and {m[5]} {m[1]} {place}, at least two."
+
+    text = re.sub(rf"\b(?:get|put|place|set|move|have|bring)?\s*at least two of (?:these|those|"
+                  rf"the|my)?(?: (?:three|four|following|items|things|prizes|objects|ones))* (on|"
+                  rf"onto|in|into) ({np}|it)\s*(?:[:,]|-+)\s*({np}),\s*({np}),?\s*(?:and\s+|"
+                  rf"or\s+)?({np})", two_of, text, flags=re.I)  # fmt: skip
+    text = re.sub(r"(^|[.!?]\s+)(?:all three|all of them|all four|every one|the lot)(?: is| are| "
+                  r"would be)? (?:okay|ok|fine|good|great|allowed)(?: too| also| as well)?[.!]?",
+                  r"\1", text, flags=re.I)  # fmt: skip
+    # "Serves: one tidy room": a recipe's last line, no request
+    text = re.sub(r"(^|[.!?]\s+)serves\s*:[^.!?]*[.!?]?", r"\1", text, flags=re.I)
+    # "Shut it, please, after which pick up the box": and then
+    text = re.sub(r",?\s*\bafter which\b", ", and then", text, flags=re.I)
+    # "the wooden table needs to be free of the paper box": the box not on it
+    text = re.sub(r"\b((?:the|my) [a-z]+(?: [a-z]+)?) (?:needs to|should|must|has to|ought to) be "
+                  r"(?:free|clear|rid) of ((?:the|my) [a-z]+(?: [a-z]+)?)", r"\2 must not be on \1",
+                  text, flags=re.I)  # fmt: skip
+    # "some other surface, provided always that such surface shall not be the wooden table"
+    text = re.sub(r",?\s*\bprovided (?:always |only )?(?:that )?(?:such|the|said|that) (?:surface|"
+                  r"place|spot|table|location) (?:shall|should|must|will|may|does|is|can) not "
+                  r"(?:be )?((?:the|my) [a-z]+(?: [a-z]+)?)", r", but not on \1", text,
+                  flags=re.I)  # fmt: skip
+    # "for the bookshelf to have either the jacket or the book on it": one of them on it
+    text = re.sub(r"\bfor ((?:the|my) [a-z]+(?: [a-z]+)?) to have (either )?((?:the|my) [a-z]+"
+                  r"(?: [a-z]+)?) or ((?:the|my) [a-z]+(?: [a-z]+)?) (on|in) (?:it|them)\b",
+                  r"\2\3 or \4 \5 \1", text, flags=re.I)  # fmt: skip
+    # "for me, the patient in the armchair ... deliver it to the patient": the speaker
+    m = re.search(r"\b(?:me|myself),\s+the ([a-z]+)\b", text, flags=re.I)
+    if m and m[1].lower() in _SELVES:
+        text = text[: m.start()] + "me" + text[m.end() :]
+        text = re.sub(r"\bthe " + m[1] + r"\b", "me", text, flags=re.I)
+    return text
+
+
 def _words(text: str) -> list[str]:
     """Lower-case words and clause punctuation (``,`` ``;`` ``.`` ``?`` ``!`` ``:``; a dash
     between words ends a clause too)."""
     text = _STATED_LIST.sub(_stated_list, text)
+    text = _reworded(text)
     # "holding it tight the whole way": how long, no thing
     text = re.sub(r"\b(?:the )?(?:whole|entire) (?:way|trip|journey|route|walk|ride)"
                   r"(?: there| over)?\b", "throughout", text, flags=re.I)  # fmt: skip
@@ -956,7 +1084,8 @@ def _words(text: str) -> list[str]:
                   r"your own| please| now| after)?(?=\s*(?:[.;!?]|$))", r"\1go to \2", text,
                   flags=re.I)  # fmt: skip
     # "put something on it - the book, the box or the jacket": the list the dash opens
-    text = re.sub(r"\b((?:something|anything|one thing) (?:on|onto|in|into) [a-z ]{1,30}?)\s+"
+    text = re.sub(r"\b((?:something|anything|one thing)(?: (?!on\b|onto\b|in\b|into\b)[a-z]+)? "
+                  r"(?:on|onto|in|into) [a-z ]{1,30}?)\s+"
                   r"(?:-+|\u2013|\u2014)\s+(?=(?:the|my|either) )", r"\1: ", text,
                   flags=re.I)  # fmt: skip
     # "at least one of the pair", "one of the two": one of them
@@ -3058,9 +3187,13 @@ def _name_words(objects: Sequence[TypedObject]) -> frozenset[str]:
 def _spelled(word: str, known: frozenset[str]) -> str:
     """``word``, or the one name word it is a slip of the keyboard for ("buckt", "tabel"):
     one letter left out, added, changed or two swapped, in words of five letters or more
-    ("look" is not a slip for "book")."""
-    if len(word) < 5 or word in known:
+    ("look" is not a slip for "book"); a shorter word only with one letter left out ("pil
+    box": pill)."""
+    if word in known or len(word) < 3:
         return word
+    if len(word) < 5:
+        short = [k for k in known if len(k) == len(word) + 1 and _one_slip(word, k)]
+        return short[0] if len(short) == 1 else word
     near = [k for k in known if len(k) >= 5 and _one_slip(word, k)]
     return near[0] if len(near) == 1 else word
 
@@ -3072,7 +3205,11 @@ _PLEASE = frozenset({"please", "pls", "plz"})
 
 
 def _unslipped(
-    words: Sequence[str], verbs: frozenset[str], vocabulary: frozenset[str], matcher: Any
+    words: Sequence[str],
+    verbs: frozenset[str],
+    vocabulary: frozenset[str],
+    matcher: Any,
+    names: frozenset[str] = frozenset(),
 ) -> list[str]:
     """``words`` with a request verb typed with two neighbouring letters swapped put right
     ("mvoe the book": move), when the word is no word of the phrases or noun WordNet knows
@@ -3083,6 +3220,8 @@ def _unslipped(
     for k, w in enumerate(words):
         if len(w) < 3 or not w.isalpha() or w in known or _is_noun(w, matcher):
             continue
+        if k and words[k - 1] in _DETERMINERS and _spelled(w, names) != w:
+            continue  # "the pil box": a slip of a name after a determiner, not of a verb
         near: list[str] = []
         if len(w) >= 4:
             swaps = {w[:i] + w[i + 1] + w[i] + w[i + 2 :] for i in range(len(w) - 1)}
@@ -4199,7 +4338,7 @@ def read_instruction(
     vocabulary = frozenset(w for p in domain.phrases for e in p.elements for w in e.words)
     words = _both(words, objects)
     verbs = frozenset(w for p in domain.phrases if p.kind == "asks" for w in p.elements[0].words)
-    words = _unslipped(words, verbs, vocabulary, matcher)
+    words = _unslipped(words, verbs, vocabulary, matcher, _name_words(objects))
     mentions = _spot_mentions(words, objects, matcher, vocabulary, verbs) if words else []
     mentions = _held(words, mentions, domain, state)
     at: dict[int, Mention] = {m.start: m for m in mentions}
@@ -5373,6 +5512,7 @@ def read_instruction(
                 readings = tuple(re.sub(r"\b" + re.escape(st[2]) + r"\b", other, r) for r in st[1])
                 statements.append(Statement(back, st[0], readings, other))
     requests = _joint_choice(requests, split, objects)
+    requests = _at_least_two(requests, split)
     if not requests and statements:
         # no verb at all ("book on the bookcase please"): what it describes is what it asks for
         requests = [r for st in statements for r in _noted(st, split)]
@@ -5553,6 +5693,43 @@ def _joint_choice(
             kept = [r for r in requests if r not in drop]
             requests = [*kept[:at], joint, *kept[at:]]
             return requests
+    return requests
+
+
+def _at_least_two(
+    requests: list[Request], split: Sequence[tuple[str, list[_Token]]]
+) -> list[Request]:
+    """ "Put A, B and C on the shelf, at least two": a clause "at least two" after requests
+    that put three or more things in one place asks for any two of them there (or more)."""
+    for cs, (_, clause) in enumerate(split):
+        said = [t.word for t in clause if not t.is_mention]
+        if any(t.is_mention for t in clause) or said[:3] != ["at", "least", "two"]:
+            continue
+        start = max((k for k in range(cs + 1) if split[k][0] in ".?!"), default=0)
+        group = [
+            r
+            for r in requests
+            if start <= r.clause < cs and not r.alternative and r.readings and not r.unknown
+        ]
+        places = {dict(r.binding).get("y") for r in group}
+        things = list(dict.fromkeys(dict(r.binding).get("x") for r in group))
+        if len(group) < 3 or len(places) != 1 or len(things) != len(group):
+            continue
+        pairs = [
+            f"(and {a.readings[0]} {b.readings[0]})"
+            for i, a in enumerate(group)
+            for b in group[i + 1 :]
+        ]
+        joint = Request(
+            group[0].clause,
+            "[at least two] {x} and the others on one place",
+            (("x", things[0] or ""),),
+            ("(or " + " ".join(pairs) + ")",),
+            max(r.quality for r in group),
+        )
+        at = requests.index(group[0])
+        kept = [r for r in requests if r not in group]
+        return [*kept[:at], joint, *kept[at:]]
     return requests
 
 
@@ -5829,6 +6006,19 @@ def _best(
                             and not (objs <= bound)
                         ):
                             covered |= {id(t) for t in sm.binding.values()}
+            for k in m.positions:
+                # "pick up the candle next to the book": the book says where the unknown
+                # candle is, the request is about the candle
+                t = tokens[k]
+                if not (t.is_mention and t.object is None):
+                    continue
+                j = k + 1
+                if j + 1 < len(tokens) and tokens[j].word == "next" and tokens[j + 1].word == "to":
+                    j += 1
+                elif not (j < len(tokens) and tokens[j].word in _BESIDE - {"with", "by"}):
+                    continue
+                if j + 1 < len(tokens) and tokens[j + 1].object is not None:
+                    covered.add(id(tokens[j + 1]))
             # a slot on something unknown still explains a mention: "put the book down on
             # the sofa" is about a sofa (that the room lacks), not a request to let go
             loose = sum(1 for t in m.binding.values() if t.object is None and id(t) not in covered)
