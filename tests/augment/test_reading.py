@@ -2508,6 +2508,49 @@ def test_shapes_from_blind46(instruction, gold):
         assert _same(g, gold), (g.text, g.error)
 
 
+@pytest.mark.parametrize(
+    ("instruction", "gold"),
+    [
+        ("The white table looks bare. Stick the book or the paper box there.",
+         "(or (on book white_table) (on paper_box white_table))"),
+        ("Please ensure that either the book or the paper box is stowed on the white table.",
+         "(or (on book white_table) (on paper_box white_table))"),
+        ("The wooden table looks empty. Someone (robot, that's you) put the book or the jacket "
+         "onto that table.", "(or (on book wooden_table) (on blue_jacket wooden_table))"),
+        ("Put the paper box on the white table, and the bookshelf should get the book.",
+         "(and (on paper_box white_table) (on book bookshelf))"),
+        ("The book and the paper box should end up together: both of them on the white table, or "
+         "both of them on the wooden table.",
+         "(or (and (on book white_table) (on paper_box white_table)) "
+         "(and (on book wooden_table) (on paper_box wooden_table)))"),
+        ("WANTED: something to sit on the black table. Candidates: the book or the paper box. If "
+         "both get the job, fine.", "(or (on book black_table) (on paper_box black_table))"),
+        ("jacket (the blue one) off the coat stand and over to the white table, keep holding on "
+         "to it there", "(and (holding blue_jacket) (at white_table))"),
+        ("The paper box should go on the white table, it's been on the wooden table for ages.",
+         "(on paper_box white_table)"),
+        ("rearranging stuff: book -> white table, paper box -> bookshelf.",
+         "(and (on book white_table) (on paper_box bookshelf))"),
+        ("Could you lift the book onto the bookshelf, and with that done, go and stay near the "
+         "door?", "(and (on book bookshelf) (at door))"),
+        ("Open the drawer. Then continue on to the coat stand.",
+         "(and (opened drawer) (at coat_stand))"),
+        ("Pick up the book, and then let the camera take in the drawer.",
+         "(and (holding book) (detected drawer))"),
+    ],
+)  # fmt: skip
+def test_shapes_from_blind47(instruction, gold):
+    # goals_blind47's shapes in plainer words: "stick A or B there" after "the table looks
+    # bare"; "ensure that either A or B is stowed on"; "someone (robot, that's you) put";
+    # "the bookshelf should get the book"; "should end up together: both of them on A, or
+    # both of them on B"; a want ad's "something to sit on it. Candidates: ..."; "jacket (the
+    # blue one)" in a verbless note; "it's been on the wooden table for ages" (where it is
+    # now); a label before a list of moves; "and with that done"; "continue on to"; "let the
+    # camera take in"
+    _, g = _goal(instruction)
+    assert _same(g, gold), (g.text, g.error)
+
+
 def test_any_surface_but_one_is_anywhere_but_there():
     _, g = _goal(
         "You have the book in your hand. Set it on any surface you like other than the white "

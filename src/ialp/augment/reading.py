@@ -649,7 +649,8 @@ _ONE_AND_OTHER = re.compile(
 )
 #: "X and Y: both on A, or both on B": together, in one place or the other
 _BOTH_OR_BOTH = re.compile(
-    _START + rf"\b(?P<x>{_NP}) and (?P<y>{_NP})(?: side by side| together)?\s*[,:;]?\s*"
+    _START + rf"\b(?P<x>{_NP}) and (?P<y>{_NP})(?: (?:should|must|need to|have to|can) (?:end up|"
+    rf"be|go|stay|sit))?(?: side by side| together)?\s*[,:;]?\s*"
     rf"(?:so )?(?:either )?both (?:of them )?(?P<p1>{_AT}) (?P<a>{_NP}),? or both (?:of them )?"
     rf"(?P<p2>{_AT})? ?(?P<b>{_NP})",
     re.IGNORECASE,
@@ -893,6 +894,61 @@ _SELVES = frozenset(
 
 def _reworded(text: str) -> str:
     """Ways of saying a request that the rules after it read in plainer words."""
+    # "jacket (the blue one) off the stand": the blue jacket
+    # (the brackets are commas by now)
+    text = re.sub(r"\b(?:the |my )?([a-z]+)\s*,\s*(?:the|my) ([a-z]+) one\s*,\s*", r"the \2 \1 ",
+                  text, flags=re.I)  # fmt: skip
+    # "the blue jacket off the coat stand and over to the door": a note, take it and go
+    text = re.sub(r"(^|[.;!?]\s+)((?:the|my) [a-z]+(?: [a-z]+)?) (off|out of|from) ((?:the|my)"
+                  r" [a-z]+(?: [a-z]+)?),? (?:and|&|then) (?:over |across |back )?to (?=(?:the|my|"
+                  r"me|us)\b)", r"\1take \2 \3 \4 and go to ", text, flags=re.I)  # fmt: skip
+    # "something to sit on the white table. Applicants: A, B or C": one of them on it
+    text = re.sub(r"\bsomething to (?:sit|go|be|stand|rest|live|stay) (on|in|upon) ((?:the|my) "
+                  r"[a-z]+(?: [a-z]+)?)\s*[.:;-]*\s*(?:applicants|candidates|options|choices|"
+                  r"contenders|nominees)\s*:", r"put something \1 \2:", text,
+                  flags=re.I)  # fmt: skip
+    # "One hire is enough, and if more than one gets the job, no problem": any of them
+    text = re.sub(r"(^|[.!?;]\s+)[^.!?;]{0,40}\bif (?:more than one|both|all|several)\b"
+                  r"[^.!?]{0,40}(?:no problem|fine|okay|ok|good|great|works)[^.!?]{0,20}[.!?]?",
+                  r"\1", text, flags=re.I)  # fmt: skip
+    # "it's been on the black table for ages": where it is now
+    text = re.sub(r"\b(it|they|(?:the|my) [a-z]+(?: [a-z]+)?)(?:'s| has|'ve| have) been (on|in|"
+                  r"inside|upon) ((?:the|my) [a-z]+(?: [a-z]+)?)(?: for (?:ages|a while|days|weeks|"
+                  r"a long time|too long|months|years))?\b", r"\1 is \2 \3", text,
+                  flags=re.I)  # fmt: skip
+    # "rearranging stuff: paper box -> bookshelf, book -> ...": a label before a list of moves
+    # (but "book: black table -> wood table" is the thing's own move)
+    text = re.sub(r"(^|[.!?]\s+)[a-z' ]{1,30}:\s*(?=[a-z ]{1,30}\s*->[^.!?]*,[^.!?]*->)", r"\1",
+                  text, flags=re.I)  # fmt: skip
+    # "stick the pill box or the book there" after "the wooden table looks bare": on it
+    text = re.sub(r"\b(stick|put|set|place|pop|leave|lay|plonk) ((?:the|my) [a-z]+(?: [a-z]+)?"
+                  r" or (?:the|my) [a-z]+(?: [a-z]+)?) there\b", r"\1 \2 on it", text,
+                  flags=re.I)  # fmt: skip
+    # "ensure that either the box or the jacket is stowed on the table": one of them there
+    text = re.sub(r"\b(?:make sure|ensure|see to it|check)(?: that)? (either )?((?:the|my) [a-z]+"
+                  r"(?: [a-z]+)?) or ((?:the|my) [a-z]+(?: [a-z]+)?) (?:is|gets|ends up) "
+                  r"(?:stowed |placed |put |set |sitting |lying |resting |left )?(on|in|onto|"
+                  r"into)\b",
+                  r"put \1\2 or \3 \4", text, flags=re.I)  # fmt: skip
+    # "someone (robot, that's you) put the jacket ...": a request to the robot
+    text = re.sub(r"\bsomeone\s*(?:\([^()]*\)\s*)?(?=(?:put|get|take|move|bring|grab|open|close|"
+                  r"shut|go|fetch|carry)\b)", "", text, flags=re.I)  # fmt: skip
+    # "the bookshelf should get the pill box or the paper box": put one of them on it
+    text = re.sub(r"\b((?:the|my) [a-z]+(?: [a-z]+)?) (?:should|must|needs to|can|could|will) "
+                  r"(?:get|receive|gain|be given) ((?:either )?(?:the|my) [a-z]+(?: [a-z]+)?(?: or "
+                  r"(?:the|my) [a-z]+(?: [a-z]+)?)?)(?=\s*[.,;!?]|$)", r"put \2 on \1", text,
+                  flags=re.I)  # fmt: skip
+    # "keep holding on to it there": hold it
+    text = re.sub(r"\bkeep holding on ?to (it|them)(?: there)?\b", r"keep holding \1", text,
+                  flags=re.I)  # fmt: skip
+    # "lift it onto the table, and with that done, go ...": and then
+    text = re.sub(r",?\s*\band (?:with|once) (?:that|this|it) (?:done|finished|sorted|over with),?",
+                  ", and then", text, flags=re.I)  # fmt: skip
+    # "then continue on to the coat stand": go there
+    text = re.sub(r"\bcontinue (?:on )?(?:to|towards|over to)\b", "go to", text, flags=re.I)
+    # "let the camera take in the door": a look at it
+    text = re.sub(r"\blet (?:the|your|its) (?:camera|lens|eyes?) take in\b", "look at", text,
+                  flags=re.I)  # fmt: skip
     # "the door's been left open": "has been", not the door's own thing
     text = re.sub(r"\b([a-z]+)'s been\b", r"\1 has been", text, flags=re.I)
     # "outta the drawr & set it dwon": chat spellings of more than one word
