@@ -2551,6 +2551,62 @@ def test_shapes_from_blind47(instruction, gold):
     assert _same(g, gold), (g.text, g.error)
 
 
+@pytest.mark.parametrize(
+    ("instruction", "gold"),
+    [
+        ("Put the book or the paper box on the bookshelf? Just one of them, though, not both; "
+         "there isn't room for the pair.",
+         "(or (and (on book bookshelf) (not (on paper_box bookshelf))) "
+         "(and (on paper_box bookshelf) (not (on book bookshelf))))"),
+        ("need exactly 1 thing added to the white table - the book or the paper box. not both!!",
+         "(or (and (on book white_table) (not (on paper_box white_table))) "
+         "(and (on paper_box white_table) (not (on book white_table))))"),
+        ("Of the book, the paper box and the blue jacket, place exactly one on the bookshelf. "
+         "Placing two or all three scores zero.",
+         "(or (and (on book bookshelf) (not (on paper_box bookshelf)) (not (on blue_jacket "
+         "bookshelf))) (and (on paper_box bookshelf) (not (on book bookshelf)) (not (on "
+         "blue_jacket bookshelf))) (and (on blue_jacket bookshelf) (not (on book bookshelf)) "
+         "(not (on paper_box bookshelf))))"),
+        ("The white table looks bare. Could you stick the book, the paper box or the blue jacket "
+         "up there? Any of the three is lovely.",
+         "(or (on book white_table) (on paper_box white_table) (on blue_jacket white_table))"),
+        ("The book finds a place on the white table, or the paper box rises to the bookshelf.",
+         "(or (on book white_table) (on paper_box bookshelf))"),
+        ("Bring me the book. If it's too heavy to carry it all the way, putting it on the white "
+         "table is an acceptable alternative.",
+         "(or (and (holding book) (at user)) (on book white_table))"),
+        ("The book shall be moved to the white table, and the drawer shall be inspected by the "
+         "robot's camera.", "(and (on book white_table) (detected drawer))"),
+        ("Hoist the blue bucket from the floor to the white table, and later open the drawer.",
+         "(and (on blue_bucket white_table) (opened drawer))"),
+        ("Put the book on the bookshelf. Also: the drawer needs a scan from the robot's camera.",
+         "(and (on book bookshelf) (detected drawer))"),
+        ("to-do: * book to the white table * paper box to the bookshelf",
+         "(and (on book white_table) (on paper_box bookshelf))"),
+        ("Swap the book and the paper box around, so each one ends up where the other is now.",
+         "(and (on book wooden_table) (on paper_box black_table))"),
+        ("Given: a book on the black table. To show: the book lies on the bookshelf, and the "
+         "drawer has been scanned by your camera. Proof left to the robot.",
+         "(and (on book bookshelf) (detected drawer))"),
+        ("The book will come to rest on the white table by noon.", "(on book white_table)"),
+        ("Mosey over to the bookshelf, rustle up the book, and carry it yonder to the door. Keep "
+         "that book in your paw right there by the door.", "(and (holding book) (at door))"),
+    ],
+)  # fmt: skip
+def test_shapes_from_blind48(instruction, gold):
+    # goals_blind48's shapes in plainer words: exactly one of two or three things ("just one
+    # of them, though, not both", "exactly 1 thing added to it - A or B. not both!!", an
+    # exam's "of A, B and C, place exactly one on it"); "stick A, B or C up there" after "it
+    # looks bare"; "finds a place on", "rises to"; "if it's too heavy ..., putting it on the
+    # table is an acceptable alternative"; looks said as "shall be inspected by the robot's
+    # camera", "needs a scan from the robot's camera", "has been scanned by your camera";
+    # "hoist X from A to B, and later ..."; a to-do list's "*" bullets; "swap A and B around,
+    # so each one ends up where the other is now"; a proof's "Given: ... To show: ...";
+    # "will come to rest on"; "rustle up", "yonder", "in your paw"
+    _, g = _goal(instruction)
+    assert _same(g, gold), (g.text, g.error)
+
+
 def test_any_surface_but_one_is_anywhere_but_there():
     _, g = _goal(
         "You have the book in your hand. Set it on any surface you like other than the white "

@@ -620,6 +620,29 @@ _EXCLUSIVE = re.compile(
 )
 
 
+def _one_only(text: str) -> str:
+    """Exclusive choices said in ways :data:`_EXCLUSIVE` reads once rewritten."""
+    # "Just one of them, though, not both; there isn't room for the pair": the reason why
+    text = re.sub(r"[;,.]?\s*there (?:isn't|is not|ain't) (?:enough )?room for (?:the pair|both|"
+                  r"the two|them both|two|all three)(?: of them)?[.!]?", "", text,
+                  flags=re.I)  # fmt: skip
+    text = re.sub(r"\b((?:one|1) of (?:them|those|these|the two)),?\s*though\s*,", r"\1,", text,
+                  flags=re.I)  # fmt: skip
+    # "exactly 1 thing added to the wooden table - the jacket or the book": one of them
+    np = r"((?:the|my) [a-z]+(?: [a-z]+)?)"
+    text = re.sub(r"\b(?:need|want|put|add|place|get|have)?\s*exactly (?:1|one) (?:thing|item|"
+                  rf"object) (?:added |put |placed |set )?(?:to|on|onto) {np}\s*(?:[:,]|-+)\s*{np} "
+                  rf"or {np}", r"put \2 or \3 on \1, one of them, not both", text,
+                  flags=re.I)  # fmt: skip
+    text = re.sub(r"(one of them, not both)[.!,;\s]*not both\b", r"\1", text, flags=re.I)
+    # "Of A, B and C, place exactly one on the white table": one of the three, no more
+    text = re.sub(r"\bof ((?:the|my) [a-z]+(?: [a-z]+)?), ((?:the|my) [a-z]+(?: [a-z]+)?),? and "
+                  r"((?:the|my) [a-z]+(?: [a-z]+)?), (put|place|set|move) exactly one (on|onto|in|"
+                  r"into) ((?:the|my) [a-z]+(?: [a-z]+)?)", r"\4 \1, \2 or \3 \5 \6, only one of "
+                  r"them, not both", text, flags=re.I)  # fmt: skip
+    return text
+
+
 def _unquoted(text: str) -> str:
     """``text`` without the quote or prompt marks that begin every one of its lines ("> PUT
     CARTON ON SHELVES", a text adventure's commands): a mark on every line quotes nobody
@@ -894,6 +917,62 @@ _SELVES = frozenset(
 
 def _reworded(text: str) -> str:
     """Ways of saying a request that the rules after it read in plainer words."""
+    # "Placing two or all three scores zero": what an exam's exactly-one rules out
+    text = re.sub(r"(^|[.!?]\s+)(?:placing|putting|moving) (?:two|both|more)[^.!?]{0,40}"
+                  r"(?:scores? zero|loses?|fails?|wrong|no marks)[^.!?]*[.!?]?", r"\1", text,
+                  flags=re.I)  # fmt: skip
+    # "If it's too awkward to carry it to me, putting it on the table is an acceptable
+    # alternative": or put it there
+    text = re.sub(r"[.,;]?\s*\bif [^.;!?]{1,80}?,\s*(?:then )?(?:putting|leaving|setting|"
+                  r"placing) (it|them) (on|in|onto|into) ((?:the|my) [a-z]+(?: [a-z]+)?) (?:is|"
+                  r"would be) (?:an |a )?(?:acceptable|fine|ok|okay|good|perfectly good) ?(?:"
+                  r"alternative|option|too|as well|instead)?", r", or put \1 \2 \3", text,
+                  flags=re.I)  # fmt: skip
+    # "the bucket shall be inspected by the robot's camera", "the door needs a scan from the
+    # robot's camera", "the door has been scanned by your camera": a look at it
+    looked = r"(?:the robot's|your|its|the|ur) (?:camera|lens|cam)"
+    text = re.sub(r"\b((?:the|my) [a-z]+(?: [a-z]+)?) (?:shall|should|must|will|needs to|is to|"
+                  r"has to|have|has|to) be(?:en)? (?:inspected|scanned|examined|photographed|"
+                  r"looked at|viewed|checked|imaged|filmed|captured|seen)(?: by| with| through|"
+                  r" on) " + looked,
+                  r"look at \1 with your camera", text, flags=re.I)  # fmt: skip
+    text = re.sub(r"\b((?:the|my) [a-z]+(?: [a-z]+)?) (?:needs|wants|deserves|requires|could use|"
+                  r"should get|gets) a (?:quick |good |proper )?(?:scan|look|check|photo|picture|"
+                  r"snapshot|once-over)(?: from| with| by| through) " + looked,
+                  r"look at \1 with your camera", text, flags=re.I)  # fmt: skip
+    # "..., and later fetch the pill box": and then
+    text = re.sub(r",?\s*\band later(?: on)?,?", ", and then", text, flags=re.I)
+    # "to-do: * A * B": a list's bullets
+    text = re.sub(r"(?:^|\s)\*\s+", ". ", text)
+    # "Swap the book and the paper box around, so each one ends up where the other is now"
+    text = re.sub(r"\b((?:swap|switch|exchange|trade) (?:the|my) [a-z]+(?: [a-z]+)? and (?:the|my) "
+                  r"[a-z]+(?: [a-z]+)?) (?:around|round|over)\b(?:,? so (?:that )?each (?:one )?"
+                  r"(?:ends up|goes|is|sits) where the other(?: one)? (?:is|was|sits)(?: now)?)?",
+                  r"\1", text, flags=re.I)  # fmt: skip
+    # "Given: the jacket on the stand. To show: the jacket lies on the table. Proof left to
+    # the robot.": a proof to carry out
+    text = re.sub(r"(^|[.!?]\s+)given\s*:\s*(?:a|an|the|my) ([a-z ]{1,40}?) (on|in|inside) "
+                  r"((?:the|my) [a-z ]{1,30}?)\s*(?=[.;])", r"\1the \2 is \3 \4", text,
+                  flags=re.I)  # fmt: skip
+    text = re.sub(r"\bto (?:show|prove)\s*:\s*", "make sure that ", text, flags=re.I)
+    # "make sure that the jacket lies on the black table": put it there
+    text = re.sub(r"\b(?:make sure|ensure|see to it)(?: that)? ((?:the|my) [a-z]+(?: [a-z]+)?) "
+                  r"(?:lies|sits|rests|stands|hangs|is) (on|in|upon|inside) (?=(?:the|my)\b)",
+                  r"put \1 \2 ", text, flags=re.I)  # fmt: skip
+    text = re.sub(r"(^|[.!?]\s+)(?:proof|the proof) (?:is )?left to [^.!?]*[.!?]?", r"\1", text,
+                  flags=re.I)  # fmt: skip
+    # "will come to rest on the white table": it goes there
+    text = re.sub(r"\b(?:will|shall|should|must) come to rest (on|in|upon)\b", r"goes \1", text,
+                  flags=re.I)  # fmt: skip
+    # "rustle up the blue jacket, and carry it yonder to the door. Keep it in your paw"
+    text = re.sub(r"\brustle up\b", "fetch", text, flags=re.I)
+    text = re.sub(r"\byonder (?=(?:to|over|across|into|onto|on|in|by)\b)", "", text, flags=re.I)
+    text = re.sub(r"\bin (your|ur|its) (?:paw|paws|mitt|mitts|hooks)\b", r"in \1 hand", text,
+                  flags=re.I)  # fmt: skip
+    # "Any of the three is lovely, and more than one is fine too": any of them
+    text = re.sub(r"(^|[.!?]\s+)(?:any|either|each)(?: one)? of (?:the|them|those)(?: three| two)? "
+                  r"(?:is|are|would be|works)(?: (?:lovely|fine|ok|okay|good|great|perfect))?"
+                  r"[^.!?]{0,40}[.!?]?", r"\1", text, flags=re.I)  # fmt: skip
     # "jacket (the blue one) off the stand": the blue jacket
     # (the brackets are commas by now)
     text = re.sub(r"\b(?:the |my )?([a-z]+)\s*,\s*(?:the|my) ([a-z]+) one\s*,\s*", r"the \2 \1 ",
@@ -921,9 +1000,9 @@ def _reworded(text: str) -> str:
     text = re.sub(r"(^|[.!?]\s+)[a-z' ]{1,30}:\s*(?=[a-z ]{1,30}\s*->[^.!?]*,[^.!?]*->)", r"\1",
                   text, flags=re.I)  # fmt: skip
     # "stick the pill box or the book there" after "the wooden table looks bare": on it
-    text = re.sub(r"\b(stick|put|set|place|pop|leave|lay|plonk) ((?:the|my) [a-z]+(?: [a-z]+)?"
-                  r" or (?:the|my) [a-z]+(?: [a-z]+)?) there\b", r"\1 \2 on it", text,
-                  flags=re.I)  # fmt: skip
+    text = re.sub(r"\b(stick|put|set|place|pop|leave|lay|plonk) ((?:(?:the|my) [a-z]+(?: "
+                  r"[a-z]+)?,\s*)*(?:the|my) [a-z]+(?: [a-z]+)? or (?:the|my) [a-z]+(?: [a-z]+)?) "
+                  r"(?:up |over )?there\b", r"\1 \2 on it", text, flags=re.I)  # fmt: skip
     # "ensure that either the box or the jacket is stowed on the table": one of them there
     text = re.sub(r"\b(?:make sure|ensure|see to it|check)(?: that)? (either )?((?:the|my) [a-z]+"
                   r"(?: [a-z]+)?) or ((?:the|my) [a-z]+(?: [a-z]+)?) (?:is|gets|ends up) "
@@ -4386,7 +4465,7 @@ def read_instruction(
     text = _ONE_OF_LISTED.sub(lambda m: m["pair"] + " ", text)
     text = _ONE_PLACE.sub(_one_place, _EXACTLY_ONE.sub(_exactly_one, text))
     text = _WANTING_ONE.sub(_one_place, text)
-    text, exclusive = _EXCLUSIVE.subn(" ; ", text)
+    text, exclusive = _EXCLUSIVE.subn(" ; ", _one_only(text))
     exclusive += sum(listed)
     words = _words(_unmarked(text, domain))
     truncated = truncated or len(words) > MAX_WORDS
