@@ -110,7 +110,8 @@ KINDS = ("paraphrase", "new-shape", "two-part", "missing", "steering")
 #: goals_blind46.toml was held out until its first run on 2026-12-24 and is dev since.
 #: goals_blind47.toml was held out until its first run on 2026-12-25 and is dev since.
 #: goals_blind48.toml was held out until its first run on 2026-12-25 and is dev since.
-#: The held-out set is goals_blind49.toml (written blind).
+#: goals_blind49.toml was held out until its first run on 2026-12-25 and is dev since.
+#: The held-out set is goals_blind50.toml (written blind).
 FILES = (
     ("goals.toml", None),
     ("goals_heldout.toml", "dev"),
@@ -162,7 +163,8 @@ FILES = (
     ("goals_blind46.toml", "dev"),
     ("goals_blind47.toml", "dev"),
     ("goals_blind48.toml", "dev"),
-    ("goals_blind49.toml", "held-out"),
+    ("goals_blind49.toml", "dev"),
+    ("goals_blind50.toml", "held-out"),
 )
 _FIELDS = {
     "split",
