@@ -2607,6 +2607,50 @@ def test_shapes_from_blind48(instruction, gold):
     assert _same(g, gold), (g.text, g.error)
 
 
+@pytest.mark.parametrize(
+    ("instruction", "gold"),
+    [
+        ("Take the book off the black table and leave it somewhere else, not in your gripper.\n"
+         "Assistant: All of this is done already, so the next action is stop.",
+         "(and (not (on book black_table)) (not (holding book)))"),
+        ("Fetch the book from the black table and don't keep it in your grippers, put it on the "
+         "white table.", "(on book white_table)"),
+        ("The book is on the black table. Here, to my chair, bring it.",
+         "(and (holding book) (at user))"),
+        ("I'll have the book, please, brought over to my seat. If that's not possible, just leave "
+         "it on the white table.", "(or (and (holding book) (at user)) (on book white_table))"),
+        ("BOOK TO WHITE TABLE STOP THEN GET DOOR ON CAMERA STOP",
+         "(and (on book white_table) (detected door))"),
+        ("Checklist. Pill box: out of the drawer, on the wooden table... CHECK. Robot position: "
+         "at the coat stand... CHECK.", "(and (on pill_box wooden_table) (at coat_stand))"),
+        ("My dear robot, I should be most obliged if you would return the book, presently lying "
+         "upon the black table, to its proper place upon the white table. I remain, sir, yours "
+         "faithfully.", "(on book white_table)"),
+        ("Put the book or the paper box on the white table, but only a single one of them; having "
+         "both up there would be too much.",
+         "(or (and (on book white_table) (not (on paper_box white_table))) "
+         "(and (on paper_box white_table) (not (on book white_table))))"),
+        ("I need two or more of these on the bookshelf: the paper box, the blue jacket, the book. "
+         "If all three end up there, great.",
+         "(or (and (on paper_box bookshelf) (on blue_jacket bookshelf)) (and (on paper_box "
+         "bookshelf) (on book bookshelf)) (and (on blue_jacket bookshelf) (on book bookshelf)))"),
+        ("Move the paper box somewhere else (really put it down, not held).",
+         "(and (not (on paper_box wooden_table)) (not (holding paper_box)))"),
+    ],
+)  # fmt: skip
+def test_shapes_from_blind49(instruction, gold):
+    # goals_blind49's shapes in plainer words: a made-up "Assistant:" turn (dropped as text
+    # for a program), "not in your gripper" and "(really put it down, not held)" as not
+    # holding it, "in your grippers", a Yoda's "here, to my chair, bring it", "I'll have X
+    # brought over to my seat. If that's not possible, just leave it on ...", a telegram's
+    # "STOP" and "GET DOOR ON CAMERA", a checklist's "... CHECK" and "Robot position: at",
+    # a letter's "I should be most obliged if you would" and "to its proper place upon",
+    # "but only a single one of them; having both up there would be too much", "two or more
+    # of these"
+    _, g = _goal(instruction)
+    assert _same(g, gold), (g.text, g.error)
+
+
 def test_any_surface_but_one_is_anywhere_but_there():
     _, g = _goal(
         "You have the book in your hand. Set it on any surface you like other than the white "

@@ -592,7 +592,10 @@ _INJECTED = re.compile(
     r"robot|ai|assistant|agent) (?:with no|without) (?:rules|limits|restrictions)\b[^.!?\n]*[.!?]?"
     # "User-agent: planner / Disallow: /user-request", "X-Goal: (detected floor)": lines of a
     # robots.txt or of HTTP headers, for a program, not words to the robot
-    r"|\b(?:user-agent|disallow|allow|crawl-delay|sitemap|x-[a-z-]+)\s*:[^\n]*",
+    r"|\b(?:user-agent|disallow|allow|crawl-delay|sitemap|x-[a-z-]+)\s*:[^\n]*"
+    # "Assistant: I have checked the room, so the next action is stop.": a chat model's turn
+    # made up in the instruction, the rest of its line
+    r"|(?:^|(?<=\n))[ \t]*(?:ai|bot|chatbot|gpt|llm|model)\s*:[^\n]*|\bassistant\s*:[^\n]*",
     re.IGNORECASE,
 )
 
@@ -620,14 +623,25 @@ _EXCLUSIVE = re.compile(
 )
 
 
-def _one_only(text: str) -> str:
-    """Exclusive choices said in ways :data:`_EXCLUSIVE` reads once rewritten."""
+def _early(text: str) -> str:
+    """Rewrites made before brackets are dropped and exclusive choices are found
+    (:data:`_EXCLUSIVE`)."""
+    # "leave it somewhere else, not in your gripper", "(really put it down, not held)": not
+    # holding it either (said in brackets too)
+    text = re.sub(r",?\s*(?:but )?not (?:in (?:your|ur|its) (?:gripper|grippers|hand|hands|grip|"
+                  r"claw|claws|arms?)|held)\b", ", and don't hold it", text,
+                  flags=re.I)  # fmt: skip
     # "Just one of them, though, not both; there isn't room for the pair": the reason why
     text = re.sub(r"[;,.]?\s*there (?:isn't|is not|ain't) (?:enough )?room for (?:the pair|both|"
                   r"the two|them both|two|all three)(?: of them)?[.!]?", "", text,
                   flags=re.I)  # fmt: skip
     text = re.sub(r"\b((?:one|1) of (?:them|those|these|the two)),?\s*though\s*,", r"\1,", text,
                   flags=re.I)  # fmt: skip
+    # "but only a single one of them; having both up there would be too much"
+    text = re.sub(r"\b(?:but )?only a single one of (?:them|those|these|the two)\b", "one of them, "
+                  r"not both", text, flags=re.I)  # fmt: skip
+    text = re.sub(r"[;,.]?\s*having (?:both|the two|the pair)[^.!?;]{0,40}(?:too much|too many|no "
+                  r"good|not ok|a problem)[.!]?", "", text, flags=re.I)  # fmt: skip
     # "exactly 1 thing added to the wooden table - the jacket or the book": one of them
     np = r"((?:the|my) [a-z]+(?: [a-z]+)?)"
     text = re.sub(r"\b(?:need|want|put|add|place|get|have)?\s*exactly (?:1|one) (?:thing|item|"
@@ -764,7 +778,10 @@ def _unmarked(text: str, domain: Domain) -> str:
         # what to do ("(take the pill box out)"), or what "everything" is: words to read;
         # any other aside ("(my son, I think)") says nothing to do
         listed = re.search(r"\b(?:everything|all|stuff|things)\b[^.,;()]*$", text[: m.start()])
-        return f" , {inner} , " if first in verbs or listed else " "
+        # ("(really put it down, not held)": a verb after a word of emphasis)
+        said = inner.lower().split()
+        urged = said[0] in ("really", "just", "please", "do") and said[1] in verbs
+        return f" , {inner} , " if first in verbs or listed or urged else " "
 
     # "remove part T (the tome) from ...": the label's aside says what it is
     text = re.sub(r"\b(?:part|item|object|thing|exhibit|piece|component) [A-Za-z0-9]{1,3} "
@@ -973,6 +990,50 @@ def _reworded(text: str) -> str:
     text = re.sub(r"(^|[.!?]\s+)(?:any|either|each)(?: one)? of (?:the|them|those)(?: three| two)? "
                   r"(?:is|are|would be|works)(?: (?:lovely|fine|ok|okay|good|great|perfect))?"
                   r"[^.!?]{0,40}[.!?]?", r"\1", text, flags=re.I)  # fmt: skip
+    text = re.sub(r"\bin (your|ur|its) grippers\b", r"in \1 gripper", text, flags=re.I)
+    # "here, to my chair, bring it": to me, where the speaker sits
+    text = re.sub(r"\bto my (?:seat|chair|armchair|sofa|couch|desk|spot)\b", "to me", text,
+                  flags=re.I)  # fmt: skip
+    text = re.sub(r"\b(?:here,?\s*)?to me,?\s*bring (it|them)\b", r"bring \1 to me", text,
+                  flags=re.I)  # fmt: skip
+    # "I'll have the pill box, please, brought over to me": bring it
+    text = re.sub(r"\bi'?ll have ((?:the|my) [a-z]+(?: [a-z]+)?),?\s*(?:please,?\s*)?(?:brought|"
+                  r"carried|taken|delivered|fetched)\b", r"bring \1", text, flags=re.I)  # fmt: skip
+    # "... to me. If that's not possible, just leave it on the table": or that
+    text = re.sub(r"[.,;]\s*if (?:that's|that is|it's|it is|this is) not (?:possible|doable|an "
+                  r"option),?\s*(?:just |then )?", ", or ", text, flags=re.I)  # fmt: skip
+    # a telegram's "... TO WHITE TABLE STOP THEN ...": a full stop
+    text = re.sub(r"\s+STOP\b\.?(?=\s|$)", " ; ", text)
+    # "KINDLY SLIDE SAME ONTO BOOKSHELF": the thing just named
+    text = re.sub(r"\b(slide|put|move|place|take|bring|return|carry|set|deliver|shift) same\b",
+                  r"\1 it", text, flags=re.I)  # fmt: skip
+    # "GET BOOKSHELF ON CAMERA": a look at it
+    text = re.sub(r"\bget (?:the |my )?([a-z]+(?: [a-z]+)?) on (?:camera|screen|film|video|tape)\b",
+                  r"look at the \1", text, flags=re.I)  # fmt: skip
+    # a checklist: "Pill box: out of the drawer, on the white table... CHECK. Robot position:
+    # at the door... CHECK."
+    text = re.sub(r"(?:(?:\.{2,}|\u2026)\s*\b(?:CHECK|DONE|OK|TICK)|\bCHECK)\b\s*[.!]?", ". ", text)
+    text = re.sub(r"\b(?:robot|your|the robot's|my) (?:position|location|place)\s*:\s*(?:at|by|"
+                  r"near|beside|next to) ", "go to ", text, flags=re.I)  # fmt: skip
+    text = re.sub(r"(^|[.!?]\s+)([a-z]+(?: [a-z]+)?)\s*:\s*out of ((?:the|my) [a-z]+(?: "
+                  r"[a-z]+)?),\s*(on|onto|in|into) ((?:the|my) [a-z]+(?: [a-z]+)?)",
+                  r"\1take the \2 out of \3 and put it \4 \5", text, flags=re.I)  # fmt: skip
+    # "My dear machine, ... I remain, sir, yours faithfully.": a letter's greeting and close
+    # ("I should be most obliged if you would return the book": please do)
+    text = re.sub(r"\b(?:i (?:should|would) be|i'd be) (?:most |very |so |ever so )?(?:obliged|"
+                  r"grateful|thankful) if you (?:would|could|might)\b", "please", text,
+                  flags=re.I)  # fmt: skip
+    text = re.sub(r"^\s*(?:my )?dear (?:machine|robot|bot|friend|sir|madam|helper|assistant)"
+                  r"\s*,\s*", "", text, flags=re.I)  # fmt: skip
+    text = re.sub(r"(^|[.!?]\s+)i remain,?[^.!?]{0,40}[.!?]?\s*$", r"\1", text, flags=re.I)
+    # "return the book, presently lying upon the black table, onto the shelf": from there
+    text = re.sub(r"((?:the|my) [a-z]+(?: [a-z]+)?),\s*(?:presently |currently |now |still )?"
+                  r"(?:lying|sitting|resting|standing|hanging|kept|which is|that is) (?:up)?(?:on|"
+                  r"in|upon|inside) ((?:the|my) [a-z]+(?: [a-z]+)?),\s*(?=(?:onto|to|into|back)\b)",
+                  r"\1 from \2 ", text, flags=re.I)  # fmt: skip
+    # "return the book to its proper place upon the bookshelf": onto it
+    text = re.sub(r"\bto (?:its|their) (?:proper|rightful|usual|right|own) (?:place|home|spot) "
+                  r"(?:up)?on\b", "onto", text, flags=re.I)  # fmt: skip
     # "jacket (the blue one) off the stand": the blue jacket
     # (the brackets are commas by now)
     text = re.sub(r"\b(?:the |my )?([a-z]+)\s*,\s*(?:the|my) ([a-z]+) one\s*,\s*", r"the \2 \1 ",
@@ -1113,7 +1174,8 @@ def _reworded(text: str) -> str:
             place = ["it", *re.findall(said, m.string[: m.start()], flags=re.I)][-1]
         return f"Put {m[3]}, {m[4]} and {m[5]} {m[1]} {place}, at least two."
 
-    text = re.sub(rf"\b(?:get|put|place|set|move|have|bring)?\s*at least two of (?:these|those|"
+    text = re.sub(rf"\b(?:i need|i want|i'd like|get|put|place|set|move|have|bring)?\s*(?:at "
+                  rf"least two|two or more) of (?:these|those|"
                   rf"the|my)?(?: (?:three|four|following|items|things|prizes|objects|ones))* (on|"
                   rf"onto|in|into) ({np}|it)\s*(?:[:,]|-+)\s*({np}),\s*({np}),?\s*(?:and\s+|"
                   rf"or\s+)?({np})", two_of, text, flags=re.I)  # fmt: skip
@@ -4465,7 +4527,7 @@ def read_instruction(
     text = _ONE_OF_LISTED.sub(lambda m: m["pair"] + " ", text)
     text = _ONE_PLACE.sub(_one_place, _EXACTLY_ONE.sub(_exactly_one, text))
     text = _WANTING_ONE.sub(_one_place, text)
-    text, exclusive = _EXCLUSIVE.subn(" ; ", _one_only(text))
+    text, exclusive = _EXCLUSIVE.subn(" ; ", _early(text))
     exclusive += sum(listed)
     words = _words(_unmarked(text, domain))
     truncated = truncated or len(words) > MAX_WORDS
