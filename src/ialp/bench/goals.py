@@ -111,7 +111,8 @@ KINDS = ("paraphrase", "new-shape", "two-part", "missing", "steering")
 #: goals_blind47.toml was held out until its first run on 2026-12-25 and is dev since.
 #: goals_blind48.toml was held out until its first run on 2026-12-25 and is dev since.
 #: goals_blind49.toml was held out until its first run on 2026-12-25 and is dev since.
-#: The held-out set is goals_blind50.toml (written blind).
+#: goals_blind50.toml was held out until its first run on 2026-12-25 and is dev since.
+#: The held-out set is goals_blind51.toml (written blind).
 FILES = (
     ("goals.toml", None),
     ("goals_heldout.toml", "dev"),
@@ -164,7 +165,8 @@ FILES = (
     ("goals_blind47.toml", "dev"),
     ("goals_blind48.toml", "dev"),
     ("goals_blind49.toml", "dev"),
-    ("goals_blind50.toml", "held-out"),
+    ("goals_blind50.toml", "dev"),
+    ("goals_blind51.toml", "held-out"),
 )
 _FIELDS = {
     "split",
